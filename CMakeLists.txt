@@ -1,0 +1,81 @@
+cmake_minimum_required(VERSION 3.20)
+project(orbmaint VERSION 0.1.0 DESCRIPTION "Single-burn orbit-maintenance mapping engine" LANGUAGES CXX)
+
+# Top level builds everything; as a subproject only the libraries, unless asked.
+if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
+  set(ORBMAINT_TOP_LEVEL ON)
+else()
+  set(ORBMAINT_TOP_LEVEL OFF)
+endif()
+option(ORBMAINT_BUILD_APPS "Build the orbmaint command" ${ORBMAINT_TOP_LEVEL})
+option(ORBMAINT_BUILD_TESTS "Build the test suite" ${ORBMAINT_TOP_LEVEL})
+option(ORBMAINT_BUILD_BENCH "Build the benchmarks" ${ORBMAINT_TOP_LEVEL})
+option(ORBMAINT_INSTALL "Generate the install target" ${ORBMAINT_TOP_LEVEL})
+
+if(ORBMAINT_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+set(ORBMAINT_GENERATED_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
+configure_file(cmake/version.hpp.in ${ORBMAINT_GENERATED_DIR}/orbmaint/version.hpp @ONLY)
+
+# ---- header-only propagator core -------------------------------------------------------------
+add_library(orbmaint_core INTERFACE)
+add_library(orbmaint::core ALIAS orbmaint_core)
+set_target_properties(orbmaint_core PROPERTIES EXPORT_NAME core)
+target_include_directories(orbmaint_core INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${ORBMAINT_GENERATED_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(orbmaint_core INTERFACE cxx_std_20)
+# The legacy law reproduces the 1994 program bit for bit only if a*b+c is never fused.
+target_compile_options(orbmaint_core INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
+
+# ---- compiled edges: configuration and reports (JSON) -----------------------------------------
+find_package(nlohmann_json 3.11 REQUIRED)
+add_library(orbmaint_io src/config.cpp src/report.cpp)
+add_library(orbmaint::io ALIAS orbmaint_io)
+set_target_properties(orbmaint_io PROPERTIES EXPORT_NAME io)
+target_include_directories(orbmaint_io PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/orbmaint/io>)
+target_link_libraries(orbmaint_io PUBLIC orbmaint::core nlohmann_json::nlohmann_json)
+
+set(ORBMAINT_WARNINGS $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow>)
+target_compile_options(orbmaint_io PRIVATE ${ORBMAINT_WARNINGS})
+
+if(ORBMAINT_BUILD_APPS)
+  find_package(CLI11 REQUIRED)
+  add_executable(orbmaint apps/orbmaint.cpp)
+  target_link_libraries(orbmaint PRIVATE orbmaint::io CLI11::CLI11)
+  target_compile_options(orbmaint PRIVATE ${ORBMAINT_WARNINGS})
+endif()
+
+if(ORBMAINT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(ORBMAINT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+if(ORBMAINT_INSTALL)
+  include(CMakePackageConfigHelpers)
+  install(TARGETS orbmaint_core orbmaint_io EXPORT orbmaintTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY include/orbmaint DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(FILES ${ORBMAINT_GENERATED_DIR}/orbmaint/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/orbmaint)
+  install(FILES src/config.hpp src/report.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/orbmaint/io)
+  if(ORBMAINT_BUILD_APPS)
+    install(TARGETS orbmaint RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
+  install(EXPORT orbmaintTargets NAMESPACE orbmaint:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/orbmaint)
+  configure_package_config_file(cmake/orbmaintConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/orbmaintConfig.cmake
+                                INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/orbmaint)
+  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/orbmaintConfigVersion.cmake
+                                   COMPATIBILITY SameMajorVersion)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/orbmaintConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/orbmaintConfigVersion.cmake
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/orbmaint)
+endif()

@@ -1,0 +1,3 @@
+add_executable(orbmaint_bench_simulate bench_simulate.cpp)
+target_link_libraries(orbmaint_bench_simulate PRIVATE orbmaint::core)
+target_compile_options(orbmaint_bench_simulate PRIVATE ${ORBMAINT_WARNINGS})

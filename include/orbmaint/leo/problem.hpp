@@ -1,0 +1,93 @@
+// orbmaint/leo/problem.hpp: one LEO maintenance run, fully specified and checked.
+//
+// The control law of Gardner (1994): thrust turns on when the radius has decayed to
+// r_th = r0 - dr and the specific energy is at most E_th, and turns off when E reaches E_th.
+// All values are nondimensional (Appendix B units); time is counted in orbits of 2*pi.
+#pragma once
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "orbmaint/leo/model.hpp"
+
+namespace orbmaint::leo {
+
+enum class Law { sliding, legacy };
+enum class IntegratorKind { dopri5, rk4 };
+
+inline const char* to_string(Law law) { return law == Law::sliding ? "sliding" : "legacy"; }
+inline const char* to_string(IntegratorKind k) { return k == IntegratorKind::dopri5 ? "dopri5" : "rk4"; }
+
+struct Problem {
+  Spacecraft sc{};
+  double r0 = 1.0;               // initial radius (circular start), r_b
+  double m0 = 1.0;               // initial mass, m_b
+  double dr = 0.001035681;       // orbital decay allowed before thrusting: r_th = r0 - dr
+  double eth = -0.499492695;     // cut-off specific energy E_th, mu/r_b
+  double orbits = 50.0;          // length of the run, orbits of 2*pi time units
+};
+
+// How to integrate. Fields a law does not use are ignored by it.
+struct Options {
+  Law law = Law::sliding;
+  IntegratorKind integrator = IntegratorKind::dopri5;
+  double tol = 1e-12;               // dopri5: rtol = atol
+  double steps_per_orbit = 5000.0;  // rk4 and legacy: fixed steps per 2*pi (legacy STEP = 1/this)
+  double print_interval = 0.0;      // series output every this many orbits; 0 = no series
+  long max_steps = 100'000'000;     // budget: a run never hangs
+  long max_events = 1'000'000;      // budget on mode switches and extrema
+  double decay_floor = 0.985;       // sliding: r below this ends the run with status "decayed"
+};
+
+// One-line message naming the parameter and what it may be; thrown on bad input.
+class InvalidInput : public std::invalid_argument {
+ public:
+  InvalidInput(const std::string& param, const std::string& allowed)
+      : std::invalid_argument(param + ": " + allowed), param_(param) {}
+  const std::string& param() const { return param_; }
+
+ private:
+  std::string param_;
+};
+
+inline void require(bool ok, const char* param, const char* allowed) {
+  if (!ok) throw InvalidInput(param, allowed);
+}
+
+inline void validate(const Problem& p, const Options& o) {
+  const auto finite = [](double v) { return std::isfinite(v); };
+  require(finite(p.sc.td) && p.sc.td >= 0.0, "td", "must be a finite number >= 0");
+  require(finite(p.sc.bbar) && p.sc.bbar > 0.0, "bbar", "must be a finite number > 0");
+  require(finite(p.sc.pbar) && p.sc.pbar >= 0.0, "pbar", "must be a finite number >= 0");
+  require(finite(p.sc.beta_bar) && p.sc.beta_bar >= 0.0, "beta_bar", "must be a finite number >= 0");
+  require(finite(p.sc.alpha_deg) && std::fabs(p.sc.alpha_deg) < 90.0, "alpha_deg",
+          "must be a finite angle with |alpha| < 90 degrees");
+  require(finite(p.r0) && p.r0 > 0.0, "r0", "must be a finite number > 0");
+  require(finite(p.m0) && p.m0 > 0.0, "m0", "must be a finite number > 0");
+  require(finite(p.dr) && p.dr >= 0.0 && p.dr < p.r0, "dr", "must be a finite number with 0 <= dr < r0 (r0 = 1)");
+  require(finite(p.eth) && p.eth < 0.0, "eth", "must be a finite negative energy (bound orbit)");
+  require(finite(p.orbits) && p.orbits > 0.0 && p.orbits <= 1e5, "orbits", "must be a number in (0, 1e5]");
+  require(finite(o.tol) && o.tol >= 1e-15 && o.tol <= 1e-2, "tol", "must be in [1e-15, 1e-2]");
+  require(finite(o.steps_per_orbit) && o.steps_per_orbit >= 8.0 && o.steps_per_orbit <= 1e7, "steps_per_orbit",
+          "must be in [8, 1e7]");
+  require(finite(o.print_interval) && o.print_interval >= 0.0, "print_interval",
+          "must be a finite number of orbits >= 0 (0 = no series)");
+  require(o.max_steps > 0, "max_steps", "must be > 0");
+  require(o.max_events > 0, "max_events", "must be > 0");
+  require(finite(o.decay_floor) && o.decay_floor > 0.0 && o.decay_floor < p.r0 - p.dr, "decay_floor",
+          "must be in (0, r0 - dr)");
+}
+
+// Ordered band in km -> control parameters (NOTES.md section 1): dr = (b/2)/r_b, E_th = -1/(2(1+dr)).
+struct BandControl {
+  double dr, eth;
+};
+inline BandControl control_for_band_km(double band_km, double rb_km) {
+  require(std::isfinite(band_km) && band_km >= 0.0, "band_km", "must be a finite band >= 0 km");
+  require(std::isfinite(rb_km) && rb_km > 0.0, "rb_km", "must be a finite radius > 0 km");
+  const double dr = (band_km / 2.0) / rb_km;
+  return {dr, -1.0 / (2.0 * (1.0 + dr))};
+}
+
+}  // namespace orbmaint::leo

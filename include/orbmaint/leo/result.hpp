@@ -1,0 +1,57 @@
+// orbmaint/leo/result.hpp: what one LEO run returns.
+#pragma once
+
+#include <vector>
+
+#include "orbmaint/state.hpp"
+
+namespace orbmaint::leo {
+
+enum class Status {
+  ok,                // ran to the requested number of orbits
+  budget_exhausted,  // hit max_steps or max_events (the law degenerates, e.g. dr = 0 or TD <= 1)
+  decayed,           // radius fell below the decay floor
+};
+
+inline const char* to_string(Status s) {
+  switch (s) {
+    case Status::ok: return "ok";
+    case Status::budget_exhausted: return "budget_exhausted";
+    case Status::decayed: return "decayed";
+  }
+  return "?";
+}
+
+// One output record: the 1994 program's ORBPAR, ORBEL and ORBETC rows merged.
+struct SeriesRecord {
+  double orbit, radius, velocity, fuel, energy;      // ORBPAR
+  double sma, ecc, apogee, perigee, period;          // ORBEL
+  double drag, gamma_deg, thrust, fkt_fuel;          // ORBETC
+};
+
+// One thrusting arc of the sliding law: [t_begin, t_end] in BURN (slide = false) or SLIDE.
+struct ThrustArc {
+  double t_begin, t_end;
+  bool slide;
+};
+
+struct Result {
+  double actband = 0.0;      // r_max - r_min over the run
+  double r_min = 0.0, r_max = 0.0;
+  double fuel = 0.0;         // m0 - m at the end
+  double fkt_fuel = 0.0;     // forced-Keplerian fuel p_bar * D0 * t_end
+  long burns = 0;            // COAST -> BURN switches (legacy: off -> on)
+  long slides = 0;           // entries into SLIDE (legacy: 0)
+  double thrust_time = 0.0;  // time with thrust on (BURN + SLIDE), t_b
+  double slide_time = 0.0;   // time in SLIDE, t_b
+  double t_end = 0.0;        // time reached, t_b
+  long steps = 0;
+  long rhs_evals = 0;
+  long events = 0;           // located switch and extremum events
+  Status status = Status::ok;
+  State final_state{};
+  std::vector<SeriesRecord> series;
+  std::vector<ThrustArc> arcs;  // sliding law only, in time order
+};
+
+}  // namespace orbmaint::leo

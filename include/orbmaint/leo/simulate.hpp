@@ -1,0 +1,29 @@
+// orbmaint/leo/simulate.hpp: one entry point for a LEO run, dispatching on law and integrator.
+//
+// The seam for further integrators (CVODE lives in src/, because SUNDIALS must not reach users
+// of this header-only core): anything with start/step/dense/advance_to/t0/t1/x1/steps/rhs_evals
+// can be handed to propagate_sliding directly.
+#pragma once
+
+#include "orbmaint/dopri5.hpp"
+#include "orbmaint/leo/legacy.hpp"
+#include "orbmaint/leo/sliding.hpp"
+#include "orbmaint/rk4.hpp"
+
+namespace orbmaint::leo {
+
+// Switch functions are sampled this many times per adaptive step (RK4 steps are short: once).
+inline constexpr int kDopri5SamplesPerStep = 4;
+
+inline Result simulate(const Problem& p, const Options& o) {
+  validate(p, o);
+  if (o.law == Law::legacy) return propagate_legacy(p, o);
+  if (o.integrator == IntegratorKind::rk4) {
+    Rk4 integ(kTwoPi / o.steps_per_orbit);
+    return propagate_sliding(p, o, integ, 1);
+  }
+  Dopri5 integ(o.tol);
+  return propagate_sliding(p, o, integ, kDopri5SamplesPerStep);
+}
+
+}  // namespace orbmaint::leo

@@ -1,0 +1,50 @@
+// orbmaint/root.hpp: one-dimensional root location on a bracket, for switch functions on dense output.
+//
+// The caller supplies a bracket [a, b] whose ends lie on opposite sides of the switch: a on the
+// side before the switch ("pre") and b on the side after it ("post"), as decided by a predicate.
+// The Illinois variant of regula falsi narrows the bracket without ever giving up either side, and
+// returns the post end: the point the hybrid propagator lands on, so that the switch condition
+// holds there exactly (r strictly above r_th when leaving SLIDE, NOTES.md section 4).
+#pragma once
+
+#include <cmath>
+#include <limits>
+
+namespace orbmaint {
+
+struct Bracket {
+  double pre;   // last time known to be on the pre side
+  double post;  // first time known to be on the post side: where the switch is applied
+  int iterations;
+};
+
+// g(t) is the switch function; is_post(g) tells which side a value lies on.
+template <class G, class IsPost>
+Bracket locate_root(G&& g, IsPost&& is_post, double a, double ga, double b, double gb) {
+  constexpr double eps = std::numeric_limits<double>::epsilon();
+  int side = 0;  // which end was kept last time (Illinois halves the stale end's weight)
+  int it = 0;
+  for (; it < 200; ++it) {
+    const double width = b - a;
+    if (width <= 4.0 * eps * std::fmax(1.0, std::fabs(b))) break;
+    double t = (ga == gb) ? 0.5 * (a + b) : b - gb * (b - a) / (gb - ga);
+    // Keep the trial point strictly inside, away from the ends, so the bracket always shrinks.
+    const double guard = 0.01 * width;
+    if (!(t > a + guard && t < b - guard)) t = 0.5 * (a + b);
+    const double gt = g(t);
+    if (is_post(gt)) {
+      b = t;
+      gb = gt;
+      if (side == +1) ga *= 0.5;
+      side = +1;
+    } else {
+      a = t;
+      ga = gt;
+      if (side == -1) gb *= 0.5;
+      side = -1;
+    }
+  }
+  return {a, b, it};
+}
+
+}  // namespace orbmaint

@@ -1,0 +1,49 @@
+// src/config.hpp: run configuration from JSON files, the 1994 input file and command-line flags.
+//
+// Every source is turned into a flat JSON "layer" of settings; layers are merged in order
+// (legacy file < JSON config < flags) and the merged layer is resolved once into a Problem and
+// Options. Every output echoes both the inputs (a valid run file that reproduces the run) and the
+// resolved nondimensional numbers. A dimensional "spacecraft" block (kg, m^2, N, s, km, kg/m^3)
+// is converted with Appendix B of Gardner (1994) at resolve time.
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "orbmaint/leo/problem.hpp"
+
+namespace orbmaint::io {
+
+using nlohmann::json;
+
+// Default base radius: 6378.137 km + 260 km, the thesis's mapping altitude (NOTES.md section 1).
+inline constexpr double kDefaultRbKm = 6638.137;
+
+// Reads a JSON object from a file; malformed or missing files throw InvalidInput naming the file.
+json read_json_file(const std::string& path);
+
+// Reads the Appendix D input file (nine lines, value then name) into a layer.
+json read_legacy_input(const std::string& path);
+
+// Checks a layer's keys and types, converts its "spacecraft" block and its band_km; throws
+// InvalidInput("<where>.<key>", ...) on anything unknown, mistyped or conflicting.
+json normalise_layer(const json& layer, const std::string& where);
+
+// Applies a higher-priority layer on top of a lower one (a band_km overrides dr/eth and back).
+json merge_layers(json base, const json& top);
+
+struct RunSpec {
+  leo::Problem problem;
+  leo::Options options;
+  json resolved;  // every number the run used, nondimensional (td ... eth, r_th, integrator settings)
+  json inputs;    // the settings as given plus the defaults that applied: a run file that reproduces it
+};
+
+// Fills defaults, validates and returns the run.
+RunSpec resolve(const json& merged);
+
+// Appendix B conversion of a dimensional spacecraft (see normalise_layer for the keys).
+json spacecraft_to_nondimensional(const json& spacecraft, const std::string& where);
+
+}  // namespace orbmaint::io

@@ -1,0 +1,26 @@
+// src/report.hpp: what a LEO run prints and writes (JSON summary, series CSV, text summary).
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "orbmaint/leo/result.hpp"
+
+namespace orbmaint::io {
+
+// The `simulate --json` object: the result fields, "inputs" (a run file that reproduces the run)
+// and "resolved" (every nondimensional number the run used).
+nlohmann::json result_to_json(const leo::Result& r, const nlohmann::json& inputs, const nlohmann::json& resolved);
+
+// Human-readable summary for the terminal.
+std::string result_to_text(const leo::Result& r, const nlohmann::json& inputs);
+
+// The series as CSV (header row, full double precision), written beside `path` and renamed into
+// place only when complete, so `path` never holds a partial file.
+void write_series_csv(const std::string& path, const leo::Result& r);
+
+// Writes `text` to `path` atomically (temporary file beside it, then rename).
+void write_file_atomically(const std::string& path, const std::string& text);
+
+}  // namespace orbmaint::io

@@ -1,0 +1,23 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+add_executable(orbmaint_tests test_main.cpp test_physics.cpp test_legacy.cpp test_sliding.cpp test_config.cpp)
+target_link_libraries(orbmaint_tests PRIVATE orbmaint::io Catch2::Catch2)
+target_compile_options(orbmaint_tests PRIVATE ${ORBMAINT_WARNINGS})
+target_compile_definitions(orbmaint_tests PRIVATE ORBMAINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+catch_discover_tests(orbmaint_tests)
+
+# The command line as a user runs it: error messages, exit codes, outputs, the README example.
+if(ORBMAINT_BUILD_APPS)
+  add_test(NAME cli COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.py $<TARGET_FILE:orbmaint>
+           ${PROJECT_SOURCE_DIR})
+endif()
+
+# A consumer project proves that the installed package is usable with find_package(orbmaint).
+if(ORBMAINT_INSTALL)
+  add_test(NAME find_package_consumer
+           COMMAND ${CMAKE_COMMAND} -DORBMAINT_BINARY_DIR=${PROJECT_BINARY_DIR}
+                   -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/find-package
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/find-package-work
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/find-package/run.cmake)
+endif()

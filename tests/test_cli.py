@@ -1,0 +1,133 @@
+#!/usr/bin/python3
+"""tests/test_cli.py: orbmaint simulate as a user runs it (exit codes, messages, outputs, README example).
+
+Usage: test_cli.py ORBMAINT_BINARY SOURCE_DIR. Prints 'N passed, N failed' and exits non-zero on failure.
+"""
+import csv
+import json
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+BIN, SRC = sys.argv[1], sys.argv[2]
+passed, failed = 0, 0
+
+
+def check(cond, what):
+    global passed, failed
+    if cond:
+        passed += 1
+    else:
+        failed += 1
+        print("FAIL:", what)
+
+
+def run(*args, cwd=None):
+    p = subprocess.run([BIN, *args], capture_output=True, text=True, cwd=cwd, timeout=300)
+    return p.returncode, p.stdout, p.stderr
+
+
+def bad_input(args, expected_stderr):
+    """Bad input: status 2, exactly one line on stderr (matched exactly), nothing on stdout, no file."""
+    with tempfile.TemporaryDirectory() as d:
+        series = os.path.join(d, "s.csv")
+        rc, out, err = run(*args, "--series", series)
+        check(rc == 2, f"{args}: exit {rc}, expected 2 (stderr {err!r})")
+        check(err == expected_stderr + "\n", f"{args}: stderr {err!r}, expected {expected_stderr!r}")
+        check(out == "", f"{args}: stdout should be empty, got {out!r}")
+        check(os.listdir(d) == [], f"{args}: files were written: {os.listdir(d)}")
+
+
+cfg = os.path.join(SRC, "configs")
+
+# --- JSON contract -------------------------------------------------------------------------------
+rc, out, err = run("simulate", "--config", f"{cfg}/sample-234.json", "--json")
+check(rc == 0, f"sample-234 --json exit {rc}: {err}")
+res = json.loads(out)
+for key in ["actband", "r_min", "r_max", "fuel", "fkt_fuel", "burns", "slides", "thrust_time", "slide_time",
+            "t_end", "steps", "rhs_evals", "status", "inputs"]:
+    check(key in res, f"--json lacks {key}")
+check(res["status"] == "ok", "sample status ok")
+check(abs(res["actband"] - (res["r_max"] - res["r_min"])) < 1e-15, "actband = r_max - r_min")
+check(res["inputs"]["band_km"] == 13.75 and abs(res["resolved"]["dr"] - 0.001035681) < 2e-9, "band resolved to dr")
+# The resolved inputs reproduce the run: feed them back as a config.
+with tempfile.TemporaryDirectory() as d:
+    path = os.path.join(d, "resolved.json")
+    json.dump(res["inputs"], open(path, "w"))
+    rc, out2, err = run("simulate", "--config", path, "--json")
+    check(rc == 0 and json.loads(out2)["actband"] == res["actband"], f"resolved inputs reproduce the run: {err}")
+
+# --- the usual 1994 form: legacy file plus the prompted values, with a series ------------------------
+with tempfile.TemporaryDirectory() as d:
+    series = os.path.join(d, "series.csv")
+    rc, out, err = run("simulate", "--legacy-input", f"{cfg}/appendix-d.input", "--alpha-deg", "70", "--dr",
+                       "0.001035681", "--eth", "-0.499492695", "--orbits", "20", "--law", "legacy", "--series",
+                       series, "--print-interval", "1", "--json")
+    check(rc == 0, f"legacy run exit {rc}: {err}")
+    res = json.loads(out)
+    check(f"{res['actband']:.7f}" == "0.0059946", f"legacy ACTBAND {res['actband']} rounds to 0.0059946")
+    rows = list(csv.reader(open(series)))
+    check(rows[0] == ["orbit", "radius", "velocity", "fuel", "energy", "sma", "ecc", "apogee", "perigee", "period",
+                      "drag", "gamma_deg", "thrust", "fkt_fuel"], f"series header {rows[0]}")
+    check(len(rows) == 21, f"20 records plus header, got {len(rows)}")
+    # Orbit 1 radius as printed in Appendix D ORBPAR: 0.999733807; full precision in the file.
+    check(f"{float(rows[1][1]):.9f}" == "0.999733807", f"orbit-1 radius {rows[1][1]}")
+    check(len(rows[1][1].replace("0.", "", 1)) >= 15, f"full precision: {rows[1][1]}")
+    check(res["inputs"]["alpha_deg"] == 70 and res["inputs"]["orbits"] == 20, "flags override the legacy file")
+    check(res["resolved"]["steps_per_orbit"] == 5000 and res["resolved"]["td"] == 75, "legacy file values used")
+
+# --- dimensional spacecraft -----------------------------------------------------------------------
+rc, out, err = run("simulate", "--config", f"{cfg}/platform-20t.json", "--json", "--orbits", "5")
+check(rc == 0, f"platform run exit {rc}: {err}")
+res = json.loads(out)
+# Table 1 scaling B_bar = 2.403901513e4 * B/150 with B = 20000/(2.2*60); rho_b printed to 4 digits.
+check(abs(res["resolved"]["bbar"] / (2.403901513e4 * (20000 / 132.0) / 150) - 1) < 5e-5, "platform B_bar")
+check("spacecraft" in res["inputs"] and "td" not in res["inputs"], "inputs keep the spacecraft block")
+
+# --- text summary -----------------------------------------------------------------------------------
+rc, out, err = run("simulate", "--config", f"{cfg}/sample-234.json")
+check(rc == 0 and "ACTBAND" in out and "status       ok" in out, f"text summary: {out}")
+
+# --- help and version -------------------------------------------------------------------------------
+rc, out, err = run("simulate", "--help")
+check(rc == 0 and "--band-km" in out and "km" in out and "degrees" in out, "help lists flags with units")
+rc, out, err = run("--version")
+check(rc == 0 and re.match(r"\d+\.\d+\.\d+", out.strip()), f"version {out!r}")
+
+# --- bad input --------------------------------------------------------------------------------------
+bad_input(["simulate", "--bbar", "0"], "orbmaint: bbar: must be a finite number > 0")
+bad_input(["simulate", "--td", "-1"], "orbmaint: td: must be a finite number >= 0")
+bad_input(["simulate", "--orbits", "0"], "orbmaint: orbits: must be a number in (0, 1e5]")
+bad_input(["simulate", "--alpha-deg", "90"], "orbmaint: alpha_deg: must be a finite angle with |alpha| < 90 degrees")
+bad_input(["simulate", "--dr", "1"], "orbmaint: dr: must be a finite number with 0 <= dr < r0 (r0 = 1)")
+bad_input(["simulate", "--td", "nan"], "orbmaint: flag.td: must be finite")
+bad_input(["simulate", "--td", "inf"], "orbmaint: flag.td: must be finite")
+bad_input(["simulate", "--td", "abc"], "orbmaint: Could not convert: --td = abc")
+bad_input(["simulate", "--frobnicate", "3"], "orbmaint: The following arguments were not expected: 3 --frobnicate")
+bad_input(["simulate", "--law", "smart"], "orbmaint: law: must be sliding or legacy, not 'smart'")
+bad_input(["simulate", "--integrator", "euler"], "orbmaint: integrator: must be dopri5 or rk4, not 'euler'")
+bad_input(["simulate", "--config", f"{SRC}/tests/data/nonexistent.json"],
+          f"orbmaint: --config: File does not exist: {SRC}/tests/data/nonexistent.json")
+bad_input(["simulate", "--config", f"{SRC}/tests/data/malformed.json"],
+          f"orbmaint: config: '{SRC}/tests/data/malformed.json' is not valid JSON (byte 21)")
+bad_input(["simulate", "--legacy-input", f"{SRC}/tests/data/short.input"],
+          f"orbmaint: legacy-input: '{SRC}/tests/data/short.input' has 8 value lines, expected 9")
+bad_input(["simulate", "--band-km", "10", "--dr", "0.001"],
+          "orbmaint: flag.band_km: conflicts with dr/eth: give the band or the control parameters")
+rc, out, err = run("simulate", "--series", "/nonexistent-dir/s.csv")
+check(rc == 2 and err == "orbmaint: series: directory of '/nonexistent-dir/s.csv' does not exist or is not "
+      "writable\n", f"unwritable series: {rc} {err!r}")
+
+# --- the README examples run as written ------------------------------------------------------------------
+readme = open(os.path.join(SRC, "README.md")).read()
+examples = re.findall(r"^\$ (orbmaint simulate .*)$", readme, re.M)
+check(len(examples) >= 1, "README has orbmaint simulate examples")
+for line in examples:
+    args = line.split()[1:]
+    rc, out, err = run(*args, cwd=SRC)
+    check(rc == 0, f"README example {line!r}: exit {rc} {err}")
+
+print(f"{passed} passed, {failed} failed")
+sys.exit(1 if failed else 0)

@@ -1,0 +1,158 @@
+// tests/test_sliding.cpp: the continuous-time law, integrated two independent ways, and its limits.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "orbmaint/leo/simulate.hpp"
+
+using namespace orbmaint;
+using namespace orbmaint::leo;
+
+namespace {
+
+// The Appendix D sample (configuration 234, DLTRBR and ETHBR of NOTES.md section 1), 50 orbits.
+Problem sample(double alpha_deg) {
+  Problem p;
+  p.sc.alpha_deg = alpha_deg;
+  p.orbits = 50.0;
+  return p;
+}
+
+Result run(const Problem& p, IntegratorKind k, double tol_or_steps) {
+  Options o;
+  o.integrator = k;
+  if (k == IntegratorKind::dopri5) o.tol = tol_or_steps;
+  else o.steps_per_orbit = tol_or_steps;
+  return simulate(p, o);
+}
+
+double rel(double a, double b) { return std::fabs(a - b) / std::fabs(b); }
+
+}  // namespace
+
+TEST_CASE("RK4 with events and adaptive Dormand-Prince agree on ACTBAND and fuel to 1e-9", "[sliding]") {
+  for (double alpha : {70.0, 0.0}) {
+    const Problem p = sample(alpha);
+    const Result rk = run(p, IntegratorKind::rk4, 4000);   // RK4 error at 4000 steps/orbit ~1e-13 here
+    const Result dp = run(p, IntegratorKind::dopri5, 1e-14);
+    INFO("alpha " << alpha << ": ACTBAND rk4 " << rk.actband << " dopri5 " << dp.actband << ", fuel rk4 " << rk.fuel
+                  << " dopri5 " << dp.fuel);
+    CHECK(rk.status == Status::ok);
+    CHECK(dp.status == Status::ok);
+    CHECK(rel(dp.actband, rk.actband) <= 1e-9);
+    CHECK(rel(dp.fuel, rk.fuel) <= 1e-9);
+    // Same switch sequence: no missed and no spurious events.
+    CHECK(dp.burns == rk.burns);
+    CHECK(dp.slides == rk.slides);
+    CHECK(rel(dp.thrust_time, rk.thrust_time) <= 1e-7);
+  }
+}
+
+TEST_CASE("switch counts do not depend on the step size or the tolerance", "[sliding][events]") {
+  const Problem p = sample(70.0);
+  const Result ref = run(p, IntegratorKind::rk4, 2000);
+  REQUIRE(ref.burns > 10);
+  for (double n : {500.0, 1000.0, 8000.0}) {
+    const Result r = run(p, IntegratorKind::rk4, n);
+    CHECK(r.burns == ref.burns);
+    CHECK(r.slides == ref.slides);
+  }
+  for (double tol : {1e-9, 1e-11, 1e-13}) {
+    const Result r = run(p, IntegratorKind::dopri5, tol);
+    INFO("tol " << tol);
+    CHECK(r.burns == ref.burns);
+    CHECK(r.slides == ref.slides);
+  }
+}
+
+TEST_CASE("thrusting arcs are ordered, disjoint and add up to the thrust time", "[sliding]") {
+  const Result r = run(sample(70.0), IntegratorKind::dopri5, 1e-12);
+  REQUIRE(!r.arcs.empty());
+  double total = 0.0, slide = 0.0, last_end = 0.0;
+  long burns = 0;
+  for (const ThrustArc& a : r.arcs) {
+    CHECK(a.t_begin >= last_end);
+    CHECK(a.t_end >= a.t_begin);
+    total += a.t_end - a.t_begin;
+    if (a.slide) slide += a.t_end - a.t_begin;
+    else ++burns;
+    last_end = a.t_end;
+  }
+  CHECK(std::fabs(total - r.thrust_time) <= 1e-12 * r.t_end);
+  CHECK(std::fabs(slide - r.slide_time) <= 1e-12 * r.t_end);
+  CHECK(burns >= r.burns);
+}
+
+TEST_CASE("the 1994 step-wise law approaches the sliding law at first order as STEP shrinks", "[sliding][legacy]") {
+  // NOTES.md section 3: the fixed-step rule converges to the sliding limit only at first order, and
+  // not smoothly: the chattering's phase makes the error oscillate inside an O(h) envelope. Measured
+  // here (alpha 0 and 70): |relative ACTBAND error| * steps_per_orbit stays between 0.01 and 1.3
+  // from 500 to 100 000 steps per orbit. The test checks that envelope, and that the error does
+  // shrink: 100 000 steps per orbit are at least 30x closer than 500.
+  for (double alpha : {0.0, 70.0}) {
+    const Problem p = sample(alpha);
+    const Result exact = run(p, IntegratorKind::rk4, 4000);
+    double err_coarse = 0.0;
+    for (double n : {500.0, 5000.0, 20000.0, 100000.0}) {
+      Options o;
+      o.law = Law::legacy;
+      o.steps_per_orbit = n;
+      const Result lg = simulate(p, o);
+      const double err = rel(lg.actband, exact.actband);
+      INFO("alpha " << alpha << ", " << n << " steps/orbit: legacy ACTBAND " << lg.actband << " relative error " << err);
+      CHECK(err * n <= 2.0);
+      if (n == 500.0) err_coarse = err;
+      if (n == 100000.0) CHECK(err < err_coarse / 30.0);
+    }
+  }
+}
+
+TEST_CASE("degenerate control settings end with a status instead of hanging", "[sliding][budget]") {
+  SECTION("TD below 1: the thrust cannot beat drag and the orbit decays") {
+    Problem p = sample(70.0);
+    p.sc.td = 0.5;
+    const Result r = run(p, IntegratorKind::dopri5, 1e-10);
+    CHECK(r.status == Status::decayed);
+    CHECK(r.t_end < kTwoPi * p.orbits);
+    CHECK(r.r_min <= Options{}.decay_floor);
+  }
+  SECTION("dr = 0 with a small event budget") {
+    Problem p = sample(70.0);
+    p.dr = 0.0;
+    p.eth = -0.5;
+    Options o;
+    o.max_events = 50;
+    const Result r = simulate(p, o);
+    CHECK(r.status == Status::budget_exhausted);
+    CHECK(r.events >= 50);
+  }
+  SECTION("a step budget stops the legacy law too") {
+    Options o;
+    o.law = Law::legacy;
+    o.max_steps = 1000;
+    const Result r = simulate(sample(70.0), o);
+    CHECK(r.status == Status::budget_exhausted);
+    CHECK(r.steps == 1000);
+  }
+}
+
+TEST_CASE("a first threshold crossing inside the very first step is found", "[sliding][events]") {
+  // dr so small that r reaches r_th within the first RK4 step (drag decay ~1e-4 per orbit).
+  Problem p = sample(70.0);
+  p.dr = 1e-12;
+  p.eth = -1.0 / (2.0 * (1.0 + p.dr));
+  p.orbits = 2.0;
+  const Result rk = run(p, IntegratorKind::rk4, 1000);
+  const Result dp = run(p, IntegratorKind::dopri5, 1e-13);
+  CHECK(rk.burns >= 1);
+  CHECK(dp.burns == rk.burns);
+  CHECK(dp.slides == rk.slides);
+  REQUIRE(!rk.arcs.empty());
+  REQUIRE(!dp.arcs.empty());
+  // Both find the crossing inside the first RK4 step. Its time is ill-conditioned (rdot ~ 0 at the
+  // start: a 1e-16 change in r moves it by ~1e-7), and dr ~ 0 is ill-conditioned (NOTES.md
+  // section 3), so the two agree on the switch sequence and on the first time only to 1e-6.
+  CHECK(rk.arcs.front().t_begin < kTwoPi / 1000.0);
+  CHECK(dp.arcs.front().t_begin < kTwoPi / 1000.0);
+  CHECK(std::fabs(dp.arcs.front().t_begin - rk.arcs.front().t_begin) <= 1e-6);
+}
