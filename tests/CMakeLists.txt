@@ -11,6 +11,9 @@ catch_discover_tests(orbmaint_tests)
 if(ORBMAINT_BUILD_APPS)
   add_test(NAME cli COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.py $<TARGET_FILE:orbmaint>
            ${PROJECT_SOURCE_DIR})
+  # The legacy law against the 1994 listing itself, compiled with gfortran: identical to the last bit.
+  add_test(NAME legacy_vs_fortran_1994 COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_fortran_legacy.py
+           $<TARGET_FILE:orbmaint> ${PROJECT_SOURCE_DIR})
 endif()
 
 # A consumer project proves that the installed package is usable with find_package(orbmaint).

@@ -183,6 +183,8 @@ Result propagate_sliding(const Problem& p, const Options& o, Integrator& integ, 
 
   integ.start(f, 0.0, x);
   bool stop = false;
+  Values g_start{};
+  bool g_start_valid = false;
   while (!stop && integ.t1() < t_final) {
     if (integ.steps() >= o.max_steps || res.events >= o.max_events) {
       res.status = Status::budget_exhausted;
@@ -191,9 +193,11 @@ Result propagate_sliding(const Problem& p, const Options& o, Integrator& integ, 
     integ.step(f, t_final);
     const double t0 = integ.t0(), t1 = integ.t1();
 
-    // Scan the step piece by piece. Returns true when a switch (or the floor) ended the step at t_sw.
+    // Scan the step piece by piece, from the switch values at its start (kept from the previous
+    // step's end unless the step restarted after a switch).
     double ta = t0;
-    Values ga = sys.switches(integ.dense(t0));
+    if (!g_start_valid) g_start = sys.switches(integ.dense(t0));
+    Values ga = g_start;
     bool switched = false;
     double t_sw = t1;
     State x_sw{};
@@ -315,8 +319,11 @@ Result propagate_sliding(const Problem& p, const Options& o, Integrator& integ, 
         break;
       }
       integ.start(f, t_sw, x_sw);
+      g_start_valid = false;
     } else {
       emit_until(t1);
+      g_start = ga;  // the values at t1: the last piece ended there
+      g_start_valid = true;
     }
   }
   if (!stop) res.t_end = integ.t1();

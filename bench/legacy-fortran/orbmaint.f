@@ -1,0 +1,184 @@
+C     Gardner (1994) Appendix C, program ORBMAINT, transcribed for a side-by-side
+C     benchmark and an independent check of orbmaint's legacy law. Changes from the
+C     print, all OCR repairs listed in NOTES.md section 2: CALL spellings, FORMAT 2 gets
+C     its fifth field, FORMAT 4 reads F15.12, ORBELMTS computes ABAR=-1/(2*EBAR), RK4 has
+C     label 40, THBAR starts at 0 and RK4's saved arrays persist (SAVE). Additions, marked
+C     ADDED: the files are opened as 'UNKNOWN', the output files are named by argument-free
+C     defaults, and ACTBAND is also printed with 17 digits.
+      PROGRAM ORBMAINT
+      IMPLICIT REAL*8(A-H,M-Z)
+      DIMENSION XBAR(5),XBDOT(5)
+      PI=DATAN(1.0D+00)*4.0D+00
+      J=5
+      FUELKEP=0.0D+00
+      TOTKEP=0.0D+00
+      THBAR=0.0D+00
+      OPEN(10,FILE='input',STATUS='OLD')
+      OPEN(20,FILE='orpar',STATUS='UNKNOWN')
+      OPEN(30,FILE='orbel',STATUS='UNKNOWN')
+      OPEN(40,FILE='orbetc',STATUS='UNKNOWN')
+      READ(10,*)R0BAR
+      READ(10,*)M0BAR
+      READ(10,*)FORBIT
+      READ(10,*)STEP
+      READ(10,*)PRNT
+      READ(10,*)BETABAR
+      READ(10,*)TDBAR
+      READ(10,*)BBAR
+      READ(10,*)PBAR
+      TBARF=2.0*PI*FORBIT
+      STEP=2.0*PI*STEP
+      PRNT=2.0*PI*PRNT
+      PRINT*, 'ENTER ALPHA'
+      READ*, ALPHA
+      ALPHAR=ALPHA*PI/180.0D+0
+      PRINT*, 'ENTER DLTRBR'
+      READ*, DLTRBR
+      PRINT*, 'ENTER ETHBR'
+      READ*, ETHBR
+      TBAR=0.0D+00
+      INDEX=0
+      KOUNT=1
+      XBAR(1)=R0BAR
+      XBAR(2)=0D+0
+      XBAR(3)=0D+0
+      XBAR(4)=(1/R0BAR)**1.5
+      XBAR(5)=M0BAR
+      RMNBR=R0BAR
+      RMXBR=R0BAR
+      RTHBR=R0BAR-DLTRBR
+      CALL DRAG(BBAR,XBAR,BETABAR,VBAR,DBAR)
+      D0BAR=DBAR
+100   CALL DRAG(BBAR,XBAR,BETABAR,VBAR,DBAR)
+      EBAR=(VBAR*VBAR)/2.0-(1/XBAR(1))
+      THBRCAP=TDBAR*D0BAR
+      THBRKEP=D0BAR
+      CALL CONTROL(ETHBR,XBAR,THBAR,RTHBR,EBAR,THBRCAP)
+      CALL EQN(DBAR,XBAR,XBDOT,VBAR,THBAR,ALPHAR,PBAR)
+      CALL RK4(TBAR,XBAR,XBDOT,J,STEP,INDEX)
+      IF (INDEX .NE. 0) GO TO 100
+      GAMMAR=ATAN(XBAR(2)/(XBAR(1)*XBAR(4)))
+      GAMMAD=GAMMAR*180.0D+0/PI
+      IF (THBAR .GT. 0.0D+00) THEN
+        THGMA =GAMMAD
+      ELSE
+        THGMA=0.0D+00
+      ENDIF
+      RBAR=XBAR(1)
+      MBAR=XBAR(5)
+      MBRFUEL=M0BAR-MBAR
+      FUELKEP=THBRKEP*PBAR*STEP
+      TOTKEP=TOTKEP+FUELKEP
+      IF (RBAR .LE. RMNBR) RMNBR=RBAR
+      IF (RBAR .GE. RMXBR) RMXBR=RBAR
+      ACTBAND=RMXBR-RMNBR
+      CALL ORBELMTS(EBAR,RBAR,VBAR,GAMMAR,ECC,ABAR,APOGEE,
+     *PERIGEE,PRDBAR)
+      IF (KOUNT .LT. DNINT(PRNT/STEP)) GO TO 200
+      WRITE(20,2)TBAR/(2.0*PI),RBAR,VBAR,MBRFUEL,EBAR
+2     FORMAT(2X,F6.2,2X,F11.9,2X,F11.9,2X,F11.9,2X,F11.9)
+      WRITE(30,3)TBAR/(2.0*PI),ABAR,ECC,APOGEE,PERIGEE,PRDBAR
+3     FORMAT(2X,F6.2,1X,F11.9,3X,F8.6,3X,F11.9,1X,F11.9,2X,F8.4)
+      WRITE(40,4)TBAR/(2.0*PI),DBAR,GAMMAD,THBAR,TOTKEP
+4     FORMAT(1X,F6.2,2X,F12.9,1X,F10.4,1X,F11.9,1X,F15.12)
+      KOUNT=0
+200   KOUNT=KOUNT+1
+      IF (TBAR .LT. TBARF) GO TO 100
+      PRINT*, 'Actual band achieved: '
+      PRINT*, ACTBAND
+C     ADDED: every digit, for the comparison with orbmaint
+      WRITE(*,'(A,ES24.17)') ' ACTBAND17 ', ACTBAND
+      END
+
+      SUBROUTINE DRAG(BBAR,XBAR,BETABAR,VBAR,DBAR)
+      IMPLICIT REAL*8(A-H,M-Z)
+      DIMENSION XBAR(5)
+      VBAR=((XBAR(2)*XBAR(2))+(XBAR(1)*XBAR(4))**2)**0.5
+      RHOBAR=EXP(-BETABAR*(XBAR(1)-1))
+      DBAR=RHOBAR*VBAR*VBAR/(2.0*BBAR)
+      RETURN
+      END
+
+      SUBROUTINE EQN(DBAR,XBAR,XBDOT,VBAR,THBAR,ALPHAR,PBAR)
+      IMPLICIT REAL*8(A-H,M-Z)
+      DIMENSION XBAR(5),XBDOT(5)
+      PI=DATAN(1.0D+00)*4.0D+00
+      A=XBAR(1)*XBAR(4)*XBAR(4)
+      B=1/(XBAR(1)*XBAR(1))
+      C=DBAR*XBAR(2)/(XBAR(5)*VBAR)
+      E=THBAR*SIN(ALPHAR)/XBAR(5)
+      F=2.0*XBAR(4)*XBAR(2)/XBAR(1)
+      G=DBAR*XBAR(4)/(XBAR(5)*VBAR)
+      H=THBAR*COS(ALPHAR)/(XBAR(5)*XBAR(1))
+      XBDOT(1)=XBAR(2)
+      XBDOT(2)=A-B-C+E
+      XBDOT(3)=XBAR(4)
+      XBDOT(4)=-F-G+H
+      XBDOT(5)=-PBAR*THBAR
+      RETURN
+      END
+
+      SUBROUTINE ORBELMTS(EBAR,RBAR,VBAR,GAMMAR,ECC,ABAR,
+     *APOGEE,PERIGEE,PRDBAR)
+      IMPLICIT REAL*8(A-H,M-Z)
+      PI=DATAN(1.0D+00)*4.0D+00
+      HBAR=RBAR*VBAR*COS(GAMMAR)
+      PROB=(1.0+2.0*EBAR*HBAR*HBAR)
+      IF (DABS(PROB) .LT. 1.0D-12) THEN
+        ECC=0.0D+00
+      ELSE
+        ECC=PROB**0.5
+      ENDIF
+      ABAR=-1.0/(2.0*EBAR)
+      APOGEE=ABAR*(1.0+ECC)
+      PERIGEE=ABAR*(1.0-ECC)
+      PRDBAR=2.0*PI*(ABAR**1.5)
+      RETURN
+      END
+
+      SUBROUTINE RK4(TBAR,XBAR,XBDOT,J,STEP,INDEX)
+      IMPLICIT REAL*8(A-H,M-Z)
+      INTEGER INDEX,I
+      DIMENSION XBAR(5),XBDOT(5),SAVED(5),SAVEX(5)
+      SAVE SAVED,SAVEX
+      INDEX=INDEX+1
+      GO TO (1,2,3,4),INDEX
+1     DO 10 I=1,J
+        SAVEX(I)=XBAR(I)
+        SAVED(I)=XBDOT(I)
+10    XBAR(I)=SAVEX(I)+0.5D+0*STEP*XBDOT(I)
+      TBAR=TBAR+0.5D+0*STEP
+      RETURN
+2     DO 20 I=1,J
+        SAVED(I)=SAVED(I)+2.0D+0*XBDOT(I)
+20    XBAR(I)=SAVEX(I)+0.5D+0*STEP*XBDOT(I)
+      RETURN
+3     DO 30 I=1,J
+        SAVED(I)=SAVED(I)+2.0D+0*XBDOT(I)
+30    XBAR(I)=SAVEX(I)+STEP*XBDOT(I)
+      TBAR=TBAR+0.5D+00*STEP
+      RETURN
+4     DO 40 I=1,J
+        XBAR(I)=SAVEX(I)+STEP/6.0D+0*(SAVED(I)+XBDOT(I))
+40    CONTINUE
+      INDEX=0
+      RETURN
+      END
+
+      SUBROUTINE CONTROL(ETHBR,XBAR,THBAR,RTHBR,EBAR,
+     *THBRCAP)
+      IMPLICIT REAL*8(A-H,M-Z)
+      DIMENSION XBAR(5)
+      IF (THBAR .EQ. THBRCAP) GO TO 100
+      IF (XBAR(1) .LE. RTHBR) THEN
+        IF (EBAR .LE. ETHBR) THEN
+          THBAR=THBRCAP
+        ELSE
+          THBAR=0D+0
+        ENDIF
+      ELSE
+        THBAR=0D+0
+      ENDIF
+100   IF (EBAR .GE. ETHBR) THBAR=0D+0
+      RETURN
+      END
