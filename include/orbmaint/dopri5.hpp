@@ -67,24 +67,15 @@ class Dopri5 {
       if (attempt > 100) throw std::runtime_error("Dopri5: step size underflow (100 rejections)");
       const bool last = h_ >= t_limit - t1_;
       const double h = last ? t_limit - t1_ : h_;
-      State k2, k3, k4, k5, k6, k7, y{};
-      for (std::size_t i = 0; i < kStateSize; ++i) y[i] = x[i] + h * (a21 * k1[i]);
-      k2 = f(y);
-      for (std::size_t i = 0; i < kStateSize; ++i) y[i] = x[i] + h * (a31 * k1[i] + a32 * k2[i]);
-      k3 = f(y);
-      for (std::size_t i = 0; i < kStateSize; ++i) y[i] = x[i] + h * (a41 * k1[i] + a42 * k2[i] + a43 * k3[i]);
-      k4 = f(y);
-      for (std::size_t i = 0; i < kStateSize; ++i)
-        y[i] = x[i] + h * (a51 * k1[i] + a52 * k2[i] + a53 * k3[i] + a54 * k4[i]);
-      k5 = f(y);
-      for (std::size_t i = 0; i < kStateSize; ++i)
-        y[i] = x[i] + h * (a61 * k1[i] + a62 * k2[i] + a63 * k3[i] + a64 * k4[i] + a65 * k5[i]);
-      k6 = f(y);
-      State xn{};
-      for (std::size_t i = 0; i < kStateSize; ++i)
-        xn[i] = x[i] + h * (b1 * k1[i] + b3 * k3[i] + b4 * k4[i] + b5 * k5[i] + b6 * k6[i]);
-      k7 = f(xn);
-      evals_ += 6;
+      std::array<State, 7> k;
+      const State xn = stages(f, x, k1, h, k);
+      k[6] = f(xn);
+      const State& k3 = k[2];
+      const State& k4 = k[3];
+      const State& k5 = k[4];
+      const State& k6 = k[5];
+      const State& k7 = k[6];
+      ++evals_;
       // Local error estimate: 5th-order minus embedded 4th-order solution.
       double err2 = 0.0;
       for (std::size_t i = 0; i < kStateSize; ++i) {
@@ -100,7 +91,7 @@ class Dopri5 {
         x0_ = x;
         t1_ = last ? t_limit : t1_ + h;
         x1_ = xn;
-        k_ = {k1, k2, k3, k4, k5, k6, k7};
+        k_ = k;
         h_step_ = h;
         // A step cut short by t_limit says nothing about the size the controller wants next.
         if (h == h_) h_ = std::min(h_max_, h * (rejected ? std::min(fac, 1.0) : fac));
@@ -148,28 +139,9 @@ class Dopri5 {
   // accurate): lands on an event with the method's own accuracy rather than the interpolant's.
   template <class F>
   State advance_to(F& f, double t) {
-    using namespace detail::dp5;
     if (t == t1_) return x1_;
-    const double h = t - t0_;
-    const State& x = x0_;
-    const State& k1 = k_[0];
-    State k2, k3, k4, k5, k6, y{};
-    for (std::size_t i = 0; i < kStateSize; ++i) y[i] = x[i] + h * (a21 * k1[i]);
-    k2 = f(y);
-    for (std::size_t i = 0; i < kStateSize; ++i) y[i] = x[i] + h * (a31 * k1[i] + a32 * k2[i]);
-    k3 = f(y);
-    for (std::size_t i = 0; i < kStateSize; ++i) y[i] = x[i] + h * (a41 * k1[i] + a42 * k2[i] + a43 * k3[i]);
-    k4 = f(y);
-    for (std::size_t i = 0; i < kStateSize; ++i)
-      y[i] = x[i] + h * (a51 * k1[i] + a52 * k2[i] + a53 * k3[i] + a54 * k4[i]);
-    k5 = f(y);
-    for (std::size_t i = 0; i < kStateSize; ++i)
-      y[i] = x[i] + h * (a61 * k1[i] + a62 * k2[i] + a63 * k3[i] + a64 * k4[i] + a65 * k5[i]);
-    k6 = f(y);
-    evals_ += 5;
-    for (std::size_t i = 0; i < kStateSize; ++i)
-      y[i] = x[i] + h * (b1 * k1[i] + b3 * k3[i] + b4 * k4[i] + b5 * k5[i] + b6 * k6[i]);
-    return y;
+    std::array<State, 7> k;
+    return stages(f, x0_, k_[0], t - t0_, k);
   }
 
   long steps() const { return steps_; }
@@ -177,6 +149,30 @@ class Dopri5 {
   long rejections() const { return rejections_; }
 
  private:
+  // Stages 2-6 from x with slope k1 over h (k[0] = k1 ... k[5] = k6); returns the 5th-order solution.
+  template <class F>
+  State stages(F& f, const State& x, const State& k1, double h, std::array<State, 7>& k) {
+    using namespace detail::dp5;
+    k[0] = k1;
+    State y{};
+    for (std::size_t i = 0; i < kStateSize; ++i) y[i] = x[i] + h * (a21 * k1[i]);
+    k[1] = f(y);  // k2 = f(x + h a21 k1)
+    for (std::size_t i = 0; i < kStateSize; ++i) y[i] = x[i] + h * (a31 * k1[i] + a32 * k[1][i]);
+    k[2] = f(y);  // k3
+    for (std::size_t i = 0; i < kStateSize; ++i) y[i] = x[i] + h * (a41 * k1[i] + a42 * k[1][i] + a43 * k[2][i]);
+    k[3] = f(y);  // k4
+    for (std::size_t i = 0; i < kStateSize; ++i)
+      y[i] = x[i] + h * (a51 * k1[i] + a52 * k[1][i] + a53 * k[2][i] + a54 * k[3][i]);
+    k[4] = f(y);  // k5
+    for (std::size_t i = 0; i < kStateSize; ++i)
+      y[i] = x[i] + h * (a61 * k1[i] + a62 * k[1][i] + a63 * k[2][i] + a64 * k[3][i] + a65 * k[4][i]);
+    k[5] = f(y);  // k6
+    evals_ += 5;
+    for (std::size_t i = 0; i < kStateSize; ++i)
+      y[i] = x[i] + h * (b1 * k1[i] + b3 * k[2][i] + b4 * k[3][i] + b5 * k[4][i] + b6 * k[5][i]);
+    return y;
+  }
+
   double tol_, h_max_, h_first_;
   double h_ = 0.0, h_step_ = 0.0;
   double t0_ = 0.0, t1_ = 0.0;

@@ -92,11 +92,17 @@ class HybridLeo {
     return derivatives(p_.sc, axis_, x, dp, thrust(m, x, dp));
   }
 
-  Values switches(const State& x) const {
-    const DragPoint dp = drag_at(p_.sc, x);
-    const double along = x[kRdot] * axis_.sin_alpha + x[kR] * x[kThetadot] * axis_.cos_alpha;
-    return {x[kR] - r_th_, specific_energy(dp.v, x[kR]) - p_.eth, x[kRdot], t_cap_ * along - dp.drag * dp.v,
-            x[kR] - o_.decay_floor};
+  // All switch values. The saturation margin T_cap*along - D*v is the only one that needs the
+  // density (an exp); with_saturation = false leaves it 0 for modes that do not watch it.
+  Values switches(const State& x, bool with_saturation = true) const {
+    const double v = std::sqrt(x[kRdot] * x[kRdot] + (x[kR] * x[kThetadot]) * (x[kR] * x[kThetadot]));
+    double margin = 0.0;
+    if (with_saturation) {
+      const DragPoint dp = drag_at(p_.sc, x);
+      const double along = x[kRdot] * axis_.sin_alpha + x[kR] * x[kThetadot] * axis_.cos_alpha;
+      margin = t_cap_ * along - dp.drag * dp.v;
+    }
+    return {x[kR] - r_th_, specific_energy(v, x[kR]) - p_.eth, x[kRdot], margin, x[kR] - o_.decay_floor};
   }
 
   bool holdable(const State& x) const { return switches(x)[kSwSaturation] >= 0.0; }
@@ -176,6 +182,8 @@ Result propagate_sliding(const Problem& p, const Options& o, Integrator& integ, 
                             el.period, dp.drag, gamma * 180.0 / kPi, sys.thrust(mode, xs, dp), pbar_d0 * tk});
     }
   };
+  // Switch values for scanning in the current mode (the saturation margin only where watched).
+  auto sample = [&](const State& xs) { return sys.switches(xs, mode == Mode::slide); };
   auto note_extremum = [&](double r) {
     res.r_min = std::min(res.r_min, r);
     res.r_max = std::max(res.r_max, r);
@@ -196,7 +204,7 @@ Result propagate_sliding(const Problem& p, const Options& o, Integrator& integ, 
     // Scan the step piece by piece, from the switch values at its start (kept from the previous
     // step's end unless the step restarted after a switch).
     double ta = t0;
-    if (!g_start_valid) g_start = sys.switches(integ.dense(t0));
+    if (!g_start_valid) g_start = sample(integ.dense(t0));
     Values ga = g_start;
     bool switched = false;
     double t_sw = t1;
@@ -214,7 +222,7 @@ Result propagate_sliding(const Problem& p, const Options& o, Integrator& integ, 
         const Crossing c = watched(mode, sw);
         if (c == Crossing::none || is_disarmed(sw)) continue;
         if (is_post(c, gs[sw]) || !is_post(c, ge[sw])) continue;
-        auto g = [&](double t) { return sys.switches(integ.dense(t))[sw]; };
+        auto g = [&](double t) { return sample(integ.dense(t))[sw]; };
         const Bracket br = locate_root(g, [c](double v) { return is_post(c, v); }, ts, gs[sw], te, ge[sw]);
         cand[n++] = {sw, br.post};
       }
@@ -231,8 +239,8 @@ Result propagate_sliding(const Problem& p, const Options& o, Integrator& integ, 
         Values gc = sys.switches(xc);
         if (!is_post(c, gc[sw])) {
           const double d = 1e-3 * (te - ts);
-          const double slope = (sys.switches(integ.dense(std::fmin(tc + d, te)))[sw] -
-                                sys.switches(integ.dense(std::fmax(tc - d, ts)))[sw]) /
+          const double slope = (sample(integ.dense(std::fmin(tc + d, te)))[sw] -
+                                sample(integ.dense(std::fmax(tc - d, ts)))[sw]) /
                                (std::fmin(tc + d, te) - std::fmax(tc - d, ts));
           const double tiny = 4.0 * std::numeric_limits<double>::epsilon() * std::fmax(1.0, tc);
           for (int k = 0; k < 3 && !is_post(c, gc[sw]) && slope != 0.0; ++k) {
@@ -289,7 +297,7 @@ Result propagate_sliding(const Problem& p, const Options& o, Integrator& integ, 
 
     for (int j = 1; j <= samples_per_step && !switched; ++j) {
       const double tb = (j == samples_per_step) ? t1 : t0 + (t1 - t0) * j / samples_per_step;
-      const Values gb = sys.switches(j == samples_per_step ? integ.x1() : integ.dense(tb));
+      const Values gb = sample(j == samples_per_step ? integ.x1() : integ.dense(tb));
       const double ra = ga[kSwRdot], rb = gb[kSwRdot];
       if ((ra < 0.0 && rb >= 0.0) || (ra > 0.0 && rb <= 0.0)) {
         // An extremum of r inside: split the piece there.
@@ -298,7 +306,7 @@ Result propagate_sliding(const Problem& p, const Options& o, Integrator& integ, 
         const Bracket br = locate_root(g, [c](double v) { return is_post(c, v); }, ta, ra, tb, rb);
         const double tm = br.post;
         const State xm = integ.advance_to(f, tm);
-        const Values gm = sys.switches(xm);
+        const Values gm = sample(xm);
         if (scan_piece(ta, ga, tm, gm)) break;
         ++res.events;
         note_extremum(xm[kR]);
