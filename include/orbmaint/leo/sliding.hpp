@@ -178,7 +178,7 @@ Result propagate_sliding(const Problem& p, const Options& o, Integrator& integ, 
       const double e = specific_energy(dp.v, xs[kR]);
       const double gamma = flight_path_angle(xs);
       const Elements el = orbital_elements(e, xs[kR], dp.v, gamma);
-      res.series.push_back({tk / kTwoPi, xs[kR], dp.v, p.m0 - xs[kMass], e, el.sma, el.ecc, el.apogee, el.perigee,
+      res.series.push_back({next_print * o.print_interval, xs[kR], dp.v, p.m0 - xs[kMass], e, el.sma, el.ecc, el.apogee, el.perigee,
                             el.period, dp.drag, gamma * 180.0 / kPi, sys.thrust(mode, xs, dp), pbar_d0 * tk});
     }
   };
