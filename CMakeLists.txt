@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
-project(orbmaint VERSION 0.1.0 DESCRIPTION "Single-burn orbit-maintenance mapping engine" LANGUAGES CXX)
+project(orbmaint VERSION 0.1.0 DESCRIPTION "Single-burn orbit-maintenance mapping engine" LANGUAGES C CXX)
 
 # Top level builds everything; as a subproject only the libraries, unless asked.
 if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
@@ -34,13 +34,18 @@ target_compile_options(orbmaint_core INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-f
 
 # ---- compiled edges: configuration and reports (JSON) -----------------------------------------
 find_package(nlohmann_json 3.11 REQUIRED)
-add_library(orbmaint_io src/config.cpp src/report.cpp)
+find_package(HDF5 REQUIRED COMPONENTS C HL)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+add_library(orbmaint_io src/config.cpp src/report.cpp src/h5file.cpp src/sweep.cpp src/leo/catalogue.cpp
+            src/leo/lookup.cpp)
 add_library(orbmaint::io ALIAS orbmaint_io)
 set_target_properties(orbmaint_io PROPERTIES EXPORT_NAME io)
 target_include_directories(orbmaint_io PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/orbmaint/io>)
-target_link_libraries(orbmaint_io PUBLIC orbmaint::core nlohmann_json::nlohmann_json)
+target_link_libraries(orbmaint_io PUBLIC orbmaint::core nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
+                      PRIVATE HDF5::HDF5 ${HDF5_HL_LIBRARIES})
+target_include_directories(orbmaint_io PRIVATE ${HDF5_INCLUDE_DIRS})
 
 set(ORBMAINT_WARNINGS $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow>)
 target_compile_options(orbmaint_io PRIVATE ${ORBMAINT_WARNINGS})
@@ -67,7 +72,8 @@ if(ORBMAINT_INSTALL)
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(DIRECTORY include/orbmaint DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(FILES ${ORBMAINT_GENERATED_DIR}/orbmaint/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/orbmaint)
-  install(FILES src/config.hpp src/report.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/orbmaint/io)
+  install(FILES src/config.hpp src/report.hpp src/sweep.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/orbmaint/io)
+  install(FILES src/leo/catalogue.hpp src/leo/lookup.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/orbmaint/io/leo)
   if(ORBMAINT_BUILD_APPS)
     install(TARGETS orbmaint RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   endif()

@@ -1,11 +1,15 @@
 // apps/orbmaint.cpp: the orbmaint command line.
 //
 //   orbmaint simulate [--config F.json] [--legacy-input F] [flags]   one LEO maintenance trajectory
+//   orbmaint catalogue --config F.json --out F.h5                     the band maps of a grid
+//   orbmaint lookup --catalogue F.h5 --label 234 --band X             (dr, E_th) for a requested band
 //
 // Exit status: 0 success, 2 bad input (one line on stderr naming the parameter; nothing written),
 // 1 any other failure.
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -14,7 +18,10 @@
 #include <CLI/CLI.hpp>
 
 #include "config.hpp"
+#include "leo/catalogue.hpp"
+#include "leo/lookup.hpp"
 #include "orbmaint/leo/simulate.hpp"
+#include "sweep.hpp"
 #include "report.hpp"
 #include "orbmaint/version.hpp"
 
@@ -66,6 +73,161 @@ int run_simulate(const std::string& config, const std::string& legacy, const jso
   return 0;
 }
 
+
+int run_catalogue(const std::string& config, const orbmaint::leo::BuildOptions& opt, bool as_json) {
+  using namespace orbmaint;
+  const leo::CatalogueSpec spec = leo::read_catalogue_spec(io::read_json_file(config), "config");
+  if (::access(directory_of(opt.out).c_str(), W_OK) != 0)
+    throw leo::InvalidInput("out", "directory of '" + opt.out + "' does not exist or is not writable");
+  const double t0 = sweep::wall_seconds();
+  leo::build_catalogue(spec, opt);
+  const double dt = sweep::wall_seconds() - t0;
+  const leo::Catalogue cat = leo::Catalogue::load(opt.out);
+  long counts[4] = {0, 0, 0, 0};
+  double worst_err = 0.0;
+  for (const leo::PointRecord& q : cat.points) {
+    ++counts[leo::status_of(q)];
+    if (leo::status_of(q) == leo::kOk && q[leo::kErrEst] > worst_err) worst_err = q[leo::kErrEst];
+  }
+  const std::size_t n = cat.points.size();
+  if (as_json) {
+    json out = {{"out", opt.out}, {"configs", spec.n_config()}, {"bands", spec.n_band()}, {"points", n},
+                {"seconds", dt}, {"max_err_est_ok", worst_err},
+                {"status", {{"ok", counts[0]}, {"ill_conditioned", counts[1]}, {"budget_exhausted", counts[2]},
+                            {"decayed", counts[3]}}}};
+    std::cout << out.dump(2) << "\n";
+  } else {
+    std::printf("orbmaint catalogue: %zu configurations x %zu bands = %zu points in %.2f s -> %s\n", spec.n_config(),
+                spec.n_band(), n, dt, opt.out.c_str());
+    std::printf("  status: %ld ok, %ld ill_conditioned, %ld budget_exhausted, %ld decayed; largest err_est "
+                "among ok points %.2e\n",
+                counts[0], counts[1], counts[2], counts[3], worst_err);
+  }
+  return 0;
+}
+
+struct LookupRequest {
+  std::string catalogue, label, spacecraft, band_units = "nondim";
+  double td = 0, bbar = 0, pbar = 0, band = 0;
+  bool by_parameters = false, verify = false, refine = false, as_json = false;
+};
+
+// Achieved ACTBAND of the catalogue's run at control dr (E_th on the ordered-band line).
+double simulate_band(const orbmaint::leo::CatalogueSpec& spec, double td, double bbar, double pbar, double dr) {
+  using namespace orbmaint::leo;
+  Problem p = spec.base;
+  p.sc.td = td;
+  p.sc.bbar = bbar;
+  p.sc.pbar = pbar;
+  p.dr = dr;
+  p.eth = -1.0 / (2.0 * (1.0 + dr));
+  return simulate(p, spec.options).actband;
+}
+
+int run_lookup(const LookupRequest& q) {
+  using namespace orbmaint;
+  const leo::Catalogue cat = leo::Catalogue::load(q.catalogue);
+  const leo::LookupTable table(cat);
+  const leo::CatalogueSpec& spec = cat.spec;
+  if (q.band_units != "nondim" && q.band_units != "km")
+    throw leo::InvalidInput("band-units", "must be nondim or km, not '" + q.band_units + "'");
+  if (!std::isfinite(q.band) || !(q.band > 0.0)) throw leo::InvalidInput("band", "must be a finite band > 0");
+  const double band = q.band_units == "km" ? q.band / spec.rb_km : q.band;
+  double td = q.td, bbar = q.bbar, pbar = q.pbar;
+  leo::LookupAnswer ans;
+  if (!q.label.empty()) {
+    ans = table.by_label(q.label, band);
+    const auto i = static_cast<std::size_t>(std::find(spec.label.begin(), spec.label.end(), q.label) - spec.label.begin());
+    td = spec.td[i];
+    bbar = spec.bbar[i];
+    pbar = spec.pbar[i];
+  } else {
+    if (!q.spacecraft.empty()) {
+      const io::RunSpec sc = io::resolve(io::normalise_layer(io::read_json_file(q.spacecraft), "spacecraft"));
+      td = sc.problem.sc.td;
+      bbar = sc.problem.sc.bbar;
+      pbar = sc.problem.sc.pbar;
+    }
+    for (const auto& [v, name] : {std::pair{td, "td"}, std::pair{bbar, "bbar"}, std::pair{pbar, "pbar"}})
+      if (!std::isfinite(v) || !(v > 0.0)) throw leo::InvalidInput(name, "must be a finite number > 0");
+    ans = table.by_parameters(td, bbar, pbar, band);
+  }
+  json sols = json::array();
+  for (const leo::LookupSolution& s : ans.solutions) {
+    json js = {{"dr", s.dr},       {"eth", s.eth},           {"band_km", s.band_km},
+               {"actband", s.actband}, {"fuel", s.fuel},     {"fkt_fuel", s.fkt_fuel},
+               {"grid_dr", {s.dr_lo, s.dr_hi}}, {"most_fuel_efficient", s.most_fuel_efficient}};
+    if (q.verify) {
+      const double got = simulate_band(spec, td, bbar, pbar, s.dr);
+      js["verified_actband"] = got;
+      js["verified_rel_error"] = (got - band) / band;
+    }
+    if (q.refine) {
+      // Illinois on f(dr) = simulated ACTBAND - band over the grid interval, from the estimate.
+      auto g = [&](double dr) { return simulate_band(spec, td, bbar, pbar, dr) - band; };
+      double a = s.dr_lo, b = s.dr_hi, ga = g(a), gb = g(b);
+      int side = 0, iters = 0;
+      double x = s.dr, gx = g(x);
+      if (ga * gb > 0.0) {
+        js["refine_status"] = "no sign change of the simulated band over the grid interval";
+      } else {
+        while (std::fabs(gx) > 1e-9 * band && iters < 100) {
+          if ((gx < 0) == (ga < 0)) {
+            a = x;
+            ga = gx;
+            if (side == -1) gb *= 0.5;
+            side = -1;
+          } else {
+            b = x;
+            gb = gx;
+            if (side == +1) ga *= 0.5;
+            side = +1;
+          }
+          x = b - gb * (b - a) / (gb - ga);
+          gx = g(x);
+          ++iters;
+        }
+        js["refine_status"] = std::fabs(gx) <= 1e-9 * band ? "converged" : "not converged in 100 simulations";
+        js["refined_dr"] = x;
+        js["refined_eth"] = -1.0 / (2.0 * (1.0 + x));
+        js["refined_band_km"] = 2.0 * x * spec.rb_km;
+        js["refined_actband"] = gx + band;
+        js["refined_rel_error"] = gx / band;
+        js["refine_simulations"] = iters + 3;
+      }
+    }
+    sols.push_back(js);
+  }
+  json out = {{"catalogue", q.catalogue}, {"band", band},      {"band_km", band * spec.rb_km},
+              {"td", td},                 {"bbar", bbar},      {"pbar", pbar},
+              {"cells", ans.cells},       {"weights", ans.weights}, {"skipped_intervals", ans.skipped_intervals},
+              {"solutions", sols}};
+  if (q.as_json) {
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("orbmaint lookup: band %.9f (%.4f km) for T/D %.6g, B_bar %.10g, p_bar %.10g\n", band,
+              band * spec.rb_km, td, bbar, pbar);
+  std::printf("  from configuration%s", ans.cells.size() > 1 ? "s" : "");
+  for (std::size_t i = 0; i < ans.cells.size(); ++i)
+    std::printf(" %s%s", ans.cells[i].c_str(),
+                ans.cells.size() > 1 ? ("(w " + std::to_string(ans.weights[i]).substr(0, 5) + ")").c_str() : "");
+  std::printf("\n");
+  if (sols.empty()) std::printf("  no control setting of this catalogue gives that band\n");
+  for (const json& s : sols) {
+    std::printf("  %s dr %.9f  E_th %.9f  ordered band %.4f km  fuel %.6f (FKT %.6f)",
+                s["most_fuel_efficient"].get<bool>() ? "*" : " ", s["dr"].get<double>(), s["eth"].get<double>(),
+                s["band_km"].get<double>(), s["fuel"].get<double>(), s["fkt_fuel"].get<double>());
+    if (s.contains("verified_actband"))
+      std::printf("  verified %.9f (%+.1e)", s["verified_actband"].get<double>(), s["verified_rel_error"].get<double>());
+    if (s.contains("refined_dr"))
+      std::printf("  refined dr %.12f (%+.1e)", s["refined_dr"].get<double>(), s["refined_rel_error"].get<double>());
+    std::printf("\n");
+  }
+  if (!sols.empty()) std::printf("  (* most fuel-efficient)\n");
+  if (ans.skipped_intervals) std::printf("  %zu grid intervals skipped: a point there is not ok\n", ans.skipped_intervals);
+  return 0;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -111,6 +273,35 @@ int main(int argc, char** argv) {
   sim->add_option("--series", series, "write the time series (ORBPAR+ORBEL+ORBETC columns) to this CSV file");
   sim->add_flag("--json", as_json, "print one JSON object instead of the text summary");
 
+  CLI::App* cat = app.add_subcommand("catalogue", "Compute the band maps of a configuration grid into HDF5");
+  std::string cat_config;
+  orbmaint::leo::BuildOptions build;
+  bool cat_json = false;
+  cat->add_option("--config", cat_config, "catalogue run file (JSON: grid, bands, alpha_deg, orbits, law, ...)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cat->add_option("--out", build.out, "output HDF5 file (written beside, renamed into place when complete)")->required();
+  cat->add_option("--threads", build.threads, "OpenMP threads [all cores]")->check(CLI::Range(1, 1024));
+  cat->add_flag("--resume", build.resume, "continue from the checkpoint OUT.checkpoint");
+  cat->add_flag("--force", build.force, "replace an existing output (and discard its checkpoint)");
+  cat->add_flag("--quiet", build.quiet, "no progress bar");
+  cat->add_flag("--json", cat_json, "print the summary as JSON");
+
+  CLI::App* look = app.add_subcommand("lookup", "Control settings (dr, E_th) that give a requested band");
+  LookupRequest lq;
+  look->add_option("--catalogue", lq.catalogue, "catalogue HDF5 file from orbmaint catalogue")->required();
+  CLI::Option* o_label = look->add_option("--label", lq.label, "configuration label, e.g. 234");
+  CLI::Option* o_ltd = look->add_option("--td", lq.td, "T/D (with --bbar and --pbar: interpolated between grid configurations)");
+  CLI::Option* o_lb = look->add_option("--bbar", lq.bbar, "nondimensional ballistic coefficient");
+  CLI::Option* o_lp = look->add_option("--pbar", lq.pbar, "nondimensional mass-flow parameter");
+  CLI::Option* o_lsc = look->add_option("--spacecraft", lq.spacecraft, "a simulate run file (dimensional spacecraft or td/bbar/pbar)")
+                           ->check(CLI::ExistingFile);
+  look->add_option("--band", lq.band, "requested actual band (ACTBAND), in --band-units")->required();
+  look->add_option("--band-units", lq.band_units, "nondim (r_b, default) or km");
+  look->add_flag("--verify", lq.verify, "re-simulate each solution and report the achieved band");
+  look->add_flag("--refine", lq.refine, "solve for dr by simulation until the band matches to 1e-9 relative");
+  look->add_flag("--json", lq.as_json, "print one JSON object");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -134,6 +325,15 @@ int main(int argc, char** argv) {
       if (o_law->count()) flags["law"] = law;
       if (o_int->count()) flags["integrator"] = integrator;
       return run_simulate(config, legacy, flags, series, as_json);
+    }
+    if (cat->parsed()) return run_catalogue(cat_config, build, cat_json);
+    if (look->parsed()) {
+      const int ways = (o_label->count() ? 1 : 0) + (o_lsc->count() ? 1 : 0) +
+                       ((o_ltd->count() || o_lb->count() || o_lp->count()) ? 1 : 0);
+      if (ways != 1) throw orbmaint::leo::InvalidInput("lookup", "give exactly one of --label, --td/--bbar/--pbar, --spacecraft");
+      if (!o_label->count() && !o_lsc->count() && !(o_ltd->count() && o_lb->count() && o_lp->count()))
+        throw orbmaint::leo::InvalidInput("lookup", "--td, --bbar and --pbar go together");
+      return run_lookup(lq);
     }
   } catch (const orbmaint::leo::InvalidInput& e) {
     std::cerr << "orbmaint: " << e.what() << "\n";

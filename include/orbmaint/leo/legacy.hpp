@@ -32,8 +32,8 @@ inline Result propagate_legacy(const Problem& p, const Options& o) {
   const double prnt = 2.0 * pi * o.print_interval;
   const long print_every = o.print_interval > 0.0 ? std::lround(prnt / step) : 0;
 
-  State x{p.r0, 0.0, 0.0, std::pow(1.0 / p.r0, 1.5), p.m0};
-  double r_min = p.r0, r_max = p.r0;
+  State x = initial_state(p);
+  double r_min = x[kR], r_max = x[kR];
   const double r_th = p.r0 - p.dr;
   const double d0 = drag_at(sc, x).drag;
   const double thrust_cap = sc.td * d0;

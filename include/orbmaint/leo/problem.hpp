@@ -26,7 +26,14 @@ struct Problem {
   double dr = 0.001035681;       // orbital decay allowed before thrusting: r_th = r0 - dr
   double eth = -0.499492695;     // cut-off specific energy E_th, mu/r_b
   double orbits = 50.0;          // length of the run, orbits of 2*pi time units
+  double r_perturbation = 0.0;   // added to the initial radius only (conditioning checks), r_b
 };
+
+// The start of every run: circular at r0 (+ r_perturbation), thetadot = r^-3/2, mass m0.
+inline State initial_state(const Problem& p) {
+  const double r = p.r0 + p.r_perturbation;
+  return {r, 0.0, 0.0, std::pow(1.0 / r, 1.5), p.m0};
+}
 
 // How to integrate. Fields a law does not use are ignored by it.
 struct Options {
@@ -68,6 +75,7 @@ inline void validate(const Problem& p, const Options& o) {
   require(finite(p.dr) && p.dr >= 0.0 && p.dr < p.r0, "dr", "must be a finite number with 0 <= dr < r0 (r0 = 1)");
   require(finite(p.eth) && p.eth < 0.0, "eth", "must be a finite negative energy (bound orbit)");
   require(finite(p.orbits) && p.orbits > 0.0 && p.orbits <= 1e5, "orbits", "must be a number in (0, 1e5]");
+  require(finite(p.r_perturbation) && std::fabs(p.r_perturbation) < 1e-3, "r_perturbation", "must be |dr0| < 1e-3");
   require(finite(o.tol) && o.tol >= 1e-15 && o.tol <= 1e-2, "tol", "must be in [1e-15, 1e-2]");
   require(finite(o.steps_per_orbit) && o.steps_per_orbit >= 8.0 && o.steps_per_orbit <= 1e7, "steps_per_orbit",
           "must be in [8, 1e7]");

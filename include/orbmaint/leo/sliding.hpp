@@ -74,12 +74,9 @@ class HybridLeo {
  public:
   HybridLeo(const Problem& p, const Options& o)
       : p_(p), o_(o), axis_(p.sc.alpha_deg), r_th_(p.r0 - p.dr) {
-    const State x0 = initial_state();
-    d0_ = drag_at(p.sc, x0).drag;
+    d0_ = drag_at(p.sc, leo::initial_state(p)).drag;
     t_cap_ = p.sc.td * d0_;
   }
-
-  State initial_state() const { return {p_.r0, 0.0, 0.0, std::pow(1.0 / p_.r0, 1.5), p_.m0}; }
 
   double thrust(Mode m, const State& x, const DragPoint& dp) const {
     if (m == Mode::coast) return 0.0;
@@ -134,7 +131,7 @@ Result propagate_sliding(const Problem& p, const Options& o, Integrator& integ, 
   Mode mode = Mode::coast;
   auto f = [&](const State& x) { return sys.rhs(mode, x); };
 
-  State x = sys.initial_state();
+  State x = initial_state(p);
   res.r_min = res.r_max = x[kR];
   double mode_start = 0.0;
   // Switches that may not fire until seen back on their pre side: the one that fired last, and E

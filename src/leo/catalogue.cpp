@@ -1,0 +1,395 @@
+// src/leo/catalogue.cpp: see catalogue.hpp.
+#include "leo/catalogue.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <set>
+#include <stdexcept>
+
+#include <omp.h>
+#include <unistd.h>
+
+#include "h5file.hpp"
+#include "orbmaint/leo/simulate.hpp"
+#include "orbmaint/version.hpp"
+#include "sweep.hpp"
+
+namespace orbmaint::leo {
+
+using nlohmann::json;
+
+namespace {
+
+double number(const json& v, const std::string& where) {
+  if (!v.is_number()) throw InvalidInput(where, "must be a number");
+  const double d = v.get<double>();
+  if (!std::isfinite(d)) throw InvalidInput(where, "must be finite");
+  return d;
+}
+
+// A list of numbers, or {"start": a, "stop": b, "step": s} (inclusive, s > 0, either direction).
+std::vector<double> values(const json& v, const std::string& where) {
+  std::vector<double> out;
+  if (v.is_array()) {
+    for (std::size_t i = 0; i < v.size(); ++i) out.push_back(number(v[i], where + "[" + std::to_string(i) + "]"));
+  } else if (v.is_object()) {
+    for (const auto& [k, x] : v.items())
+      if (k != "start" && k != "stop" && k != "step") throw InvalidInput(where + "." + k, "unknown key (allowed: start, stop, step)");
+    for (const char* k : {"start", "stop", "step"})
+      if (!v.contains(k)) throw InvalidInput(where + "." + k, "is required in a range");
+    const double a = number(v["start"], where + ".start"), b = number(v["stop"], where + ".stop");
+    const double s = number(v["step"], where + ".step");
+    if (!(s > 0.0)) throw InvalidInput(where + ".step", "must be > 0");
+    const double count = std::round(std::fabs(b - a) / s);
+    if (std::fabs(count * s - std::fabs(b - a)) > 1e-9 * std::fmax(1.0, std::fabs(b - a)))
+      throw InvalidInput(where + ".step", "must divide stop - start into whole steps");
+    if (count > 1e6) throw InvalidInput(where + ".step", "gives more than a million values");
+    const long n = static_cast<long>(count) + 1;
+    for (long k = 0; k < n; ++k) out.push_back(n == 1 ? a : a + (b - a) * static_cast<double>(k) / (n - 1));
+  } else {
+    throw InvalidInput(where, "must be a list of numbers or {start, stop, step}");
+  }
+  if (out.empty()) throw InvalidInput(where, "must not be empty");
+  return out;
+}
+
+// Exactly one of two keys of an object.
+std::string one_of(const json& obj, const char* a, const char* b, const std::string& where) {
+  if (obj.contains(a) == obj.contains(b))
+    throw InvalidInput(where + "." + a, std::string("give exactly one of ") + a + " and " + b);
+  return obj.contains(a) ? a : b;
+}
+
+std::string label_of(std::size_t i, std::size_t j, std::size_t k, bool digits) {
+  if (digits) return std::to_string(i + 1) + std::to_string(j + 1) + std::to_string(k + 1);
+  return std::to_string(i + 1) + "." + std::to_string(j + 1) + "." + std::to_string(k + 1);
+}
+
+}  // namespace
+
+Problem CatalogueSpec::problem(std::size_t config, std::size_t band) const {
+  Problem p = base;
+  p.sc.td = td[config];
+  p.sc.bbar = bbar[config];
+  p.sc.pbar = pbar[config];
+  p.dr = dr[band];
+  p.eth = eth[band];
+  return p;
+}
+
+CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
+  static const std::set<std::string> allowed = {
+      "name", "description", "grid", "bands", "rb_km", "alpha_deg", "beta_bar", "r0", "m0", "orbits", "law",
+      "integrator", "tol", "steps_per_orbit", "max_steps", "max_events", "decay_floor", "trust", "bbar_per_b_kg_m2",
+      "pbar_times_isp_s"};
+  if (!j.is_object()) throw InvalidInput(where, "must be a JSON object");
+  for (const auto& [k, v] : j.items())
+    if (!allowed.count(k)) throw InvalidInput(where + "." + k, "unknown key");
+  CatalogueSpec s;
+  json& r = s.resolved;
+  r = json::object();
+  for (const char* k : {"name", "description"})
+    if (j.contains(k)) {
+      if (!j[k].is_string()) throw InvalidInput(where + "." + k, "must be a string");
+      r[k] = j[k];
+    }
+  auto num = [&](const char* k, double& dst) {
+    if (j.contains(k)) dst = number(j[k], where + "." + k);
+    r[k] = dst;
+  };
+  num("rb_km", s.rb_km);
+  num("alpha_deg", s.base.sc.alpha_deg);
+  num("beta_bar", s.base.sc.beta_bar);
+  num("r0", s.base.r0);
+  num("m0", s.base.m0);
+  num("orbits", s.base.orbits);
+  num("tol", s.options.tol);
+  num("steps_per_orbit", s.options.steps_per_orbit);
+  num("decay_floor", s.options.decay_floor);
+  double bbar_per_b = kBbarPerB, pbar_isp = kPbarTimesIsp;
+  num("bbar_per_b_kg_m2", bbar_per_b);
+  num("pbar_times_isp_s", pbar_isp);
+  for (const char* k : {"max_steps", "max_events"}) {
+    long& dst = std::string(k) == "max_steps" ? s.options.max_steps : s.options.max_events;
+    if (j.contains(k)) {
+      if (!j[k].is_number_integer()) throw InvalidInput(where + "." + k, "must be an integer");
+      dst = j[k].get<long>();
+    }
+    r[k] = dst;
+  }
+  if (j.contains("law")) {
+    const std::string law = j["law"].is_string() ? j["law"].get<std::string>() : "";
+    if (law == "sliding") s.options.law = Law::sliding;
+    else if (law == "legacy") s.options.law = Law::legacy;
+    else throw InvalidInput(where + ".law", "must be sliding or legacy");
+  }
+  r["law"] = to_string(s.options.law);
+  if (j.contains("integrator")) {
+    const std::string in = j["integrator"].is_string() ? j["integrator"].get<std::string>() : "";
+    if (in == "dopri5") s.options.integrator = IntegratorKind::dopri5;
+    else if (in == "rk4") s.options.integrator = IntegratorKind::rk4;
+    else throw InvalidInput(where + ".integrator", "must be dopri5 or rk4");
+  }
+  r["integrator"] = to_string(s.options.integrator);
+  if (j.contains("trust")) {
+    const json& t = j["trust"];
+    if (!t.is_object()) throw InvalidInput(where + ".trust", "must be an object");
+    for (const auto& [k, v] : t.items()) {
+      if (k != "error_estimate" && k != "conditioning")
+        throw InvalidInput(where + ".trust." + k, "unknown key (allowed: error_estimate, conditioning)");
+      if (!v.is_boolean()) throw InvalidInput(where + ".trust." + k, "must be true or false");
+    }
+    s.error_estimate = t.value("error_estimate", true);
+    s.conditioning = t.value("conditioning", true);
+  }
+  r["trust"] = {{"error_estimate", s.error_estimate}, {"conditioning", s.conditioning}};
+
+  // The configuration grid.
+  if (!j.contains("grid") || !j["grid"].is_object()) throw InvalidInput(where + ".grid", "is required: {td, bbar|b_kg_m2, pbar|isp_s}");
+  const json& g = j["grid"];
+  for (const auto& [k, v] : g.items())
+    if (k != "td" && k != "bbar" && k != "b_kg_m2" && k != "pbar" && k != "isp_s")
+      throw InvalidInput(where + ".grid." + k, "unknown key (allowed: td, bbar, b_kg_m2, pbar, isp_s)");
+  if (!g.contains("td")) throw InvalidInput(where + ".grid.td", "is required");
+  const std::vector<double> td = values(g["td"], where + ".grid.td");
+  const std::string bkey = one_of(g, "bbar", "b_kg_m2", where + ".grid");
+  const std::string pkey = one_of(g, "pbar", "isp_s", where + ".grid");
+  std::vector<double> bb = values(g[bkey], where + ".grid." + bkey);
+  std::vector<double> pb = values(g[pkey], where + ".grid." + pkey);
+  for (std::size_t i = 0; i < td.size(); ++i)
+    require(td[i] >= 0.0, (where + ".grid.td[" + std::to_string(i) + "]").c_str(), "must be >= 0");
+  for (std::size_t i = 0; i < bb.size(); ++i) {
+    require(bb[i] > 0.0, (where + ".grid." + bkey + "[" + std::to_string(i) + "]").c_str(), "must be > 0");
+    if (bkey == "b_kg_m2") bb[i] *= bbar_per_b;
+  }
+  for (std::size_t i = 0; i < pb.size(); ++i) {
+    require(pb[i] > 0.0, (where + ".grid." + pkey + "[" + std::to_string(i) + "]").c_str(), "must be > 0");
+    if (pkey == "isp_s") pb[i] = pbar_isp / pb[i];
+  }
+  s.n_td = td.size();
+  s.n_b = bb.size();
+  s.n_p = pb.size();
+  const bool digits = s.n_td <= 9 && s.n_b <= 9 && s.n_p <= 9;
+  for (std::size_t a = 0; a < s.n_td; ++a)
+    for (std::size_t b = 0; b < s.n_b; ++b)
+      for (std::size_t c = 0; c < s.n_p; ++c) {
+        s.td.push_back(td[a]);
+        s.bbar.push_back(bb[b]);
+        s.pbar.push_back(pb[c]);
+        s.label.push_back(label_of(a, b, c, digits));
+      }
+  // Resolved to nondimensional lists (B and Isp converted with the factors above), so the stored
+  // config_json reads back to the very same doubles.
+  r["grid"] = {{"td", td}, {"bbar", bb}, {"pbar", pb}};
+
+  // The band axis.
+  if (!j.contains("bands")) throw InvalidInput(where + ".bands", "is required: {band_km} or {dr}");
+  const json& bd = j["bands"];
+  if (!bd.is_object()) throw InvalidInput(where + ".bands", "must be {\"band_km\": ...} or {\"dr\": ...}");
+  for (const auto& [k, v] : bd.items())
+    if (k != "band_km" && k != "dr") throw InvalidInput(where + ".bands." + k, "unknown key (allowed: band_km, dr)");
+  const std::string key = one_of(bd, "band_km", "dr", where + ".bands");
+  const std::vector<double> v = values(bd[key], where + ".bands." + key);
+  require(s.rb_km > 0.0, (where + ".rb_km").c_str(), "must be > 0");
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const std::string at = where + ".bands." + key + "[" + std::to_string(i) + "]";
+    require(v[i] >= 0.0, at.c_str(), "must be >= 0");
+    const double dr = key == "dr" ? v[i] : (v[i] / 2.0) / s.rb_km;
+    s.dr.push_back(dr);
+    s.eth.push_back(-1.0 / (2.0 * (1.0 + dr)));
+    s.band_km.push_back(2.0 * dr * s.rb_km);
+    if (key == "band_km") s.band_km.back() = v[i];
+  }
+  r["bands"] = {{key, v}};
+
+  // Every point must be a valid run: check each configuration and band once.
+  for (std::size_t c = 0; c < s.n_config(); ++c) {
+    try {
+      validate(s.problem(c, 0), s.options);
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(where + "." + e.param(), std::string(e.what()).substr(e.param().size() + 2) +
+                                                      " (configuration " + s.label[c] + ")");
+    }
+  }
+  for (std::size_t b = 0; b < s.n_band(); ++b) {
+    try {
+      validate(s.problem(0, b), s.options);
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(where + ".bands", std::string(e.what()) + " (band " + std::to_string(b) + ")");
+    }
+  }
+  return s;
+}
+
+PointRecord compute_point(const CatalogueSpec& spec, std::size_t config, std::size_t band) {
+  const Problem p = spec.problem(config, band);
+  const Result r = simulate(p, spec.options);
+  PointRecord rec{};
+  rec[kActband] = r.actband;
+  rec[kRmin] = r.r_min;
+  rec[kRmax] = r.r_max;
+  rec[kFuel] = r.fuel;
+  rec[kFktFuel] = r.fkt_fuel;
+  rec[kBurns] = static_cast<double>(r.burns);
+  rec[kSlides] = static_cast<double>(r.slides);
+  rec[kThrustTime] = r.thrust_time;
+  rec[kErrEst] = std::nan("");
+  std::int32_t status = r.status == Status::budget_exhausted ? kBudgetExhausted
+                        : r.status == Status::decayed        ? kDecayed
+                                                             : kOk;
+  auto relative = [](double a, double b) { return std::fabs(a - b) / std::fmax(std::fabs(b), 1e-300); };
+  if (spec.error_estimate) {
+    // The same run with a 100x tighter tolerance, or 4x the fixed steps (RK4 error / 256, legacy / 4).
+    Options tight = spec.options;
+    tight.tol = std::fmax(spec.options.tol / 100.0, 1e-15);
+    tight.steps_per_orbit = std::fmin(spec.options.steps_per_orbit * 4.0, 1e7);
+    tight.max_steps *= 4;
+    const Result t = simulate(p, tight);
+    rec[kErrEst] = r.actband == 0.0 ? std::fabs(t.actband) : relative(r.actband, t.actband);
+  }
+  if (status == kOk && spec.conditioning) {
+    Problem q = p;
+    q.r_perturbation = 1e-12;
+    const Result c = simulate(q, spec.options);
+    if (relative(c.actband, r.actband) > 1e-6 || c.status != r.status) status = kIllConditioned;
+  }
+  rec[kStatus] = status;
+  return rec;
+}
+
+void write_catalogue(const std::string& path, const CatalogueSpec& spec, const std::vector<PointRecord>& results) {
+  h5::File f = h5::File::create(path);
+  const std::size_t nc = spec.n_config(), nb = spec.n_band();
+  f.add_dimension("config", nc);
+  f.add_dimension("band", nb);
+  f.write("td", spec.td, {"config"}, "1", "thrust capability over initial drag T/D");
+  f.write("bbar", spec.bbar, {"config"}, "1", "ballistic coefficient B/(rho_b r_b)");
+  f.write("pbar", spec.pbar, {"config"}, "1", "mass-flow parameter V_b/(g0 Isp)");
+  f.write("label", spec.label, "config", "configuration label: T/D, B, Isp indices (Gardner Table 1)");
+  f.write("band_km", spec.band_km, {"band"}, "km", "ordered band");
+  f.write("dr", spec.dr, {"band"}, "r_b", "allowed orbital decay before thrusting, r_th = r0 - dr");
+  f.write("eth", spec.eth, {"band"}, "mu/r_b", "thrust cut-off specific energy E_th");
+  struct Var {
+    PointField field;
+    const char* units;
+    const char* long_name;
+  };
+  const Var vars[] = {
+      {kActband, "r_b", "actual band achieved, max r - min r"},
+      {kRmin, "r_b", "minimum radius"},
+      {kRmax, "r_b", "maximum radius"},
+      {kFuel, "m_b", "fuel burned"},
+      {kFktFuel, "m_b", "fuel of the forced Keplerian trajectory over the same time"},
+      {kBurns, "1", "thruster firings from coast (COAST -> BURN)"},
+      {kSlides, "1", "sliding arcs holding E = E_th"},
+      {kThrustTime, "t_b", "total thrusting time"},
+      {kErrEst, "1", "estimated relative ACTBAND error (difference from a 100x tighter run)"},
+  };
+  const std::string coords = "td bbar pbar label band_km dr eth";
+  for (const Var& v : vars) {
+    std::vector<double> data(nc * nb);
+    for (std::size_t i = 0; i < data.size(); ++i) data[i] = results[i][v.field];
+    const std::string name = kPointFieldNames[v.field];
+    f.write(name, data, {"config", "band"}, v.units, v.long_name);
+    f.set_attribute(name, "coordinates", coords);
+  }
+  std::vector<std::int32_t> status(nc * nb);
+  for (std::size_t i = 0; i < status.size(); ++i) status[i] = static_cast<std::int32_t>(results[i][kStatus]);
+  f.write("status", status, {"config", "band"}, "1", "point status");
+  f.set_attribute("status", "flag_values", std::vector<std::int32_t>{kOk, kIllConditioned, kBudgetExhausted, kDecayed});
+  f.set_attribute("status", "flag_meanings", kPointStatusNames);
+  f.set_attribute("status", "coordinates", coords);
+  f.set_attribute("/", "alpha_deg", spec.base.sc.alpha_deg);
+  f.set_attribute("/", "beta_bar", spec.base.sc.beta_bar);
+  f.set_attribute("/", "orbits", spec.base.orbits);
+  f.set_attribute("/", "r_b_km", spec.rb_km);
+  f.set_attribute("/", "law", to_string(spec.options.law));
+  f.set_attribute("/", "integrator", to_string(spec.options.integrator));
+  f.set_attribute("/", "tolerance", spec.options.integrator == IntegratorKind::dopri5 ? spec.options.tol
+                                                                                         : 1.0 / spec.options.steps_per_orbit);
+  f.set_attribute("/", "orbmaint_version", kVersion);
+  f.set_attribute("/", "config_json", spec.resolved.dump());
+  f.flush();
+}
+
+void build_catalogue(const CatalogueSpec& spec, const BuildOptions& opt) {
+  const std::string checkpoint = opt.out + ".checkpoint";
+  const std::string tmp = opt.out + ".tmp";
+  if (::access(opt.out.c_str(), F_OK) == 0 && !opt.force && !opt.resume)
+    throw InvalidInput("out", "'" + opt.out + "' exists: use --force to replace it");
+  if (::access(checkpoint.c_str(), F_OK) == 0 && !opt.resume && !opt.force)
+    throw InvalidInput("out", "a checkpoint '" + checkpoint + "' exists: use --resume to continue it or --force");
+  if (opt.force && !opt.resume) std::remove(checkpoint.c_str());
+
+  const std::size_t n = spec.n_config() * spec.n_band();
+  const std::string config_text = spec.resolved.dump();
+  const std::uint64_t fp = sweep::fingerprint(config_text + "|" + kVersion);
+  std::vector<PointRecord> results(n);
+  std::vector<char> done(n, 0);
+  if (opt.resume) {
+    std::vector<std::pair<std::uint64_t, std::vector<double>>> prior;
+    try {
+      prior = sweep::CheckpointLog::load(checkpoint, fp, n, kPointFields);
+    } catch (const std::invalid_argument& e) {
+      throw InvalidInput("resume", e.what());
+    }
+    for (const auto& [i, v] : prior) {
+      std::copy(v.begin(), v.end(), results[i].begin());
+      done[i] = 1;
+    }
+  }
+  std::size_t n_done = 0;
+  for (char d : done) n_done += d;
+
+  sweep::CheckpointLog log(checkpoint, fp, n, kPointFields);
+  sweep::Progress progress(n, n_done, !opt.quiet);
+  const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
+  const std::size_t nb = spec.n_band();
+  sweep::run<kPointFields>(
+      results, done, [&](std::size_t i) { return compute_point(spec, i / nb, i % nb); }, threads, opt.batch,
+      [&](const std::vector<std::size_t>& finished) {
+        for (std::size_t i : finished) log.append(i, results[i].data());
+        log.sync();
+        n_done += finished.size();
+        progress.update(n_done);
+      });
+  progress.finish();
+  write_catalogue(tmp, spec, results);
+  if (std::rename(tmp.c_str(), opt.out.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot rename '" + tmp + "' to '" + opt.out + "'");
+  }
+  std::remove(checkpoint.c_str());
+}
+
+Catalogue Catalogue::load(const std::string& path) {
+  if (::access(path.c_str(), R_OK) != 0) throw InvalidInput("catalogue", "cannot read '" + path + "'");
+  h5::File f = [&] {
+    try {
+      return h5::File::open_read(path);
+    } catch (const std::exception&) {
+      throw InvalidInput("catalogue", "'" + path + "' is not an HDF5 file");
+    }
+  }();
+  Catalogue c;
+  try {
+    c.spec = read_catalogue_spec(json::parse(f.read_string_attribute("/", "config_json")), "config_json");
+  } catch (const json::exception&) {
+    throw InvalidInput("catalogue", "'" + path + "' has no readable config_json attribute");
+  }
+  const std::size_t n = c.spec.n_config() * c.spec.n_band();
+  c.points.assign(n, PointRecord{});
+  for (std::size_t fld = 0; fld < kPointFields; ++fld) {
+    std::vector<double> data;
+    if (fld == kStatus) {
+      for (std::int32_t s : f.read_ints("status")) data.push_back(s);
+    } else {
+      data = f.read_doubles(kPointFieldNames[fld]);
+    }
+    if (data.size() != n) throw InvalidInput("catalogue", "'" + path + "': " + kPointFieldNames[fld] + " has the wrong size");
+    for (std::size_t i = 0; i < n; ++i) c.points[i][fld] = data[i];
+  }
+  return c;
+}
+
+}  // namespace orbmaint::leo

@@ -1,0 +1,86 @@
+// src/leo/catalogue.hpp: the LEO band-map catalogue of Gardner (1994) sections IV-V.
+//
+// A catalogue is ACTBAND (and fuel, switch counts, a trust figure) for every spacecraft
+// configuration of a grid (T/D x B_bar x p_bar) and every control setting of a list of ordered
+// bands, each band b giving dr = (b/2)/r_b and E_th = -1/(2(1+dr)). It is computed on the sweep
+// engine (sweep.hpp) and stored in HDF5 with dimensions `config` and `band`.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "orbmaint/leo/problem.hpp"
+
+namespace orbmaint::leo {
+
+// Table 1 in full precision (NOTES.md section 1): B_bar = 2.403901513e4 * B/150 with B in kg/m^2,
+// p_bar = 0.7902309754 * 1000/Isp with Isp in s.
+inline constexpr double kBbarPerB = 2.403901513e4 / 150.0;
+inline constexpr double kPbarTimesIsp = 0.7902309754 * 1000.0;
+
+// Per-point status, stored as int32 with CF flag attributes.
+enum PointStatus : std::int32_t { kOk = 0, kIllConditioned = 1, kBudgetExhausted = 2, kDecayed = 3 };
+inline const char* const kPointStatusNames = "ok ill_conditioned budget_exhausted decayed";
+
+// The values stored per (config, band) point, in this order.
+inline constexpr std::size_t kPointFields = 10;
+using PointRecord = std::array<double, kPointFields>;
+enum PointField : std::size_t {
+  kActband, kRmin, kRmax, kFuel, kFktFuel, kBurns, kSlides, kThrustTime, kErrEst, kStatus
+};
+inline const char* const kPointFieldNames[kPointFields] = {"actband", "r_min",      "r_max",   "fuel",   "fkt_fuel",
+                                                           "burns",   "slides",     "thrust_time", "err_est", "status"};
+
+inline PointStatus status_of(const PointRecord& q) { return static_cast<PointStatus>(static_cast<int>(q[kStatus])); }
+
+struct CatalogueSpec {
+  // Configurations, flattened T/D-major, then B, then Isp (p_bar); label = three 1-based indices.
+  std::vector<double> td, bbar, pbar;
+  std::vector<std::string> label;
+  std::size_t n_td = 0, n_b = 0, n_p = 0;
+  // Control settings along the band axis.
+  std::vector<double> band_km, dr, eth;
+  double rb_km = 6638.137;
+  Problem base;     // alpha, beta_bar, r0, m0, orbits (td/bbar/pbar/dr/eth are set per point)
+  Options options;  // law, integrator, tolerance, budgets
+  bool error_estimate = true;  // err_est from a run 100x tighter (dopri5) or with 4x the steps
+  bool conditioning = true;    // ill_conditioned test: start radius perturbed by 1e-12
+  nlohmann::json resolved;     // the fully resolved run file (stored as config_json)
+
+  std::size_t n_config() const { return td.size(); }
+  std::size_t n_band() const { return band_km.size(); }
+  Problem problem(std::size_t config, std::size_t band) const;
+};
+
+// Parses and checks a catalogue run file; errors are InvalidInput naming "<where>.<key>".
+CatalogueSpec read_catalogue_spec(const nlohmann::json& j, const std::string& where);
+
+// One point, with its trust figure and status. Pure: depends only on (spec, config, band).
+PointRecord compute_point(const CatalogueSpec& spec, std::size_t config, std::size_t band);
+
+struct BuildOptions {
+  std::string out;
+  int threads = 0;  // 0: all cores
+  bool resume = false, force = false, quiet = false;
+  std::size_t batch = 256;  // points per checkpoint
+};
+
+// Computes the whole catalogue (resuming from a checkpoint if asked) and writes it atomically.
+void build_catalogue(const CatalogueSpec& spec, const BuildOptions& opt);
+
+// Writes a finished catalogue (results indexed config * n_band + band) to `path`.
+void write_catalogue(const std::string& path, const CatalogueSpec& spec, const std::vector<PointRecord>& results);
+
+// A catalogue read back into memory.
+struct Catalogue {
+  CatalogueSpec spec;
+  std::vector<PointRecord> points;  // config * n_band + band
+  static Catalogue load(const std::string& path);
+  const PointRecord& at(std::size_t config, std::size_t band) const { return points[config * spec.n_band() + band]; }
+};
+
+}  // namespace orbmaint::leo

@@ -1,0 +1,193 @@
+// src/leo/lookup.cpp: see lookup.hpp.
+#include "leo/lookup.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace orbmaint::leo {
+
+Pchip::Pchip(const std::vector<double>& x, const std::vector<double>& y) : x_(x), y_(y), d_(x.size(), 0.0) {
+  const std::size_t n = x.size();
+  if (n < 2) return;
+  std::vector<double> h(n - 1), delta(n - 1);
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    h[k] = x[k + 1] - x[k];
+    delta[k] = (y[k + 1] - y[k]) / h[k];
+  }
+  if (n == 2) {
+    d_[0] = d_[1] = delta[0];
+    return;
+  }
+  // Interior slopes: weighted harmonic mean where the secants agree in sign, else zero (Fritsch-Carlson).
+  for (std::size_t k = 1; k + 1 < n; ++k) {
+    if (delta[k - 1] * delta[k] <= 0.0) {
+      d_[k] = 0.0;
+    } else {
+      const double w1 = 2.0 * h[k] + h[k - 1], w2 = h[k] + 2.0 * h[k - 1];
+      d_[k] = (w1 + w2) / (w1 / delta[k - 1] + w2 / delta[k]);
+    }
+  }
+  // End slopes: one-sided three-point formula, limited to keep monotonicity.
+  auto end_slope = [](double h0, double h1, double d0, double d1) {
+    double d = ((2.0 * h0 + h1) * d0 - h0 * d1) / (h0 + h1);
+    if (d * d0 <= 0.0) d = 0.0;
+    else if (d0 * d1 <= 0.0 && std::fabs(d) > 3.0 * std::fabs(d0)) d = 3.0 * d0;
+    return d;
+  };
+  d_[0] = end_slope(h[0], h[1], delta[0], delta[1]);
+  d_[n - 1] = end_slope(h[n - 2], h[n - 3], delta[n - 2], delta[n - 3]);
+}
+
+double Pchip::eval_in(std::size_t k, double x) const {
+  const double h = x_[k + 1] - x_[k];
+  const double t = (x - x_[k]) / h;
+  const double h00 = (1 + 2 * t) * (1 - t) * (1 - t), h10 = t * (1 - t) * (1 - t);
+  const double h01 = t * t * (3 - 2 * t), h11 = t * t * (t - 1);
+  return h00 * y_[k] + h10 * h * d_[k] + h01 * y_[k + 1] + h11 * h * d_[k + 1];
+}
+
+double Pchip::operator()(double x) const {
+  if (x_.size() == 1) return y_[0];
+  std::size_t k = static_cast<std::size_t>(std::upper_bound(x_.begin(), x_.end(), x) - x_.begin());
+  k = std::clamp<std::size_t>(k == 0 ? 0 : k - 1, 0, x_.size() - 2);
+  return eval_in(k, x);
+}
+
+LookupTable::LookupTable(const Catalogue& c) : c_(c) {
+  const CatalogueSpec& s = c.spec;
+  band_order_.resize(s.n_band());
+  std::iota(band_order_.begin(), band_order_.end(), 0);
+  std::sort(band_order_.begin(), band_order_.end(), [&](std::size_t a, std::size_t b) { return s.dr[a] < s.dr[b]; });
+  for (std::size_t k : band_order_) dr_sorted_.push_back(s.dr[k]);
+  for (std::size_t a = 0; a < s.n_td; ++a) axis_td_.push_back(s.td[a * s.n_b * s.n_p]);
+  for (std::size_t b = 0; b < s.n_b; ++b) axis_b_.push_back(s.bbar[b * s.n_p]);
+  for (std::size_t p = 0; p < s.n_p; ++p) axis_p_.push_back(s.pbar[p]);
+}
+
+LookupTable::Row LookupTable::row_of(std::size_t config) const {
+  Row r;
+  for (std::size_t k : band_order_) {
+    const PointRecord& q = c_.at(config, k);
+    r.actband.push_back(q[kActband]);
+    r.fuel.push_back(q[kFuel]);
+    r.fkt.push_back(q[kFktFuel]);
+    r.ok.push_back(status_of(q) == kOk);
+  }
+  return r;
+}
+
+LookupAnswer LookupTable::solve(const Row& row, double band) const {
+  LookupAnswer ans;
+  const std::size_t n = dr_sorted_.size();
+  if (n < 2) return ans;
+  const Pchip a(dr_sorted_, row.actband), fuel(dr_sorted_, row.fuel), fkt(dr_sorted_, row.fkt);
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    const double g0 = row.actband[k] - band, g1 = row.actband[k + 1] - band;
+    if (g0 * g1 > 0.0) continue;
+    if (g0 == 0.0 && k > 0 && row.actband[k - 1] - band != 0.0 && (row.actband[k - 1] - band) * g1 <= 0.0)
+      continue;  // an exact grid hit belongs to the interval on its left, already counted
+    if (!row.ok[k] || !row.ok[k + 1]) {
+      ++ans.skipped_intervals;
+      continue;
+    }
+    // The interpolant is monotone on this interval: bisection finds its single crossing.
+    double lo = dr_sorted_[k], hi = dr_sorted_[k + 1];
+    double glo = g0;
+    for (int it = 0; it < 60 && hi - lo > 1e-16 * std::fmax(1e-300, std::fabs(hi)); ++it) {
+      const double mid = 0.5 * (lo + hi);
+      const double gm = a.eval_in(k, mid) - band;
+      if ((gm <= 0.0) == (glo <= 0.0) && gm != 0.0) {
+        lo = mid;
+        glo = gm;
+      } else {
+        hi = mid;
+      }
+    }
+    const double dr = g0 == 0.0 ? dr_sorted_[k] : (g1 == 0.0 ? dr_sorted_[k + 1] : 0.5 * (lo + hi));
+    LookupSolution s;
+    s.dr = dr;
+    s.eth = -1.0 / (2.0 * (1.0 + dr));
+    s.band_km = 2.0 * dr * c_.spec.rb_km;
+    s.actband = a.eval_in(k, dr);
+    s.fuel = fuel.eval_in(k, dr);
+    s.fkt_fuel = fkt.eval_in(k, dr);
+    s.dr_lo = dr_sorted_[k];
+    s.dr_hi = dr_sorted_[k + 1];
+    ans.solutions.push_back(s);
+  }
+  std::sort(ans.solutions.begin(), ans.solutions.end(),
+            [](const LookupSolution& x, const LookupSolution& y) { return x.fuel < y.fuel; });
+  if (!ans.solutions.empty()) ans.solutions.front().most_fuel_efficient = true;
+  return ans;
+}
+
+LookupAnswer LookupTable::by_label(const std::string& label, double band) const {
+  const auto& labels = c_.spec.label;
+  const auto it = std::find(labels.begin(), labels.end(), label);
+  if (it == labels.end()) throw InvalidInput("label", "'" + label + "' is not a configuration of this catalogue");
+  const std::size_t config = static_cast<std::size_t>(it - labels.begin());
+  LookupAnswer ans = solve(row_of(config), band);
+  ans.cells = {label};
+  ans.weights = {1.0};
+  return ans;
+}
+
+LookupAnswer LookupTable::by_parameters(double td, double bbar, double pbar, double band) const {
+  const CatalogueSpec& s = c_.spec;
+  // Bracket each value on its axis (log scale); an axis of one value must match it exactly.
+  struct Side {
+    std::size_t lo, hi;
+    double w_hi;
+  };
+  auto bracket = [](const std::vector<double>& axis, double v, const char* name) {
+    std::vector<double> sorted = axis;
+    std::vector<std::size_t> idx(axis.size());
+    std::iota(idx.begin(), idx.end(), 0);
+    std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return axis[a] < axis[b]; });
+    const double lo = axis[idx.front()], hi = axis[idx.back()];
+    if (!(v >= lo * (1 - 1e-12) && v <= hi * (1 + 1e-12)))
+      throw InvalidInput(name, "outside the catalogue's grid [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    for (std::size_t k : idx)
+      if (std::fabs(axis[k] - v) <= 1e-12 * std::fabs(v)) return Side{k, k, 0.0};
+    for (std::size_t m = 0; m + 1 < idx.size(); ++m) {
+      const double a = axis[idx[m]], b = axis[idx[m + 1]];
+      if (v > a && v < b) {
+        if (!(a > 0.0)) throw InvalidInput(name, "cannot be interpolated in log scale next to a grid value <= 0");
+        return Side{idx[m], idx[m + 1], std::log(v / a) / std::log(b / a)};
+      }
+    }
+    throw InvalidInput(name, "outside the catalogue's grid");
+  };
+  const Side st = bracket(axis_td_, td, "td"), sb = bracket(axis_b_, bbar, "bbar"), sp = bracket(axis_p_, pbar, "pbar");
+  Row row;
+  const std::size_t nb = dr_sorted_.size();
+  row.actband.assign(nb, 0.0);
+  row.fuel.assign(nb, 0.0);
+  row.fkt.assign(nb, 0.0);
+  row.ok.assign(nb, 1);
+  LookupAnswer cells;
+  for (int corner = 0; corner < 8; ++corner) {
+    const double wt = (corner & 1) ? st.w_hi : 1 - st.w_hi, wb = (corner & 2) ? sb.w_hi : 1 - sb.w_hi,
+                 wp = (corner & 4) ? sp.w_hi : 1 - sp.w_hi;
+    const double w = wt * wb * wp;
+    if (w == 0.0) continue;
+    const std::size_t a = (corner & 1) ? st.hi : st.lo, b = (corner & 2) ? sb.hi : sb.lo, p = (corner & 4) ? sp.hi : sp.lo;
+    const std::size_t config = (a * s.n_b + b) * s.n_p + p;
+    const Row r = row_of(config);
+    for (std::size_t k = 0; k < nb; ++k) {
+      row.actband[k] += w * r.actband[k];
+      row.fuel[k] += w * r.fuel[k];
+      row.fkt[k] += w * r.fkt[k];
+      row.ok[k] = row.ok[k] && r.ok[k];
+    }
+    cells.cells.push_back(s.label[config]);
+    cells.weights.push_back(w);
+  }
+  LookupAnswer ans = solve(row, band);
+  ans.cells = cells.cells;
+  ans.weights = cells.weights;
+  return ans;
+}
+
+}  // namespace orbmaint::leo

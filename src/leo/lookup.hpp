@@ -1,0 +1,70 @@
+// src/leo/lookup.hpp: the inverse question: which (dr, E_th) give a requested band?
+//
+// For one spacecraft configuration the catalogue holds ACTBAND at the grid's control settings
+// dr_j (E_th on the ordered-band line, E_th = -1/(2(1+dr))). Along dr the map is interpolated by
+// a monotone piecewise cubic (Fritsch-Carlson PCHIP), which is monotone wherever the data are, so
+// each grid interval whose end values straddle the request holds exactly one solution and none
+// is invented between grid points. The map is not one-to-one (thesis section V.D, Figure 13):
+// every solution is returned, sorted by fuel. A configuration between grid nodes is interpolated
+// multilinearly in (log T/D, log B_bar, log p_bar) from the 8 surrounding configurations.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "leo/catalogue.hpp"
+
+namespace orbmaint::leo {
+
+struct LookupSolution {
+  double dr = 0, eth = 0, band_km = 0;
+  double actband = 0;            // the interpolated (predicted) ACTBAND: the request
+  double fuel = 0, fkt_fuel = 0;  // interpolated at dr
+  double dr_lo = 0, dr_hi = 0;   // the grid interval that holds it
+  bool most_fuel_efficient = false;
+};
+
+struct LookupAnswer {
+  std::vector<LookupSolution> solutions;  // sorted by fuel
+  std::vector<std::string> cells;         // labels of the configurations used (1 on the grid, up to 8 off it)
+  std::vector<double> weights;            // their interpolation weights
+  std::size_t skipped_intervals = 0;      // intervals left out because a point there is not "ok"
+};
+
+// Loads nothing itself: built once from a Catalogue, then answers queries from memory.
+class LookupTable {
+ public:
+  explicit LookupTable(const Catalogue& c);
+  // By configuration label ("234"); throws InvalidInput for an unknown label.
+  LookupAnswer by_label(const std::string& label, double band) const;
+  // By nondimensional parameters, interpolating between grid configurations; refuses outside it.
+  LookupAnswer by_parameters(double td, double bbar, double pbar, double band) const;
+  const Catalogue& catalogue() const { return c_; }
+
+ private:
+  struct Row {
+    std::vector<double> actband, fuel, fkt;  // along dr ascending
+    std::vector<char> ok;
+  };
+  LookupAnswer solve(const Row& row, double band) const;
+  Row row_of(std::size_t config) const;
+  const Catalogue& c_;
+  std::vector<double> dr_sorted_;
+  std::vector<std::size_t> band_order_;  // band index of dr_sorted_[k]
+  std::vector<double> axis_td_, axis_b_, axis_p_;
+};
+
+// Piecewise cubic Hermite interpolation with Fritsch-Carlson slopes (monotone where the data are).
+class Pchip {
+ public:
+  Pchip(const std::vector<double>& x, const std::vector<double>& y);
+  double operator()(double x) const;
+  double eval_in(std::size_t k, double x) const;  // on interval [x_k, x_k+1]
+  const std::vector<double>& x() const { return x_; }
+  const std::vector<double>& y() const { return y_; }
+
+ private:
+  std::vector<double> x_, y_, d_;
+};
+
+}  // namespace orbmaint::leo

@@ -1,0 +1,89 @@
+// src/sweep.hpp: the parallel sweep engine shared by the studies, with a crash-safe checkpoint log.
+//
+// A sweep evaluates point i = 0..n-1 of a grid with a pure function compute(i) -> Record (a fixed
+// number of doubles). Results land in a pre-sized array indexed by i, so the output never depends
+// on the number of threads or on the order points finish. Points run in batches over an OpenMP
+// pool with dynamic scheduling; after each batch its records are appended to the checkpoint log
+// and flushed to disk, so a crash or kill -9 loses at most the running batch, and a resumed sweep
+// recomputes exactly the missing points (a point's result depends only on i). Exceptions never
+// leave the parallel region: the first is kept and rethrown after the batch.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+namespace orbmaint::sweep {
+
+// FNV-1a, 64 bit: identifies the configuration a checkpoint belongs to.
+std::uint64_t fingerprint(const std::string& text);
+
+// Append-only file of (index, values[k]) records after a header naming the configuration.
+class CheckpointLog {
+ public:
+  // Opens (or creates) the log for appending; existing records are returned by `load` first.
+  CheckpointLog(const std::string& path, std::uint64_t fingerprint, std::uint64_t n_points, std::uint64_t width);
+  ~CheckpointLog();
+  CheckpointLog(const CheckpointLog&) = delete;
+  CheckpointLog& operator=(const CheckpointLog&) = delete;
+
+  // Reads the complete records of an existing log (a torn last record is dropped). Throws
+  // std::invalid_argument if the log belongs to another configuration or grid.
+  static std::vector<std::pair<std::uint64_t, std::vector<double>>> load(const std::string& path,
+                                                                          std::uint64_t fingerprint,
+                                                                          std::uint64_t n_points, std::uint64_t width);
+  void append(std::uint64_t index, const double* values);
+  void sync();  // fflush + fsync: the batch is on disk
+
+ private:
+  std::FILE* f_ = nullptr;
+  std::uint64_t width_;
+  std::string path_;
+};
+
+// Progress on stderr (bar, rate, ETA) when it is a terminal and not silenced.
+class Progress {
+ public:
+  Progress(std::size_t total, std::size_t already_done, bool enabled);
+  void update(std::size_t done);
+  void finish();
+
+ private:
+  std::size_t total_, start_done_;
+  bool enabled_;
+  double t0_;
+};
+
+double wall_seconds();
+
+// Runs compute(i) for every i with done[i] == 0, in ascending batches, writing results[i] and
+// calling after_batch(indices) once per batch (from the calling thread).
+template <std::size_t K, class Compute, class AfterBatch>
+void run(std::vector<std::array<double, K>>& results, std::vector<char>& done, Compute&& compute, int threads,
+         std::size_t batch_size, AfterBatch&& after_batch) {
+  std::vector<std::size_t> todo;
+  for (std::size_t i = 0; i < done.size(); ++i)
+    if (!done[i]) todo.push_back(i);
+  for (std::size_t b = 0; b < todo.size(); b += batch_size) {
+    const std::size_t e = std::min(todo.size(), b + batch_size);
+    std::exception_ptr error;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+    for (std::size_t j = b; j < e; ++j) {
+      try {
+        results[todo[j]] = compute(todo[j]);
+      } catch (...) {
+#pragma omp critical(orbmaint_sweep_error)
+        if (!error) error = std::current_exception();
+      }
+    }
+    if (error) std::rethrow_exception(error);
+    std::vector<std::size_t> finished(todo.begin() + static_cast<long>(b), todo.begin() + static_cast<long>(e));
+    for (std::size_t i : finished) done[i] = 1;
+    after_batch(finished);
+  }
+}
+
+}  // namespace orbmaint::sweep
