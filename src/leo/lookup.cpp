@@ -54,6 +54,12 @@ double Pchip::operator()(double x) const {
   return eval_in(k, x);
 }
 
+struct LookupTable::Interpolants {
+  Pchip actband, fuel, fkt;
+};
+
+LookupTable::~LookupTable() = default;
+
 LookupTable::LookupTable(const Catalogue& c) : c_(c) {
   const CatalogueSpec& s = c.spec;
   band_order_.resize(s.n_band());
@@ -63,6 +69,12 @@ LookupTable::LookupTable(const Catalogue& c) : c_(c) {
   for (std::size_t a = 0; a < s.n_td; ++a) axis_td_.push_back(s.td[a * s.n_b * s.n_p]);
   for (std::size_t b = 0; b < s.n_b; ++b) axis_b_.push_back(s.bbar[b * s.n_p]);
   for (std::size_t p = 0; p < s.n_p; ++p) axis_p_.push_back(s.pbar[p]);
+  for (std::size_t config = 0; config < s.n_config(); ++config) {
+    index_.emplace(s.label[config], config);
+    rows_.push_back(row_of(config));
+    const Row& r = rows_.back();
+    interpolants_.push_back({Pchip(dr_sorted_, r.actband), Pchip(dr_sorted_, r.fuel), Pchip(dr_sorted_, r.fkt)});
+  }
 }
 
 LookupTable::Row LookupTable::row_of(std::size_t config) const {
@@ -77,11 +89,11 @@ LookupTable::Row LookupTable::row_of(std::size_t config) const {
   return r;
 }
 
-LookupAnswer LookupTable::solve(const Row& row, double band) const {
+LookupAnswer LookupTable::solve(const Row& row, const Interpolants& f, double band) const {
   LookupAnswer ans;
   const std::size_t n = dr_sorted_.size();
   if (n < 2) return ans;
-  const Pchip a(dr_sorted_, row.actband), fuel(dr_sorted_, row.fuel), fkt(dr_sorted_, row.fkt);
+  const Pchip &a = f.actband, &fuel = f.fuel, &fkt = f.fkt;
   for (std::size_t k = 0; k + 1 < n; ++k) {
     const double g0 = row.actband[k] - band, g1 = row.actband[k + 1] - band;
     if (g0 * g1 > 0.0) continue;
@@ -91,20 +103,30 @@ LookupAnswer LookupTable::solve(const Row& row, double band) const {
       ++ans.skipped_intervals;
       continue;
     }
-    // The interpolant is monotone on this interval: bisection finds its single crossing.
-    double lo = dr_sorted_[k], hi = dr_sorted_[k + 1];
-    double glo = g0;
-    for (int it = 0; it < 60 && hi - lo > 1e-16 * std::fmax(1e-300, std::fabs(hi)); ++it) {
-      const double mid = 0.5 * (lo + hi);
-      const double gm = a.eval_in(k, mid) - band;
-      if ((gm <= 0.0) == (glo <= 0.0) && gm != 0.0) {
-        lo = mid;
-        glo = gm;
-      } else {
-        hi = mid;
+    // The interpolant is monotone on this interval: it crosses the request once. Illinois regula
+    // falsi on the cubic converges in a handful of evaluations.
+    double lo = dr_sorted_[k], hi = dr_sorted_[k + 1], glo = g0, ghi = g1;
+    double dr = g0 == 0.0 ? lo : hi;
+    if (g0 != 0.0 && g1 != 0.0) {
+      int side = 0;
+      for (int it = 0; it < 100; ++it) {
+        dr = hi - ghi * (hi - lo) / (ghi - glo);
+        const double gm = a.eval_in(k, dr) - band;
+        if (gm == 0.0 || std::fabs(hi - lo) <= 4e-16 * std::fabs(hi)) break;
+        if ((gm < 0.0) == (glo < 0.0)) {
+          lo = dr;
+          glo = gm;
+          if (side == -1) ghi *= 0.5;
+          side = -1;
+        } else {
+          hi = dr;
+          ghi = gm;
+          if (side == +1) glo *= 0.5;
+          side = +1;
+        }
+        if (std::fabs(gm) <= 1e-15 * std::fabs(band)) break;
       }
     }
-    const double dr = g0 == 0.0 ? dr_sorted_[k] : (g1 == 0.0 ? dr_sorted_[k + 1] : 0.5 * (lo + hi));
     LookupSolution s;
     s.dr = dr;
     s.eth = -1.0 / (2.0 * (1.0 + dr));
@@ -123,12 +145,14 @@ LookupAnswer LookupTable::solve(const Row& row, double band) const {
 }
 
 LookupAnswer LookupTable::by_label(const std::string& label, double band) const {
-  const auto& labels = c_.spec.label;
-  const auto it = std::find(labels.begin(), labels.end(), label);
-  if (it == labels.end()) throw InvalidInput("label", "'" + label + "' is not a configuration of this catalogue");
-  const std::size_t config = static_cast<std::size_t>(it - labels.begin());
-  LookupAnswer ans = solve(row_of(config), band);
-  ans.cells = {label};
+  const auto it = index_.find(label);
+  if (it == index_.end()) throw InvalidInput("label", "'" + label + "' is not a configuration of this catalogue");
+  return by_config(it->second, band);
+}
+
+LookupAnswer LookupTable::by_config(std::size_t config, double band) const {
+  LookupAnswer ans = solve(rows_.at(config), interpolants_[config], band);
+  ans.cells = {c_.spec.label[config]};
   ans.weights = {1.0};
   return ans;
 }
@@ -174,7 +198,7 @@ LookupAnswer LookupTable::by_parameters(double td, double bbar, double pbar, dou
     if (w == 0.0) continue;
     const std::size_t a = (corner & 1) ? st.hi : st.lo, b = (corner & 2) ? sb.hi : sb.lo, p = (corner & 4) ? sp.hi : sp.lo;
     const std::size_t config = (a * s.n_b + b) * s.n_p + p;
-    const Row r = row_of(config);
+    const Row& r = rows_[config];
     for (std::size_t k = 0; k < nb; ++k) {
       row.actband[k] += w * r.actband[k];
       row.fuel[k] += w * r.fuel[k];
@@ -184,7 +208,8 @@ LookupAnswer LookupTable::by_parameters(double td, double bbar, double pbar, dou
     cells.cells.push_back(s.label[config]);
     cells.weights.push_back(w);
   }
-  LookupAnswer ans = solve(row, band);
+  const Interpolants f{Pchip(dr_sorted_, row.actband), Pchip(dr_sorted_, row.fuel), Pchip(dr_sorted_, row.fkt)};
+  LookupAnswer ans = solve(row, f, band);
   ans.cells = cells.cells;
   ans.weights = cells.weights;
   return ans;

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "leo/catalogue.hpp"
@@ -32,28 +33,6 @@ struct LookupAnswer {
 };
 
 // Loads nothing itself: built once from a Catalogue, then answers queries from memory.
-class LookupTable {
- public:
-  explicit LookupTable(const Catalogue& c);
-  // By configuration label ("234"); throws InvalidInput for an unknown label.
-  LookupAnswer by_label(const std::string& label, double band) const;
-  // By nondimensional parameters, interpolating between grid configurations; refuses outside it.
-  LookupAnswer by_parameters(double td, double bbar, double pbar, double band) const;
-  const Catalogue& catalogue() const { return c_; }
-
- private:
-  struct Row {
-    std::vector<double> actband, fuel, fkt;  // along dr ascending
-    std::vector<char> ok;
-  };
-  LookupAnswer solve(const Row& row, double band) const;
-  Row row_of(std::size_t config) const;
-  const Catalogue& c_;
-  std::vector<double> dr_sorted_;
-  std::vector<std::size_t> band_order_;  // band index of dr_sorted_[k]
-  std::vector<double> axis_td_, axis_b_, axis_p_;
-};
-
 // Piecewise cubic Hermite interpolation with Fritsch-Carlson slopes (monotone where the data are).
 class Pchip {
  public:
@@ -65,6 +44,35 @@ class Pchip {
 
  private:
   std::vector<double> x_, y_, d_;
+};
+
+class LookupTable {
+ public:
+  explicit LookupTable(const Catalogue& c);
+  // By configuration label ("234"); throws InvalidInput for an unknown label.
+  LookupAnswer by_label(const std::string& label, double band) const;
+  // By configuration index (label order of the catalogue).
+  LookupAnswer by_config(std::size_t config, double band) const;
+  // By nondimensional parameters, interpolating between grid configurations; refuses outside it.
+  LookupAnswer by_parameters(double td, double bbar, double pbar, double band) const;
+  const Catalogue& catalogue() const { return c_; }
+  ~LookupTable();
+
+ private:
+  struct Row {
+    std::vector<double> actband, fuel, fkt;  // along dr ascending
+    std::vector<char> ok;
+  };
+  struct Interpolants;  // the three PCHIPs of a row
+  LookupAnswer solve(const Row& row, const Interpolants& f, double band) const;
+  Row row_of(std::size_t config) const;
+  std::vector<Row> rows_;                  // every grid configuration, built once
+  std::vector<Interpolants> interpolants_;
+  std::unordered_map<std::string, std::size_t> index_;  // label -> configuration
+  const Catalogue& c_;
+  std::vector<double> dr_sorted_;
+  std::vector<std::size_t> band_order_;  // band index of dr_sorted_[k]
+  std::vector<double> axis_td_, axis_b_, axis_p_;
 };
 
 }  // namespace orbmaint::leo

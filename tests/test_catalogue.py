@@ -1,0 +1,185 @@
+#!/usr/bin/python3
+"""tests/test_catalogue.py: orbmaint catalogue and lookup as a user runs them.
+
+Checks the HDF5 layout through xarray (h5netcdf) and h5py, bit-identical results for 1 and 2
+threads and after kill -9 + --resume, refusal of a foreign checkpoint, bad-input exits, and the
+multi-valued lookup of configuration 234 (thesis section V.D, Figure 13).
+
+Usage: test_catalogue.py ORBMAINT_BINARY SOURCE_DIR
+"""
+import json
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+import h5py
+import numpy as np
+import xarray as xr
+
+BIN, SRC = sys.argv[1], sys.argv[2]
+DATA = os.path.join(SRC, "tests", "data")
+passed = failed = 0
+
+
+def check(cond, what):
+    global passed, failed
+    passed += bool(cond)
+    failed += not cond
+    if not cond:
+        print("FAIL:", what)
+
+
+def run(*args, **kw):
+    return subprocess.run([BIN, *args], capture_output=True, text=True, timeout=600, **kw)
+
+
+def datasets(path):
+    with h5py.File(path, "r") as f:
+        return {k: f[k][()] for k in f.keys()}
+
+
+def same_datasets(a, b):
+    da, db = datasets(a), datasets(b)
+    if da.keys() != db.keys():
+        return False
+    return all(np.array_equal(da[k], db[k], equal_nan=da[k].dtype.kind == "f") for k in da)
+
+
+tmp = tempfile.mkdtemp()
+small = os.path.join(DATA, "small-catalogue.json")
+
+# --- layout ---------------------------------------------------------------------------------
+out1 = os.path.join(tmp, "one.h5")
+p = run("catalogue", "--config", small, "--out", out1, "--threads", "1", "--quiet")
+check(p.returncode == 0, f"catalogue exit {p.returncode}: {p.stderr}")
+check(os.path.exists(out1) and not os.path.exists(out1 + ".checkpoint") and not os.path.exists(out1 + ".tmp"),
+      "only the final file remains")
+ds = xr.open_dataset(out1, engine="h5netcdf")
+check(dict(ds.sizes) == {"config": 8, "band": 9}, f"dims {dict(ds.sizes)}")
+for name in ["td", "bbar", "pbar", "label"]:
+    check(name in ds.coords and ds[name].dims == ("config",), f"coordinate {name} along config")
+for name in ["band_km", "dr", "eth"]:
+    check(name in ds.coords and ds[name].dims == ("band",), f"coordinate {name} along band")
+for name in ["actband", "r_min", "r_max", "fuel", "fkt_fuel", "burns", "slides", "thrust_time", "err_est", "status"]:
+    check(name in ds.data_vars and ds[name].dims == ("config", "band"), f"variable {name} (config, band)")
+    check("units" in ds[name].attrs and "long_name" in ds[name].attrs, f"{name} has units and long_name")
+for name in ["alpha_deg", "beta_bar", "orbits", "r_b_km", "law", "integrator", "tolerance", "orbmaint_version",
+             "config_json"]:
+    check(name in ds.attrs, f"root attribute {name}")
+check(list(ds.label.values[:3]) == ["111", "112", "121"], f"labels {list(ds.label.values[:3])}")
+# Table 1 conversions: B 150 kg/m^2 -> 2.403901513e4, Isp 1000 s -> 0.7902309754.
+check(abs(float(ds.bbar.values[0]) - 2.403901513e4) < 1e-9 and abs(float(ds.pbar.values[1]) - 0.7902309754) < 1e-15,
+      "Table 1 conversions")
+check(np.allclose(ds.dr.values, ds.band_km.values / 2 / 6638.137, rtol=1e-15), "dr = (b/2)/r_b")
+check(np.allclose(ds.actband.values, ds.r_max.values - ds.r_min.values, rtol=0, atol=1e-15), "actband = r_max - r_min")
+check(bool((ds.status.values[:, -1] == 1).all()), "dr = 0 is flagged ill_conditioned")
+check(ds.status.attrs.get("flag_meanings") == "ok ill_conditioned budget_exhausted decayed", "status flag_meanings")
+json.loads(ds.attrs["config_json"])
+ds.close()
+
+# --- thread count does not change a bit ----------------------------------------------------------
+out2 = os.path.join(tmp, "two.h5")
+p = run("catalogue", "--config", small, "--out", out2, "--threads", "2", "--quiet")
+check(p.returncode == 0 and same_datasets(out1, out2), "1 and 2 threads give identical datasets")
+
+# --- kill -9, then --resume: identical -----------------------------------------------------------
+big = os.path.join(tmp, "big.json")
+cfg = json.load(open(small))
+cfg["grid"]["td"] = [50, 75, 100, 250]
+cfg["orbits"] = 30.0
+json.dump(cfg, open(big, "w"))
+ref = os.path.join(tmp, "ref.h5")
+p = run("catalogue", "--config", big, "--out", ref, "--quiet")
+check(p.returncode == 0, f"reference run: {p.stderr}")
+killed = os.path.join(tmp, "killed.h5")
+proc = subprocess.Popen([BIN, "catalogue", "--config", big, "--out", killed, "--quiet", "--threads", "1",
+                         "--checkpoint-every", "4"])
+deadline = time.time() + 60
+while time.time() < deadline and (not os.path.exists(killed + ".checkpoint")
+                                  or os.path.getsize(killed + ".checkpoint") < 32 + 5 * 88):
+    time.sleep(0.02)
+proc.send_signal(signal.SIGKILL)
+proc.wait()
+check(not os.path.exists(killed), "no destination file after kill -9")
+check(os.path.exists(killed + ".checkpoint"), "checkpoint left after kill -9")
+p = run("catalogue", "--config", big, "--out", killed, "--quiet")
+check(p.returncode == 2 and "--resume" in p.stderr, f"existing checkpoint without --resume refused: {p.stderr!r}")
+p = run("catalogue", "--config", small, "--out", killed, "--resume", "--quiet")
+check(p.returncode == 2 and p.stderr.startswith("orbmaint: resume: checkpoint") and "different configuration" in p.stderr,
+      f"foreign checkpoint refused: {p.stderr!r}")
+p = run("catalogue", "--config", big, "--out", killed, "--resume", "--quiet")
+check(p.returncode == 0, f"resume exit {p.returncode}: {p.stderr}")
+check(same_datasets(ref, killed), "kill -9 + --resume gives datasets identical to an uninterrupted run")
+
+# --- bad input -------------------------------------------------------------------------------------
+def bad(cfg_obj, expected, extra=()):
+    path = os.path.join(tmp, "bad.json")
+    json.dump(cfg_obj, open(path, "w"))
+    out = os.path.join(tmp, "bad.h5")
+    p = run("catalogue", "--config", path, "--out", out, "--quiet", *extra)
+    check(p.returncode == 2, f"{expected}: exit {p.returncode}")
+    check(p.stderr == expected + "\n", f"stderr {p.stderr!r}, expected {expected!r}")
+    check(not os.path.exists(out) and not os.path.exists(out + ".checkpoint"), f"{expected}: nothing written")
+
+
+base = json.load(open(small))
+bad({**base, "orbitz": 5}, "orbmaint: config.orbitz: unknown key")
+bad({**base, "orbits": "many"}, "orbmaint: config.orbits: must be a number")
+bad({**base, "grid": {**base["grid"], "td": []}}, "orbmaint: config.grid.td: must not be empty")
+bad({**base, "grid": {**base["grid"], "b_kg_m2": [150, -3]}}, "orbmaint: config.grid.b_kg_m2[1]: must be > 0")
+bad({**base, "alpha_deg": 95}, "orbmaint: config.alpha_deg: must be a finite angle with |alpha| < 90 degrees "
+                               "(configuration 111)")
+bad({**base, "bands": {"band_km": {"start": 40, "stop": 0, "step": 3}}},
+    "orbmaint: config.bands.band_km.step: must divide stop - start into whole steps")
+p = run("catalogue", "--config", small, "--out", out1, "--quiet")
+check(p.returncode == 2 and p.stderr == f"orbmaint: out: '{out1}' exists: use --force to replace it\n",
+      f"existing output refused: {p.stderr!r}")
+p = run("catalogue", "--config", small, "--out", "/nonexistent-dir/x.h5", "--quiet")
+check(p.returncode == 2 and "does not exist or is not writable" in p.stderr, f"unwritable: {p.stderr!r}")
+
+# --- lookup: configuration 234 is multi-valued (thesis Figure 13) ------------------------------------
+c234 = os.path.join(tmp, "c234.h5")
+p = run("catalogue", "--config", os.path.join(DATA, "catalogue-234.json"), "--out", c234, "--quiet")
+check(p.returncode == 0, f"catalogue 234: {p.stderr}")
+p = run("lookup", "--catalogue", c234, "--label", "111", "--band", "0.0086", "--verify", "--json")
+check(p.returncode == 0, f"lookup exit {p.returncode}: {p.stderr}")
+ans = json.loads(p.stdout)
+sols = ans["solutions"]
+check(len(sols) == 3, f"three solutions at band 0.0086, got {len(sols)}")
+check([s["fuel"] for s in sols] == sorted(s["fuel"] for s in sols), "sorted by fuel")
+check(sols and sols[0]["most_fuel_efficient"] and not any(s["most_fuel_efficient"] for s in sols[1:]), "best marked")
+for s in sols:
+    check(abs(s["actband"] - 0.0086) < 1e-12, f"predicted ACTBAND {s['actband']}")
+    check(abs(s["eth"] + 1 / (2 * (1 + s["dr"]))) < 1e-15, "E_th on the ordered-band line")
+    check(min(s["grid_dr"]) <= s["dr"] <= max(s["grid_dr"]), "solution inside its grid interval")
+    check(abs(s["verified_rel_error"]) < 2e-3, f"verified band within interpolation error: {s['verified_rel_error']}")
+# Every solution lies in an interval where the catalogue's own values straddle the request.
+with h5py.File(c234) as f:
+    a, dr = f["actband"][0, :], f["dr"][()]
+order = np.argsort(dr)
+a, dr = a[order], dr[order]
+straddles = sum(1 for k in range(len(a) - 2) if (a[k] - 0.0086) * (a[k + 1] - 0.0086) <= 0)  # last point: dr = 0
+check(straddles == len(sols), f"one solution per straddling interval ({straddles})")
+p = run("lookup", "--catalogue", c234, "--label", "111", "--band", "0.0086", "--refine", "--json")
+ref_sols = json.loads(p.stdout)["solutions"]
+check(all(s.get("refine_status") == "converged" and abs(s["refined_rel_error"]) <= 1e-9 for s in ref_sols),
+      f"refine converges to 1e-9: {[s.get('refine_status') for s in ref_sols]}")
+p = run("lookup", "--catalogue", c234, "--label", "999", "--band", "0.0086")
+check(p.returncode == 2 and p.stderr == "orbmaint: label: '999' is not a configuration of this catalogue\n",
+      f"unknown label: {p.stderr!r}")
+p = run("lookup", "--catalogue", os.path.join(tmp, "none.h5"), "--label", "111", "--band", "0.0086")
+check(p.returncode == 2 and "cannot read" in p.stderr, f"missing catalogue: {p.stderr!r}")
+
+# Off-grid: between the small catalogue's configurations; outside it refused.
+p = run("lookup", "--catalogue", out1, "--td", "85", "--bbar", "30000", "--pbar", "1.2", "--band", "0.005", "--json")
+check(p.returncode == 0, f"off-grid lookup: {p.stderr}")
+ans = json.loads(p.stdout)
+check(len(ans["cells"]) == 8 and abs(sum(ans["weights"]) - 1) < 1e-12, f"8 cells, weights sum to 1: {ans['cells']}")
+p = run("lookup", "--catalogue", out1, "--td", "600", "--bbar", "30000", "--pbar", "1.2", "--band", "0.005")
+check(p.returncode == 2 and p.stderr.startswith("orbmaint: td: outside the catalogue's grid"), f"outside: {p.stderr!r}")
+
+print(f"{passed} passed, {failed} failed")
+sys.exit(1 if failed else 0)
