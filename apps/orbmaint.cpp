@@ -92,16 +92,16 @@ int run_catalogue(const std::string& config, const orbmaint::leo::BuildOptions& 
   const std::size_t n = cat.points.size();
   if (as_json) {
     json out = {{"out", opt.out}, {"configs", spec.n_config()}, {"bands", spec.n_band()}, {"points", n},
-                {"seconds", dt}, {"max_err_est_ok", worst_err},
+                {"seconds", dt}, {"max_err_est_ok", spec.error_estimate ? json(worst_err) : json(nullptr)},
                 {"status", {{"ok", counts[0]}, {"ill_conditioned", counts[1]}, {"budget_exhausted", counts[2]},
                             {"decayed", counts[3]}}}};
     std::cout << out.dump(2) << "\n";
   } else {
     std::printf("orbmaint catalogue: %zu configurations x %zu bands = %zu points in %.2f s -> %s\n", spec.n_config(),
                 spec.n_band(), n, dt, opt.out.c_str());
-    std::printf("  status: %ld ok, %ld ill_conditioned, %ld budget_exhausted, %ld decayed; largest err_est "
-                "among ok points %.2e\n",
-                counts[0], counts[1], counts[2], counts[3], worst_err);
+    std::printf("  status: %ld ok, %ld ill_conditioned, %ld budget_exhausted, %ld decayed\n", counts[0], counts[1],
+                counts[2], counts[3]);
+    if (spec.error_estimate) std::printf("  largest err_est among ok points: %.2e (relative ACTBAND)\n", worst_err);
   }
   return 0;
 }
