@@ -19,6 +19,7 @@
 
 #include "config.hpp"
 #include "leo/catalogue.hpp"
+#include "leo/cvode_sliding.hpp"
 #include "leo/lookup.hpp"
 #include "orbmaint/leo/simulate.hpp"
 #include "sweep.hpp"
@@ -61,7 +62,7 @@ int run_simulate(const std::string& config, const std::string& legacy, const jso
     spec.resolved.erase("print_interval");
     spec.inputs.erase("print_interval");
   }
-  const leo::Result r = leo::simulate(spec.problem, spec.options);
+  const leo::Result r = leo::run_trajectory(spec.problem, spec.options);
   if (!series.empty()) io::write_series_csv(series, r);
   if (as_json) {
     json out = io::result_to_json(r, spec.inputs, spec.resolved);
@@ -121,7 +122,7 @@ double simulate_band(const orbmaint::leo::CatalogueSpec& spec, double td, double
   p.sc.pbar = pbar;
   p.dr = dr;
   p.eth = -1.0 / (2.0 * (1.0 + dr));
-  return simulate(p, spec.options).actband;
+  return run_trajectory(p, spec.options).actband;
 }
 
 int run_lookup(const LookupRequest& q) {
@@ -257,7 +258,7 @@ int main(int argc, char** argv) {
       {"--band-km", "band_km", "ordered band, km: sets dr = (band/2)/r_b and E_th = -1/(2(1+dr))"},
       {"--rb-km", "rb_km", "base radius r_b for --band-km, km [6638.137]"},
       {"--orbits", "orbits", "length of run, orbits (2*pi t_b each) [50]"},
-      {"--tol", "tol", "dopri5 relative and absolute tolerance [1e-12]"},
+      {"--tol", "tol", "dopri5/cvode relative and absolute tolerance [1e-12]"},
       {"--steps-per-orbit", "steps_per_orbit", "rk4 and legacy fixed steps per orbit (legacy STEP = 1/this) [5000]"},
       {"--print-interval", "print_interval", "series record interval, orbits [0.1 with --series]"},
       {"--decay-floor", "decay_floor", "sliding: stop with status decayed below this radius, r_b [0.985]"},
@@ -268,8 +269,8 @@ int main(int argc, char** argv) {
   CLI::Option* o_events = sim->add_option("--max-events", max_events, "budget of located events [1e6]");
   CLI::Option* o_law = sim->add_option("--law", law, "control law: sliding (continuous-time limit, default) or "
                                                      "legacy (the 1994 program step by step)");
-  CLI::Option* o_int = sim->add_option("--integrator", integrator, "sliding-law integrator: dopri5 (adaptive, "
-                                                                   "default) or rk4 (fixed step)");
+  CLI::Option* o_int = sim->add_option("--integrator", integrator, "sliding-law integrator: dopri5 (adaptive "
+                                                                   "Runge-Kutta, default), rk4 (fixed step), cvode (SUNDIALS Adams) or cvode-bdf");
   sim->add_option("--series", series, "write the time series (ORBPAR+ORBEL+ORBETC columns) to this CSV file");
   sim->add_flag("--json", as_json, "print one JSON object instead of the text summary");
 

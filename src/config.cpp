@@ -249,14 +249,13 @@ RunSpec resolve(const json& merged_in) {
   }
   if (merged.contains("integrator")) {
     const std::string in = merged.at("integrator").get<std::string>();
-    if (in == "dopri5") o.integrator = leo::IntegratorKind::dopri5;
-    else if (in == "rk4") o.integrator = leo::IntegratorKind::rk4;
-    else throw InvalidInput("integrator", "must be dopri5 or rk4, not '" + in + "'");
+    if (!leo::parse_integrator(in, o.integrator))
+      throw InvalidInput("integrator", "must be dopri5, rk4, cvode or cvode-bdf, not '" + in + "'");
   }
   leo::validate(p, o);
 
   // Every number the run used, nondimensional.
-  const bool fixed_step = o.law == leo::Law::legacy || o.integrator == leo::IntegratorKind::rk4;
+  const bool fixed_step = o.law == leo::Law::legacy || !leo::uses_tolerance(o.integrator);
   json& r = spec.resolved;
   r = {{"td", p.sc.td},     {"bbar", p.sc.bbar},   {"pbar", p.sc.pbar}, {"beta_bar", p.sc.beta_bar},
        {"alpha_deg", p.sc.alpha_deg}, {"r0", p.r0}, {"m0", p.m0},      {"dr", p.dr},

@@ -10,7 +10,7 @@
 #include <unistd.h>
 
 #include "h5file.hpp"
-#include "orbmaint/leo/simulate.hpp"
+#include "leo/cvode_sliding.hpp"
 #include "orbmaint/version.hpp"
 #include "sweep.hpp"
 
@@ -126,9 +126,8 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
   r["law"] = to_string(s.options.law);
   if (j.contains("integrator")) {
     const std::string in = j["integrator"].is_string() ? j["integrator"].get<std::string>() : "";
-    if (in == "dopri5") s.options.integrator = IntegratorKind::dopri5;
-    else if (in == "rk4") s.options.integrator = IntegratorKind::rk4;
-    else throw InvalidInput(where + ".integrator", "must be dopri5 or rk4");
+    if (!parse_integrator(in, s.options.integrator))
+      throw InvalidInput(where + ".integrator", "must be dopri5, rk4, cvode or cvode-bdf");
   }
   r["integrator"] = to_string(s.options.integrator);
   if (j.contains("trust")) {
@@ -223,7 +222,7 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
 
 PointRecord compute_point(const CatalogueSpec& spec, std::size_t config, std::size_t band) {
   const Problem p = spec.problem(config, band);
-  const Result r = simulate(p, spec.options);
+  const Result r = run_trajectory(p, spec.options);
   PointRecord rec{};
   rec[kActband] = r.actband;
   rec[kRmin] = r.r_min;
@@ -244,13 +243,13 @@ PointRecord compute_point(const CatalogueSpec& spec, std::size_t config, std::si
     tight.tol = std::fmax(spec.options.tol / 100.0, 1e-15);
     tight.steps_per_orbit = std::fmin(spec.options.steps_per_orbit * 4.0, 1e7);
     tight.max_steps *= 4;
-    const Result t = simulate(p, tight);
+    const Result t = run_trajectory(p, tight);
     rec[kErrEst] = r.actband == 0.0 ? std::fabs(t.actband) : relative(r.actband, t.actband);
   }
   if (status == kOk && spec.conditioning) {
     Problem q = p;
     q.r_perturbation = 1e-12;
-    const Result c = simulate(q, spec.options);
+    const Result c = run_trajectory(q, spec.options);
     if (relative(c.actband, r.actband) > 1e-6 || c.status != r.status) status = kIllConditioned;
   }
   rec[kStatus] = status;
@@ -305,8 +304,8 @@ void write_catalogue(const std::string& path, const CatalogueSpec& spec, const s
   f.set_attribute("/", "r_b_km", spec.rb_km);
   f.set_attribute("/", "law", to_string(spec.options.law));
   f.set_attribute("/", "integrator", to_string(spec.options.integrator));
-  f.set_attribute("/", "tolerance", spec.options.integrator == IntegratorKind::dopri5 ? spec.options.tol
-                                                                                         : 1.0 / spec.options.steps_per_orbit);
+  f.set_attribute("/", "tolerance", uses_tolerance(spec.options.integrator) ? spec.options.tol
+                                                                             : 1.0 / spec.options.steps_per_orbit);
   f.set_attribute("/", "orbmaint_version", kVersion);
   f.set_attribute("/", "config_json", spec.resolved.dump());
   f.flush();

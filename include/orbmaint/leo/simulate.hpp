@@ -5,6 +5,9 @@
 // can be handed to propagate_sliding directly.
 #pragma once
 
+#include <stdexcept>
+#include <string>
+
 #include "orbmaint/dopri5.hpp"
 #include "orbmaint/leo/legacy.hpp"
 #include "orbmaint/leo/sliding.hpp"
@@ -22,6 +25,9 @@ inline Result simulate(const Problem& p, const Options& o) {
     Rk4 integ(kTwoPi / o.steps_per_orbit);
     return propagate_sliding(p, o, integ, 1);
   }
+  if (o.integrator != IntegratorKind::dopri5)
+    throw std::invalid_argument("simulate: integrator " + std::string(to_string(o.integrator)) +
+                                " needs the compiled library (orbmaint::leo::run_trajectory)");
   Dopri5 integ(o.tol);
   return propagate_sliding(p, o, integ, kDopri5SamplesPerStep);
 }

@@ -1,14 +1,7 @@
-// orbmaint/leo/sliding.hpp: the continuous-time single-burn law as a hybrid system with located switches.
+// orbmaint/leo/sliding.hpp: the continuous-time single-burn law on a Runge-Kutta stepper, with
+// every switch located on the dense output.
 //
-// Modes (NOTES.md section 3), with r_th = r0 - dr and T_cap = TD * D0:
-//   COAST  T = 0.      -> BURN  when r falls to r_th with E < E_th
-//                      -> SLIDE when E falls to E_th with r <= r_th
-//   BURN   T = T_cap.  -> COAST when E rises to E_th with r > r_th, else -> SLIDE
-//   SLIDE  T = T_eq,   the thrust that holds E = E_th: T_eq = D*v / (rdot*sin(alpha) + r*thetadot*cos(alpha))
-//                      -> COAST when r rises strictly above r_th
-//                      -> BURN  when T_eq would exceed T_cap (the arc cannot be held)
-// This is the step -> 0 limit of the 1994 rule ("on while r <= r_th and E <= E_th, off at E >= E_th"),
-// which chatters in discrete time. Extrema of r are located as roots of rdot, so
+// The modes and switch rules are in hybrid.hpp. Extrema of r are located as roots of rdot, so
 // ACTBAND = max r - min r (over those, the start and the end) is exact to the integration accuracy.
 //
 // Event handling on each accepted step: the switch functions are sampled on the dense output;
@@ -24,100 +17,10 @@
 #include <cmath>
 #include <limits>
 
-#include "orbmaint/leo/model.hpp"
-#include "orbmaint/leo/problem.hpp"
-#include "orbmaint/leo/result.hpp"
+#include "orbmaint/leo/hybrid.hpp"
 #include "orbmaint/root.hpp"
 
 namespace orbmaint::leo {
-
-enum class Mode { coast, burn, slide };
-
-inline const char* to_string(Mode m) {
-  return m == Mode::coast ? "coast" : (m == Mode::burn ? "burn" : "slide");
-}
-
-namespace detail {
-
-// Switch functions, all evaluated on one state.
-enum Switch : int { kSwRadius, kSwEnergy, kSwRdot, kSwSaturation, kSwFloor, kSwCount };
-using Values = std::array<double, kSwCount>;
-
-// Which side of zero counts as "after the switch", including or excluding zero.
-enum class Crossing { none, down_incl, down_strict, up_incl, up_strict };
-
-inline bool is_post(Crossing c, double g) {
-  switch (c) {
-    case Crossing::down_incl: return g <= 0.0;
-    case Crossing::down_strict: return g < 0.0;
-    case Crossing::up_incl: return g >= 0.0;
-    case Crossing::up_strict: return g > 0.0;
-    default: return false;
-  }
-}
-
-// The switch functions a mode watches and in which direction (rdot is handled on its own).
-inline Crossing watched(Mode m, int sw) {
-  if (sw == kSwFloor) return Crossing::down_strict;
-  switch (m) {
-    case Mode::coast:
-      return (sw == kSwRadius || sw == kSwEnergy) ? Crossing::down_incl : Crossing::none;
-    case Mode::burn:
-      return sw == kSwEnergy ? Crossing::up_incl : Crossing::none;
-    case Mode::slide:
-      return sw == kSwRadius ? Crossing::up_strict : (sw == kSwSaturation ? Crossing::down_strict : Crossing::none);
-  }
-  return Crossing::none;
-}
-
-class HybridLeo {
- public:
-  HybridLeo(const Problem& p, const Options& o)
-      : p_(p), o_(o), axis_(p.sc.alpha_deg), r_th_(p.r0 - p.dr) {
-    d0_ = drag_at(p.sc, leo::initial_state(p)).drag;
-    t_cap_ = p.sc.td * d0_;
-  }
-
-  double thrust(Mode m, const State& x, const DragPoint& dp) const {
-    if (m == Mode::coast) return 0.0;
-    if (m == Mode::burn) return t_cap_;
-    return std::min(holding_thrust(axis_, x, dp), t_cap_);
-  }
-
-  State rhs(Mode m, const State& x) const {
-    const DragPoint dp = drag_at(p_.sc, x);
-    return derivatives(p_.sc, axis_, x, dp, thrust(m, x, dp));
-  }
-
-  // All switch values. The saturation margin T_cap*along - D*v is the only one that needs the
-  // density (an exp); with_saturation = false leaves it 0 for modes that do not watch it.
-  Values switches(const State& x, bool with_saturation = true) const {
-    const double v = std::sqrt(x[kRdot] * x[kRdot] + (x[kR] * x[kThetadot]) * (x[kR] * x[kThetadot]));
-    double margin = 0.0;
-    if (with_saturation) {
-      const DragPoint dp = drag_at(p_.sc, x);
-      const double along = x[kRdot] * axis_.sin_alpha + x[kR] * x[kThetadot] * axis_.cos_alpha;
-      margin = t_cap_ * along - dp.drag * dp.v;
-    }
-    return {x[kR] - r_th_, specific_energy(v, x[kR]) - p_.eth, x[kRdot], margin, x[kR] - o_.decay_floor};
-  }
-
-  bool holdable(const State& x) const { return switches(x)[kSwSaturation] >= 0.0; }
-
-  double r_th() const { return r_th_; }
-  double d0() const { return d0_; }
-  double thrust_cap() const { return t_cap_; }
-  const Problem& problem() const { return p_; }
-  const Options& options() const { return o_; }
-
- private:
-  Problem p_;
-  Options o_;
-  ThrustAxis axis_;
-  double r_th_, d0_ = 0.0, t_cap_ = 0.0;
-};
-
-}  // namespace detail
 
 template <class Integrator>
 Result propagate_sliding(const Problem& p, const Options& o, Integrator& integ, int samples_per_step) {
@@ -128,41 +31,23 @@ Result propagate_sliding(const Problem& p, const Options& o, Integrator& integ, 
   const double pbar_d0 = p.sc.pbar * sys.d0();
 
   Result res;
+  ModeLog log(res);
   Mode mode = Mode::coast;
   auto f = [&](const State& x) { return sys.rhs(mode, x); };
+  auto change_mode = [&](Mode next, double t) {
+    log.change(next, t);
+    mode = next;
+  };
 
   State x = initial_state(p);
   res.r_min = res.r_max = x[kR];
-  double mode_start = 0.0;
   // Switches that may not fire until seen back on their pre side: the one that fired last, and E
   // on entering COAST (E has just been held at or cut off at E_th and only falls from there, so its
   // round-off sign must not count as "E falls to E_th").
   unsigned disarmed = 0;
   auto disarm = [&](int sw) { disarmed |= 1u << sw; };
   auto is_disarmed = [&](int sw) { return (disarmed >> sw) & 1u; };
-
-  // Mode entry used by every switch: counts burns and slides, keeps thrusting and sliding time.
-  auto change_mode = [&](Mode next, double t) {
-    if (mode != Mode::coast) {
-      res.thrust_time += t - mode_start;
-      res.arcs.push_back({mode_start, t, mode == Mode::slide});
-    }
-    if (mode == Mode::slide) res.slide_time += t - mode_start;
-    if (next == Mode::burn && mode == Mode::coast) ++res.burns;
-    if (next == Mode::slide) ++res.slides;
-    mode = next;
-    mode_start = t;
-  };
-  // Thrust comes on (the 1994 on-condition holds): full thrust below E_th, else hold E_th if possible.
-  auto thrust_on = [&](const State& xs, double t) {
-    const Values g = sys.switches(xs);
-    change_mode(g[kSwEnergy] < 0.0 || !(g[kSwSaturation] >= 0.0) ? Mode::burn : Mode::slide, t);
-  };
-
-  {  // Initial mode by the same rule: only dr = 0 starts on the threshold.
-    const Values g = sys.switches(x);
-    if (g[kSwRadius] <= 0.0 && g[kSwEnergy] <= 0.0) thrust_on(x, 0.0);
-  }
+  if (const Mode m0 = initial_mode(sys.switches(x)); m0 != Mode::coast) change_mode(m0, 0.0);
 
   // Series output at fixed times k * print_interval orbits, on the accurate state.
   const double print_dt = kTwoPi * o.print_interval;
@@ -254,27 +139,13 @@ Result propagate_sliding(const Problem& p, const Options& o, Integrator& integ, 
           }
         }
         ++res.events;
-        if (sw == kSwFloor) {
+        const Transition tr = on_crossing(mode, sw, gc);
+        if (tr == Transition::ignore) continue;  // e.g. r at r_th with E above E_th: keep coasting
+        if (tr == Transition::decayed) {
           res.status = Status::decayed;
           stop = true;
-        } else if (mode == Mode::coast && sw == kSwRadius) {
-          if (!(gc[kSwEnergy] <= 0.0)) continue;  // above E_th: the on-condition fails, keep coasting
-          thrust_on(xc, tc);
-        } else if (mode == Mode::coast && sw == kSwEnergy) {
-          if (!(gc[kSwRadius] <= 0.0)) continue;  // above r_th: nothing to do yet
-          change_mode(gc[kSwSaturation] >= 0.0 ? Mode::slide : Mode::burn, tc);
-        } else if (mode == Mode::burn && sw == kSwEnergy) {
-          if (gc[kSwRadius] > 0.0) {
-            change_mode(Mode::coast, tc);
-          } else if (gc[kSwSaturation] >= 0.0) {
-            change_mode(Mode::slide, tc);
-          } else {
-            continue;  // E reached E_th but cannot be held there: thrust stays on
-          }
-        } else if (mode == Mode::slide && sw == kSwRadius) {
-          change_mode(Mode::coast, tc);
-        } else if (mode == Mode::slide && sw == kSwSaturation) {
-          change_mode(Mode::burn, tc);
+        } else {
+          change_mode(target_mode(tr), tc);
         }
         switched = true;
         t_sw = tc;
@@ -334,7 +205,7 @@ Result propagate_sliding(const Problem& p, const Options& o, Integrator& integ, 
   if (!stop) res.t_end = integ.t1();
   if (!stop) x = integ.x1();
   note_extremum(x[kR]);
-  change_mode(Mode::coast, res.t_end);  // closes the running mode's time and arc
+  log.close(res.t_end);  // closes the running mode's time and arc
   res.actband = res.r_max - res.r_min;
   res.fuel = p.m0 - x[kMass];
   res.fkt_fuel = pbar_d0 * res.t_end;

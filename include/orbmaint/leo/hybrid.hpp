@@ -1,0 +1,180 @@
+// orbmaint/leo/hybrid.hpp: the single-burn law as a hybrid system: modes, switch functions, rules.
+//
+// Modes (NOTES.md section 3), with r_th = r0 - dr and T_cap = TD * D0:
+//   COAST  T = 0.      -> BURN  when r falls to r_th with E < E_th
+//                      -> SLIDE when E falls to E_th with r <= r_th
+//   BURN   T = T_cap.  -> COAST when E rises to E_th with r > r_th, else -> SLIDE
+//   SLIDE  T = T_eq,   the thrust that holds E = E_th: T_eq = D*v / (rdot*sin(alpha) + r*thetadot*cos(alpha))
+//                      -> COAST when r rises strictly above r_th
+//                      -> BURN  when T_eq would exceed T_cap (the arc cannot be held)
+// This is the step -> 0 limit of the 1994 rule ("on while r <= r_th and E <= E_th, off at E >= E_th").
+// The propagators (sliding.hpp for the Runge-Kutta steppers, src/leo/cvode_sliding.cpp for CVODE)
+// locate the crossings; what a crossing does is decided here, once.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "orbmaint/leo/model.hpp"
+#include "orbmaint/leo/problem.hpp"
+#include "orbmaint/leo/result.hpp"
+
+namespace orbmaint::leo {
+
+enum class Mode { coast, burn, slide };
+
+inline const char* to_string(Mode m) {
+  return m == Mode::coast ? "coast" : (m == Mode::burn ? "burn" : "slide");
+}
+
+namespace detail {
+
+// Switch functions, all evaluated on one state.
+enum Switch : int { kSwRadius, kSwEnergy, kSwRdot, kSwSaturation, kSwFloor, kSwCount };
+using Values = std::array<double, kSwCount>;
+
+// Which side of zero counts as "after the switch", including or excluding zero.
+enum class Crossing { none, down_incl, down_strict, up_incl, up_strict };
+
+inline bool is_post(Crossing c, double g) {
+  switch (c) {
+    case Crossing::down_incl: return g <= 0.0;
+    case Crossing::down_strict: return g < 0.0;
+    case Crossing::up_incl: return g >= 0.0;
+    case Crossing::up_strict: return g > 0.0;
+    default: return false;
+  }
+}
+
+// The switch functions a mode watches and in which direction (rdot is handled on its own).
+inline Crossing watched(Mode m, int sw) {
+  if (sw == kSwFloor) return Crossing::down_strict;
+  switch (m) {
+    case Mode::coast:
+      return (sw == kSwRadius || sw == kSwEnergy) ? Crossing::down_incl : Crossing::none;
+    case Mode::burn:
+      return sw == kSwEnergy ? Crossing::up_incl : Crossing::none;
+    case Mode::slide:
+      return sw == kSwRadius ? Crossing::up_strict : (sw == kSwSaturation ? Crossing::down_strict : Crossing::none);
+  }
+  return Crossing::none;
+}
+
+class HybridLeo {
+ public:
+  HybridLeo(const Problem& p, const Options& o)
+      : p_(p), o_(o), axis_(p.sc.alpha_deg), r_th_(p.r0 - p.dr) {
+    d0_ = drag_at(p.sc, leo::initial_state(p)).drag;
+    t_cap_ = p.sc.td * d0_;
+  }
+
+  double thrust(Mode m, const State& x, const DragPoint& dp) const {
+    if (m == Mode::coast) return 0.0;
+    if (m == Mode::burn) return t_cap_;
+    return std::min(holding_thrust(axis_, x, dp), t_cap_);
+  }
+
+  State rhs(Mode m, const State& x) const {
+    const DragPoint dp = drag_at(p_.sc, x);
+    return derivatives(p_.sc, axis_, x, dp, thrust(m, x, dp));
+  }
+
+  // All switch values. The saturation margin T_cap*along - D*v is the only one that needs the
+  // density (an exp); with_saturation = false leaves it 0 for modes that do not watch it.
+  Values switches(const State& x, bool with_saturation = true) const {
+    const double v = std::sqrt(x[kRdot] * x[kRdot] + (x[kR] * x[kThetadot]) * (x[kR] * x[kThetadot]));
+    double margin = 0.0;
+    if (with_saturation) {
+      const DragPoint dp = drag_at(p_.sc, x);
+      const double along = x[kRdot] * axis_.sin_alpha + x[kR] * x[kThetadot] * axis_.cos_alpha;
+      margin = t_cap_ * along - dp.drag * dp.v;
+    }
+    return {x[kR] - r_th_, specific_energy(v, x[kR]) - p_.eth, x[kRdot], margin, x[kR] - o_.decay_floor};
+  }
+
+  bool holdable(const State& x) const { return switches(x)[kSwSaturation] >= 0.0; }
+
+  double r_th() const { return r_th_; }
+  double d0() const { return d0_; }
+  double thrust_cap() const { return t_cap_; }
+  const Problem& problem() const { return p_; }
+  const Options& options() const { return o_; }
+
+ private:
+  Problem p_;
+  Options o_;
+  ThrustAxis axis_;
+  double r_th_, d0_ = 0.0, t_cap_ = 0.0;
+};
+
+// What a located crossing of switch `sw` does in `mode`, judged on the switch values `g` at the
+// crossing (the rules of the banner, shared by every integrator).
+enum class Transition { ignore, to_coast, to_burn, to_slide, decayed };
+
+inline Transition on_crossing(Mode mode, int sw, const Values& g) {
+  if (sw == kSwFloor) return Transition::decayed;
+  const bool holdable = g[kSwSaturation] >= 0.0;
+  switch (mode) {
+    case Mode::coast:
+      if (sw == kSwRadius) {  // r fell to r_th: the on-condition needs E <= E_th too
+        if (!(g[kSwEnergy] <= 0.0)) return Transition::ignore;
+        return (g[kSwEnergy] < 0.0 || !holdable) ? Transition::to_burn : Transition::to_slide;
+      }
+      if (sw == kSwEnergy) {  // E fell to E_th: matters only at or below r_th
+        if (!(g[kSwRadius] <= 0.0)) return Transition::ignore;
+        return holdable ? Transition::to_slide : Transition::to_burn;
+      }
+      break;
+    case Mode::burn:
+      if (sw == kSwEnergy) {  // E reached E_th: off above r_th, else hold it if the thrust can
+        if (g[kSwRadius] > 0.0) return Transition::to_coast;
+        return holdable ? Transition::to_slide : Transition::ignore;
+      }
+      break;
+    case Mode::slide:
+      if (sw == kSwRadius) return Transition::to_coast;
+      if (sw == kSwSaturation) return Transition::to_burn;
+      break;
+  }
+  return Transition::ignore;
+}
+
+inline Mode target_mode(Transition t) {
+  return t == Transition::to_coast ? Mode::coast : (t == Transition::to_burn ? Mode::burn : Mode::slide);
+}
+
+// The mode at the start, by the same on-condition (only dr = 0 starts on the threshold).
+inline Mode initial_mode(const Values& g) {
+  if (g[kSwRadius] <= 0.0 && g[kSwEnergy] <= 0.0)
+    return (g[kSwEnergy] < 0.0 || !(g[kSwSaturation] >= 0.0)) ? Mode::burn : Mode::slide;
+  return Mode::coast;
+}
+
+// Counts, times and arcs of the modes, written into a Result as the run goes.
+class ModeLog {
+ public:
+  explicit ModeLog(Result& r) : r_(r) {}
+  Mode mode() const { return mode_; }
+  void change(Mode next, double t) {
+    if (mode_ != Mode::coast) {
+      r_.thrust_time += t - start_;
+      r_.arcs.push_back({start_, t, mode_ == Mode::slide});
+    }
+    if (mode_ == Mode::slide) r_.slide_time += t - start_;
+    if (next == Mode::burn && mode_ == Mode::coast) ++r_.burns;
+    if (next == Mode::slide) ++r_.slides;
+    mode_ = next;
+    start_ = t;
+  }
+  void close(double t) { change(Mode::coast, t); }
+
+ private:
+  Result& r_;
+  Mode mode_ = Mode::coast;
+  double start_ = 0.0;
+};
+
+}  // namespace detail
+
+}  // namespace orbmaint::leo
