@@ -26,3 +26,10 @@ if(ORBMAINT_INSTALL)
                    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/find-package-work
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/find-package/run.cmake)
 endif()
+
+# The benchmark's quick mode runs in CI (a few seconds) and its plot is drawn from the CSV.
+if(ORBMAINT_BUILD_BENCH)
+  add_test(NAME bench_quick
+           COMMAND ${CMAKE_COMMAND} -E env sh -c
+                   "$<TARGET_FILE:orbmaint_bench_integrators> --quick --csv work_precision_quick.csv && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/plot_work_precision.py work_precision_quick.csv work_precision_quick.png")
+endif()
