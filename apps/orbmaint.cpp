@@ -45,7 +45,7 @@ std::string directory_of(const std::string& path) {
 }
 
 int run_simulate(const std::string& config, const std::string& legacy, const json& flags, const std::string& series,
-                 bool as_json) {
+                 const std::string& arcs, bool as_json) {
   using namespace orbmaint;
   json merged = json::object();
   if (!legacy.empty()) merged = io::merge_layers(merged, io::normalise_layer(io::read_legacy_input(legacy), "legacy-input"));
@@ -62,11 +62,15 @@ int run_simulate(const std::string& config, const std::string& legacy, const jso
     spec.resolved.erase("print_interval");
     spec.inputs.erase("print_interval");
   }
+  if (!arcs.empty() && ::access(directory_of(arcs).c_str(), W_OK) != 0)
+    throw leo::InvalidInput("arcs", "directory of '" + arcs + "' does not exist or is not writable");
   const leo::Result r = leo::run_trajectory(spec.problem, spec.options);
   if (!series.empty()) io::write_series_csv(series, r);
+  if (!arcs.empty()) io::write_arcs_csv(arcs, r);
   if (as_json) {
     json out = io::result_to_json(r, spec.inputs, spec.resolved);
     if (!series.empty()) out["series"] = series;
+    if (!arcs.empty()) out["arcs"] = arcs;
     std::cout << out.dump(2) << "\n";
   } else {
     std::cout << io::result_to_text(r, spec.resolved);
@@ -238,7 +242,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   CLI::App* sim = app.add_subcommand("simulate", "Propagate one trajectory under the single-burn control law");
-  std::string config, legacy, series;
+  std::string config, legacy, series, arcs;
   bool as_json = false;
   std::string law, integrator;
   sim->add_option("--config", config, "JSON run file (keys as the flags below, with _ for -; or a "
@@ -272,6 +276,7 @@ int main(int argc, char** argv) {
   CLI::Option* o_int = sim->add_option("--integrator", integrator, "sliding-law integrator: dopri5 (adaptive "
                                                                    "Runge-Kutta, default), rk4 (fixed step), cvode (SUNDIALS Adams) or cvode-bdf");
   sim->add_option("--series", series, "write the time series (ORBPAR+ORBEL+ORBETC columns) to this CSV file");
+  sim->add_option("--arcs", arcs, "write the thrusting arcs (orbit_begin, orbit_end, burn|slide) to this CSV file");
   sim->add_flag("--json", as_json, "print one JSON object instead of the text summary");
 
   CLI::App* cat = app.add_subcommand("catalogue", "Compute the band maps of a configuration grid into HDF5");
@@ -326,7 +331,7 @@ int main(int argc, char** argv) {
       if (o_events->count()) flags["max_events"] = max_events;
       if (o_law->count()) flags["law"] = law;
       if (o_int->count()) flags["integrator"] = integrator;
-      return run_simulate(config, legacy, flags, series, as_json);
+      return run_simulate(config, legacy, flags, series, arcs, as_json);
     }
     if (cat->parsed()) return run_catalogue(cat_config, build, cat_json);
     if (look->parsed()) {

@@ -74,4 +74,15 @@ void write_series_csv(const std::string& path, const leo::Result& r) {
   write_file_atomically(path, s.str());
 }
 
+void write_arcs_csv(const std::string& path, const leo::Result& r) {
+  std::ostringstream s;
+  s << "orbit_begin,orbit_end,mode\n";
+  char line[128];
+  for (const leo::ThrustArc& a : r.arcs) {
+    std::snprintf(line, sizeof line, "%.17g,%.17g,%s\n", a.t_begin / kTwoPi, a.t_end / kTwoPi, a.slide ? "slide" : "burn");
+    s << line;
+  }
+  write_file_atomically(path, s.str());
+}
+
 }  // namespace orbmaint::io

@@ -20,6 +20,9 @@ std::string result_to_text(const leo::Result& r, const nlohmann::json& inputs);
 // place only when complete, so `path` never holds a partial file.
 void write_series_csv(const std::string& path, const leo::Result& r);
 
+// The thrusting arcs (sliding law) as CSV: orbit_begin, orbit_end, mode (burn or slide); atomic.
+void write_arcs_csv(const std::string& path, const leo::Result& r);
+
 // Writes `text` to `path` atomically (temporary file beside it, then rename).
 void write_file_atomically(const std::string& path, const std::string& text);
 

@@ -13,6 +13,8 @@ if(ORBMAINT_BUILD_APPS)
            ${PROJECT_SOURCE_DIR})
   add_test(NAME catalogue_and_lookup COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_catalogue.py
            $<TARGET_FILE:orbmaint> ${PROJECT_SOURCE_DIR})
+  add_test(NAME figures COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_figures.py
+           $<TARGET_FILE:orbmaint> ${PROJECT_SOURCE_DIR})
   # The legacy law against the 1994 listing itself, compiled with gfortran: identical to the last bit.
   add_test(NAME legacy_vs_fortran_1994 COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_fortran_legacy.py
            $<TARGET_FILE:orbmaint> ${PROJECT_SOURCE_DIR})

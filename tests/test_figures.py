@@ -1,0 +1,109 @@
+#!/usr/bin/python3
+"""tests/test_figures.py: scripts/figures.py on a small catalogue and short runs.
+
+Every figure is a valid PNG of the expected size, index.md lists each with a caption naming its
+thesis figure, and the plotted data (exported beside each figure) equal the catalogue's and the
+series' own values.
+
+Usage: test_figures.py ORBMAINT_BINARY SOURCE_DIR
+"""
+import csv
+import json
+import os
+import struct
+import subprocess
+import sys
+import tempfile
+
+import h5py
+import numpy as np
+
+BIN, SRC = sys.argv[1], sys.argv[2]
+passed = failed = 0
+
+
+def check(cond, what):
+    global passed, failed
+    passed += bool(cond)
+    failed += not cond
+    if not cond:
+        print("FAIL:", what)
+
+
+def png_size(path):
+    with open(path, "rb") as f:
+        head = f.read(24)
+    if head[:8] != b"\x89PNG\r\n\x1a\n" or head[12:16] != b"IHDR":
+        return None
+    return struct.unpack(">II", head[16:24])
+
+
+tmp = tempfile.mkdtemp()
+cat = os.path.join(tmp, "small.h5")
+p = subprocess.run([BIN, "catalogue", "--config", os.path.join(SRC, "tests/data/small-catalogue.json"), "--out", cat,
+                    "--quiet"], capture_output=True, text=True)
+check(p.returncode == 0, f"catalogue: {p.stderr}")
+runs = []
+for name, band in (("Traj. A", "30"), ("Traj. B", "20")):
+    prefix = os.path.join(tmp, name.replace(". ", ""))
+    p = subprocess.run([BIN, "simulate", "--td", "75", "--band-km", band, "--orbits", "6", "--series", prefix + ".csv",
+                        "--print-interval", "0.1", "--arcs", prefix + ".arcs.csv"], capture_output=True, text=True)
+    check(p.returncode == 0, f"simulate: {p.stderr}")
+    runs.append((name, prefix))
+out = os.path.join(tmp, "fig")
+os.mkdir(out)
+args = ["/usr/bin/python3", os.path.join(SRC, "scripts/figures.py"), "--catalogue", cat, "--out", out, "--label", "111",
+        "--band", "0.006", "--orbmaint", BIN]
+for name, prefix in runs:
+    args += ["--run50", f"{name}={prefix}"]
+p = subprocess.run(args, capture_output=True, text=True)
+check(p.returncode == 0, f"figures.py: {p.stderr}")
+
+index = open(os.path.join(out, "index.md")).read()
+pngs = sorted(f for f in os.listdir(out) if f.endswith(".png"))
+# Maps: families of Isp, B and T/D (2x2 fixed pairs each on a 2x2x2 grid: 3 figures each), Figure 13,
+# then 2 single-run radius figures and 4 combined trajectory figures.
+expected = [f"fig{n:02d}.png" for n in [1, 2, 3, 5, 6, 7, 9, 10, 11, 13, 14, 15, 16, 17, 18, 19]]
+check(pngs == expected, f"figures {pngs}")
+for f in pngs:
+    size = png_size(os.path.join(out, f))
+    want = (1100, 450) if int(f[3:5]) <= 13 else (800, 450)
+    check(size == want, f"{f}: PNG size {size}, expected {want}")
+    check(f"({f})" in index and "Thesis Figure" in index.split(f"({f})")[1].split("\n")[0], f"{f} captioned in index.md")
+
+# The plotted map data are the catalogue's.
+with h5py.File(cat) as h:
+    actband, dr, eth, status = h["actband"][()], h["dr"][()], h["eth"][()], h["status"][()]
+    labels = [x.decode() if isinstance(x, bytes) else x for x in h["label"][()]]
+for f in [x for x in pngs if int(x[3:5]) <= 13]:
+    data = json.load(open(os.path.join(out, f.replace(".png", ".json"))))
+    for cv in data["curves"]:
+        k = cv["config"]
+        order = np.argsort(dr)
+        ok = status[k, order] == 0
+        check(labels[k] == cv["label"], f"{f}: label")
+        check(cv["actband"] == actband[k, order][ok].tolist(), f"{f}: ACTBAND of {cv['label']} equals the catalogue")
+        check(cv["dr"] == dr[order][ok].tolist() and cv["eth"] == eth[order][ok].tolist(), f"{f}: dr/eth")
+fig13 = json.load(open(os.path.join(out, "fig13.json")))
+check(len(fig13["solutions"]) >= 1 and all(abs(s["actband"] - 0.006) < 1e-12 for s in fig13["solutions"]),
+      f"fig13 marks the solutions: {len(fig13['solutions'])}")
+
+# The plotted trajectory data are the series'.
+series = list(csv.DictReader(open(runs[0][1] + ".csv")))
+fig14 = json.load(open(os.path.join(out, "fig14.json")))
+check(fig14["curves"][0]["y"] == [float(r["radius"]) for r in series], "fig14 radius equals the series")
+check(fig14["arcs"] == list(csv.DictReader(open(runs[0][1] + ".arcs.csv"))), "fig14 shades the run's arcs")
+fig18 = json.load(open(os.path.join(out, "fig18.json")))
+check([c["label"] for c in fig18["curves"]] == ["Traj. A", "Traj. B", "FKT"], "fig18 (fuel) has the FKT line")
+check(fig18["curves"][2]["y"] == [float(r["fkt_fuel"]) for r in series], "fig18 FKT equals the series")
+
+# Bad input: one line, status 2.
+p = subprocess.run(args[:3] + [os.path.join(tmp, "none.h5"), "--out", out], capture_output=True, text=True)
+check(p.returncode == 2 and p.stderr.startswith("figures.py: catalogue: cannot read"), f"missing catalogue: {p.stderr!r}")
+
+p = subprocess.run(args[:2] + ["--out", out], capture_output=True, text=True)
+check(p.returncode == 2 and p.stderr == "figures.py: the following arguments are required: --catalogue\n",
+      f"missing flag: {p.stderr!r}")
+
+print(f"{passed} passed, {failed} failed")
+sys.exit(1 if failed else 0)
