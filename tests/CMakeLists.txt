@@ -1,7 +1,7 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
-add_executable(orbmaint_tests test_main.cpp test_physics.cpp test_legacy.cpp test_sliding.cpp test_config.cpp test_lookup.cpp test_cvode.cpp)
+add_executable(orbmaint_tests test_main.cpp test_physics.cpp test_legacy.cpp test_sliding.cpp test_config.cpp test_lookup.cpp test_cvode.cpp test_geo.cpp)
 target_link_libraries(orbmaint_tests PRIVATE orbmaint::io Catch2::Catch2)
 target_compile_options(orbmaint_tests PRIVATE ${ORBMAINT_WARNINGS})
 target_compile_definitions(orbmaint_tests PRIVATE ORBMAINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -14,6 +14,8 @@ if(ORBMAINT_BUILD_APPS)
   add_test(NAME catalogue_and_lookup COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_catalogue.py
            $<TARGET_FILE:orbmaint> ${PROJECT_SOURCE_DIR})
   add_test(NAME figures COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_figures.py
+           $<TARGET_FILE:orbmaint> ${PROJECT_SOURCE_DIR})
+  add_test(NAME geo_study COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_geo_cli.py
            $<TARGET_FILE:orbmaint> ${PROJECT_SOURCE_DIR})
   # The legacy law against the 1994 listing itself, compiled with gfortran: identical to the last bit.
   add_test(NAME legacy_vs_fortran_1994 COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_fortran_legacy.py

@@ -1,0 +1,403 @@
+// src/geo/study.cpp: see study.hpp.
+#include "geo/study.hpp"
+
+#include <omp.h>
+
+#include <cmath>
+#include <cstdio>
+#include <set>
+
+#include "h5file.hpp"
+#include "orbmaint/leo/problem.hpp"
+#include "orbmaint/version.hpp"
+#include "sweep.hpp"
+
+namespace orbmaint::geo {
+
+using leo::InvalidInput;
+using nlohmann::json;
+
+namespace {
+
+double number(const json& v, const std::string& where) {
+  if (!v.is_number()) throw InvalidInput(where, "must be a number");
+  const double d = v.get<double>();
+  if (!std::isfinite(d)) throw InvalidInput(where, "must be finite");
+  return d;
+}
+
+std::vector<double> range(const json& v, const std::string& where) {
+  if (v.is_number()) return {number(v, where)};
+  if (!v.is_object()) throw InvalidInput(where, "must be a number or {start, stop, step}");
+  for (const auto& [k, x] : v.items())
+    if (k != "start" && k != "stop" && k != "step") throw InvalidInput(where + "." + k, "unknown key (allowed: start, stop, step)");
+  for (const char* k : {"start", "stop", "step"})
+    if (!v.contains(k)) throw InvalidInput(where + "." + k, "is required in a range");
+  const double a = number(v["start"], where + ".start"), b = number(v["stop"], where + ".stop"),
+               s = number(v["step"], where + ".step");
+  if (!(s > 0.0)) throw InvalidInput(where + ".step", "must be > 0");
+  if (b < a) throw InvalidInput(where + ".stop", "must be >= start");
+  const double count = std::round((b - a) / s);
+  if (std::fabs(count * s - (b - a)) > 1e-9 * std::fmax(1.0, b - a))
+    throw InvalidInput(where + ".step", "must divide stop - start into whole steps");
+  if (count > 1e5) throw InvalidInput(where + ".step", "gives more than 100000 values");
+  std::vector<double> out;
+  const long n = static_cast<long>(count) + 1;
+  for (long k = 0; k < n; ++k) out.push_back(n == 1 ? a : a + (b - a) * static_cast<double>(k) / (n - 1));
+  return out;
+}
+
+// "YYYY-MM-DDTHH:MM:SS(.sss)" -> Julian date (UTC).
+double parse_epoch(const json& v, const std::string& where) {
+  if (!v.is_string()) throw InvalidInput(where, "must be a date-time string YYYY-MM-DDTHH:MM:SS");
+  const std::string s = v.get<std::string>();
+  int y = 0, mo = 0, d = 0, h = 0, mi = 0;
+  double sec = 0.0;
+  char tail = 0;
+  if (std::sscanf(s.c_str(), "%d-%d-%dT%d:%d:%lf%c", &y, &mo, &d, &h, &mi, &sec, &tail) != 6 || mo < 1 || mo > 12 ||
+      d < 1 || d > 31 || h < 0 || h > 23 || mi < 0 || mi > 59 || sec < 0 || sec >= 61)
+    throw InvalidInput(where, "'" + s + "' is not a date-time YYYY-MM-DDTHH:MM:SS");
+  return julian_date(y, mo, d, h, mi, sec);
+}
+
+std::string iso_of(double jd) {
+  // Inverse of the Julian date (Meeus ch. 7), to the nearest second, for labels.
+  const double z = std::floor(jd + 0.5);
+  const double f = jd + 0.5 - z;
+  const double alpha = std::floor((z - 1867216.25) / 36524.25);
+  const double a = z + 1 + alpha - std::floor(alpha / 4);
+  const double b = a + 1524, c = std::floor((b - 122.1) / 365.25), d = std::floor(365.25 * c);
+  const double e = std::floor((b - d) / 30.6001);
+  int day = static_cast<int>(b - d - std::floor(30.6001 * e));
+  const int month = static_cast<int>(e < 14 ? e - 1 : e - 13);
+  const int year = static_cast<int>(month > 2 ? c - 4716 : c - 4715);
+  long secs = std::lround(f * 86400.0);
+  if (secs >= 86400) {  // rounding reached midnight: labels only, so keep the day
+    secs = 86399;
+  }
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02ld:%02ld:%02ld", year, month, day, secs / 3600, (secs / 60) % 60,
+                secs % 60);
+  return buf;
+}
+
+// An angle given as <name>_deg or <name>_rad (exactly one), in radians.
+double angle(const json& el, const std::string& name, const std::string& where) {
+  const bool d = el.contains(name + "_deg"), r = el.contains(name + "_rad");
+  if (d == r) throw InvalidInput(where + "." + name + "_deg", "give exactly one of " + name + "_deg and " + name + "_rad");
+  return d ? number(el[name + "_deg"], where + "." + name + "_deg") * kDeg
+           : number(el[name + "_rad"], where + "." + name + "_rad");
+}
+
+}  // namespace
+
+GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
+  static const std::set<std::string> allowed = {
+      "name",  "description", "decoding", "elements", "epoch", "first_burn", "separation_h", "ratio",
+      "propagate_after_h", "target_longitude_deg", "propagator", "rk4_step_s", "dv_reference",
+      "nominal_separation_h", "history_step_s"};
+  if (!j.is_object()) throw InvalidInput(where, "must be a JSON object");
+  for (const auto& [k, v] : j.items())
+    if (!allowed.count(k)) throw InvalidInput(where + "." + k, "unknown key");
+  GeoStudySpec g;
+  json& r = g.resolved;
+  for (const char* k : {"name", "description", "decoding"})
+    if (j.contains(k)) r[k] = j[k];
+
+  if (!j.contains("elements") || !j["elements"].is_object()) throw InvalidInput(where + ".elements", "is required (an object)");
+  const json& el = j["elements"];
+  static const std::set<std::string> el_keys = {"a_km", "e", "i_deg", "i_rad", "raan_deg", "raan_rad", "argp_deg",
+                                                "argp_rad", "nu_deg", "nu_rad"};
+  for (const auto& [k, v] : el.items())
+    if (!el_keys.count(k)) throw InvalidInput(where + ".elements." + k, "unknown key (angles as <name>_deg or <name>_rad)");
+  const std::string ew = where + ".elements";
+  if (!el.contains("a_km")) throw InvalidInput(ew + ".a_km", "is required");
+  if (!el.contains("e")) throw InvalidInput(ew + ".e", "is required");
+  g.elements.a = number(el["a_km"], ew + ".a_km");
+  g.elements.e = number(el["e"], ew + ".e");
+  if (!(g.elements.a > 0.0)) throw InvalidInput(ew + ".a_km", "must be > 0");
+  if (!(g.elements.e >= 0.0 && g.elements.e < 1.0)) throw InvalidInput(ew + ".e", "must be in [0, 1) (elliptic orbit)");
+  g.elements.i = angle(el, "i", ew);
+  g.elements.raan = angle(el, "raan", ew);
+  g.elements.argp = angle(el, "argp", ew);
+  g.elements.nu = angle(el, "nu", ew);
+  if (g.elements.a * (1.0 - g.elements.e) <= 6378.137)
+    throw InvalidInput(ew + ".a_km", "perigee a(1 - e) must be above the Earth's radius (6378.137 km)");
+  r["elements"] = {{"a_km", g.elements.a}, {"e", g.elements.e}, {"i_rad", g.elements.i}, {"raan_rad", g.elements.raan},
+                   {"argp_rad", g.elements.argp}, {"nu_rad", g.elements.nu}};
+
+  if (!j.contains("epoch")) throw InvalidInput(where + ".epoch", "is required");
+  g.settings.jd0 = parse_epoch(j["epoch"], where + ".epoch");
+  g.epoch_iso = j["epoch"].get<std::string>();
+  r["epoch"] = g.epoch_iso;
+  g.settings.s0 = elements_to_state(g.elements);
+
+  if (!j.contains("first_burn")) throw InvalidInput(where + ".first_burn", "is required");
+  const json& fb = j["first_burn"];
+  std::vector<double> start_jd;
+  if (fb.is_string()) {
+    start_jd.push_back(parse_epoch(fb, where + ".first_burn"));
+  } else if (fb.is_object()) {
+    for (const auto& [k, v] : fb.items())
+      if (k != "start" && k != "stop" && k != "step_h") throw InvalidInput(where + ".first_burn." + k, "unknown key (allowed: start, stop, step_h)");
+    if (!fb.contains("start")) throw InvalidInput(where + ".first_burn.start", "is required");
+    const double a = parse_epoch(fb["start"], where + ".first_burn.start");
+    const double b = fb.contains("stop") ? parse_epoch(fb["stop"], where + ".first_burn.stop") : a;
+    const double step_h = fb.contains("step_h") ? number(fb["step_h"], where + ".first_burn.step_h") : 1.0;
+    const std::vector<double> hours = range({{"start", 0.0}, {"stop", (b - a) * 24.0}, {"step", step_h}}, where + ".first_burn");
+    for (double hh : hours) start_jd.push_back(a + hh / 24.0);
+  } else {
+    throw InvalidInput(where + ".first_burn", "must be a date-time or {start, stop, step_h}");
+  }
+  for (double jd : start_jd) {
+    const double t = (jd - g.settings.jd0) * 86400.0;
+    if (!(t >= 0.0)) throw InvalidInput(where + ".first_burn", "is before the epoch: the epoch must not be after the burn");
+    g.start_s.push_back(std::round(t * 1e6) / 1e6);  // microsecond grid: JD arithmetic noise removed
+    g.start_iso.push_back(iso_of(jd));
+  }
+  r["first_burn"] = g.start_iso;
+
+  g.separation_h = j.contains("separation_h") ? range(j["separation_h"], where + ".separation_h") : std::vector<double>{12.0};
+  for (double s : g.separation_h)
+    if (!(s > 0.0)) throw InvalidInput(where + ".separation_h", "must be > 0 hours");
+  g.ratio = j.contains("ratio") ? range(j["ratio"], where + ".ratio") : range({{"start", 0.0}, {"stop", 1.0}, {"step", 0.01}}, "ratio");
+  for (double x : g.ratio)
+    if (!(x >= -1e-12 && x <= 1.0 + 1e-12)) throw InvalidInput(where + ".ratio", "must lie within 0..1 (share of the delta-V in burn 1)");
+  r["separation_h"] = g.separation_h;
+  r["ratio"] = g.ratio;
+  g.settings.t_after = 3600.0 * (j.contains("propagate_after_h") ? number(j["propagate_after_h"], where + ".propagate_after_h") : 24.0);
+  if (!(g.settings.t_after >= 0.0)) throw InvalidInput(where + ".propagate_after_h", "must be >= 0");
+  r["propagate_after_h"] = g.settings.t_after / 3600.0;
+  if (j.contains("target_longitude_deg")) {
+    g.has_target = true;
+    g.target_lon_deg = number(j["target_longitude_deg"], where + ".target_longitude_deg");
+    if (!(g.target_lon_deg > -180.0 && g.target_lon_deg <= 180.0))
+      throw InvalidInput(where + ".target_longitude_deg", "must be in (-180, 180] degrees east");
+    r["target_longitude_deg"] = g.target_lon_deg;
+  }
+  const std::string prop = j.value("propagator", "kepler");
+  if (prop == "kepler") g.settings.propagator = Propagator::kepler;
+  else if (prop == "rk4") g.settings.propagator = Propagator::rk4;
+  else throw InvalidInput(where + ".propagator", "must be kepler or rk4");
+  r["propagator"] = prop;
+  if (j.contains("rk4_step_s")) g.settings.rk4_step = number(j["rk4_step_s"], where + ".rk4_step_s");
+  if (!(g.settings.rk4_step > 0.0)) throw InvalidInput(where + ".rk4_step_s", "must be > 0");
+  r["rk4_step_s"] = g.settings.rk4_step;
+  const std::string dvr = j.value("dv_reference", "v_burn");
+  if (dvr == "v_burn") g.settings.dv_reference = DvReference::v_burn;
+  else if (dvr == "v_geo") g.settings.dv_reference = DvReference::v_geo;
+  else throw InvalidInput(where + ".dv_reference", "must be v_burn or v_geo");
+  r["dv_reference"] = dvr;
+  if (j.contains("nominal_separation_h")) g.nominal_separation_h = number(j["nominal_separation_h"], where + ".nominal_separation_h");
+  r["nominal_separation_h"] = g.nominal_separation_h;
+  if (j.contains("history_step_s")) g.history_step_s = number(j["history_step_s"], where + ".history_step_s");
+  if (!(g.history_step_s > 0.0)) throw InvalidInput(where + ".history_step_s", "must be > 0");
+  r["history_step_s"] = g.history_step_s;
+  return g;
+}
+
+GeoResults run_geo_study(const GeoStudySpec& g, int threads) {
+  const std::size_t ns = g.start_s.size(), np = g.separation_h.size(), nr = g.ratio.size();
+  GeoResults res;
+  const std::size_t n = ns * np * nr;
+  res.ecc.resize(n);
+  res.drift.resize(n);
+  res.lon.resize(n);
+  res.dv1.resize(n);
+  res.dv2.resize(n);
+  // The state at each first-burn epoch is shared by all its separations and ratios.
+  std::vector<StateRV> at_t1(ns);
+  std::vector<double> dv(ns);
+  for (std::size_t s = 0; s < ns; ++s) {
+    at_t1[s] = propagate(g.settings.s0, 0.0, g.start_s[s], g.settings);
+    dv[s] = drift_nulling_dv(at_t1[s], g.settings);
+    res.dv_total_m_s.push_back(dv[s] * 1e3);
+  }
+  std::vector<std::array<double, 5>> out(n);
+  std::vector<char> done(n, 0);
+  sweep::run<5>(
+      out, done,
+      [&](std::size_t i) {
+        const std::size_t s = i / (np * nr), p = (i / nr) % np, k = i % nr;
+        const TwoBurnOutcome o = run_two_burn(at_t1[s], g.start_s[s], g.separation_h[p] * 3600.0, g.ratio[k], dv[s], g.settings);
+        return std::array<double, 5>{o.ecc, o.drift_deg_day, o.lon_deg, o.dv1_m_s, o.dv2_m_s};
+      },
+      threads > 0 ? threads : omp_get_max_threads(), std::max<std::size_t>(n, 1), [](const std::vector<std::size_t>&) {});
+  for (std::size_t i = 0; i < n; ++i) {
+    res.ecc[i] = out[i][0];
+    res.drift[i] = out[i][1];
+    res.lon[i] = out[i][2];
+    res.dv1[i] = out[i][3];
+    res.dv2[i] = out[i][4];
+  }
+  return res;
+}
+
+GeoSelection select(const GeoStudySpec& g, const GeoResults& res) {
+  const std::size_t ns = g.start_s.size(), np = g.separation_h.size(), nr = g.ratio.size();
+  GeoSelection sel;
+  const double nan = std::nan("");
+  for (std::size_t s = 0; s < ns; ++s)
+    for (std::size_t p = 0; p < np; ++p) {
+      std::size_t best = 0, tgt = 0;
+      double best_dlon = HUGE_VAL;
+      for (std::size_t k = 0; k < nr; ++k) {
+        const std::size_t i = res.index(s, p, k, g);
+        if (res.ecc[i] < res.ecc[res.index(s, p, best, g)]) best = k;
+        if (g.has_target) {
+          double d = std::fabs(res.lon[i] - g.target_lon_deg);
+          d = std::fmin(d, 360.0 - d);
+          if (d < best_dlon) {
+            best_dlon = d;
+            tgt = k;
+          }
+        }
+      }
+      const std::size_t ib = res.index(s, p, best, g), it = res.index(s, p, tgt, g);
+      sel.best_ratio.push_back(g.ratio[best]);
+      sel.best_ecc.push_back(res.ecc[ib]);
+      sel.best_drift.push_back(res.drift[ib]);
+      sel.target_ratio.push_back(g.has_target ? g.ratio[tgt] : nan);
+      sel.target_ecc.push_back(g.has_target ? res.ecc[it] : nan);
+      sel.target_lon.push_back(g.has_target ? res.lon[it] : nan);
+    }
+  return sel;
+}
+
+std::size_t nominal_separation(const GeoStudySpec& g) {
+  std::size_t nominal = 0;
+  for (std::size_t p = 0; p < g.separation_h.size(); ++p)
+    if (std::fabs(g.separation_h[p] - g.nominal_separation_h) < std::fabs(g.separation_h[nominal] - g.nominal_separation_h))
+      nominal = p;
+  return nominal;
+}
+
+void write_geo_h5(const std::string& path, const GeoStudySpec& g, const GeoResults& res, const GeoSelection& sel,
+                  const GeoHistory& best, const GeoHistory& target) {
+  h5::File f = h5::File::create(path);
+  f.add_dimension("start", g.start_s.size());
+  f.add_dimension("separation", g.separation_h.size());
+  f.add_dimension("split", g.ratio.size());
+  std::vector<double> start_h;
+  for (double s : g.start_s) start_h.push_back(s / 3600.0);
+  f.write("start_h", start_h, {"start"}, "h", "first-burn epoch, hours after the initial epoch");
+  f.write("start_utc", g.start_iso, "start", "first-burn epoch, UTC");
+  f.write("separation_h", g.separation_h, {"separation"}, "h", "time between the two burns");
+  f.write("ratio", g.ratio, {"split"}, "1", "share of the drift-nulling delta-V in the first burn");
+  f.write("dv_total", res.dv_total_m_s, {"start"}, "m/s", "single-impulse delta-V that nulls the drift, D0 V/3");
+  const std::vector<std::string> d3 = {"start", "separation", "split"};
+  const std::string coords3 = "start_h start_utc separation_h ratio";
+  struct V {
+    const char* name;
+    const std::vector<double>* data;
+    const char* units;
+    const char* long_name;
+  };
+  for (const V& v : {V{"final_ecc", &res.ecc, "1", "final eccentricity"},
+                     V{"final_drift", &res.drift, "deg/day", "final drift rate (eastward positive)"},
+                     V{"final_longitude", &res.lon, "degrees_east", "final longitude"},
+                     V{"dv1", &res.dv1, "m/s", "first burn"}, V{"dv2", &res.dv2, "m/s", "second burn"}}) {
+    f.write(v.name, *v.data, d3, v.units, v.long_name);
+    f.set_attribute(v.name, "coordinates", coords3);
+  }
+  const std::vector<std::string> d2 = {"start", "separation"};
+  const std::string coords2 = "start_h start_utc separation_h";
+  for (const V& v : {V{"best_ratio", &sel.best_ratio, "1", "split with the minimum final eccentricity"},
+                     V{"best_ecc", &sel.best_ecc, "1", "minimum final eccentricity over the splits"},
+                     V{"best_drift", &sel.best_drift, "deg/day", "final drift of the minimum-eccentricity split"},
+                     V{"target_ratio", &sel.target_ratio, "1", "split whose final longitude is closest to the target"},
+                     V{"target_ecc", &sel.target_ecc, "1", "final eccentricity of the target-longitude split"},
+                     V{"target_longitude", &sel.target_lon, "degrees_east", "final longitude of the target-longitude split"}}) {
+    f.write(v.name, *v.data, d2, v.units, v.long_name);
+    f.set_attribute(v.name, "coordinates", coords2);
+  }
+  // Histories of the selected cases (first start, nominal separation), for the profile figures.
+  for (const auto& [tag, h] : {std::pair<const char*, const GeoHistory*>{"best", &best}, {"target", &target}}) {
+    if (h->t_h.empty()) continue;
+    const std::string dim = std::string("time_") + tag;
+    f.add_dimension(dim, h->t_h.size());
+    const std::string pre = std::string("history_") + tag + "_";
+    f.write(pre + "t_h", h->t_h, {dim}, "h", std::string("hours after the first burn (") + tag + " split)");
+    f.write(pre + "longitude", h->lon_deg, {dim}, "degrees_east", "longitude");
+    f.write(pre + "drift", h->drift_deg_day, {dim}, "deg/day", "drift rate");
+    f.write(pre + "ecc", h->ecc, {dim}, "1", "eccentricity");
+    for (const char* v : {"longitude", "drift", "ecc"}) f.set_attribute(pre + v, "coordinates", pre + "t_h");
+  }
+  f.set_attribute("/", "epoch_utc", g.epoch_iso);
+  f.set_attribute("/", "propagator", g.settings.propagator == Propagator::kepler ? "kepler" : "rk4");
+  f.set_attribute("/", "mu_km3_s2", g.settings.mu);
+  f.set_attribute("/", "geo_radius_km", geo_radius(g.settings.mu));
+  f.set_attribute("/", "initial_drift_deg_day", drift_deg_per_day(drift_rate(g.elements.a, g.settings.mu)));
+  if (g.has_target) f.set_attribute("/", "target_longitude_deg", g.target_lon_deg);
+  f.set_attribute("/", "orbmaint_version", kVersion);
+  f.set_attribute("/", "config_json", g.resolved.dump());
+  f.flush();
+}
+
+json geo_summary(const GeoStudySpec& g, const GeoResults& res, const GeoSelection& sel) {
+  const std::size_t np = g.separation_h.size();
+  const std::size_t nominal = nominal_separation(g);
+  json starts = json::array();
+  for (std::size_t s = 0; s < g.start_s.size(); ++s) {
+    const std::size_t i = s * np + nominal;
+    std::size_t pmin = 0;
+    double rmin = HUGE_VAL, rmax = -HUGE_VAL;
+    const std::vector<double>& e = g.has_target ? sel.target_ecc : sel.best_ecc;
+    const std::vector<double>& x = g.has_target ? sel.target_ratio : sel.best_ratio;
+    for (std::size_t p = 0; p < np; ++p) {
+      if (e[s * np + p] < e[s * np + pmin]) pmin = p;
+      rmin = std::fmin(rmin, x[s * np + p]);
+      rmax = std::fmax(rmax, x[s * np + p]);
+    }
+    json js = {{"first_burn_utc", g.start_iso[s]},
+               {"dv_total_m_s", res.dv_total_m_s[s]},
+               {"min_ecc", {{"ratio", sel.best_ratio[i]}, {"ecc", sel.best_ecc[i]}, {"drift_deg_day", sel.best_drift[i]}}},
+               {"nominal_separation_h", g.separation_h[nominal]}};
+    if (g.has_target)
+      js["target"] = {{"ratio", sel.target_ratio[i]}, {"ecc", sel.target_ecc[i]}, {"longitude_deg", sel.target_lon[i]}};
+    js["over_separations"] = {{"ecc_min", e[s * np + pmin]}, {"separation_h_at_min", g.separation_h[pmin]},
+                              {"ratio_min", rmin}, {"ratio_max", rmax}};
+    starts.push_back(js);
+  }
+  return {{"epoch_utc", g.epoch_iso},
+          {"initial_drift_deg_day", drift_deg_per_day(drift_rate(g.elements.a, g.settings.mu))},
+          {"geo_radius_km", geo_radius(g.settings.mu)},
+          {"points", res.ecc.size()},
+          {"selection", g.has_target ? "target longitude" : "minimum eccentricity"},
+          {"starts", starts},
+          {"inputs", g.resolved}};
+}
+
+GeoHistory history(const GeoStudySpec& g, std::size_t start, double separation_h, double ratio) {
+  GeoHistory h;
+  const TwoBurnSettings& cfg = g.settings;
+  const double t1 = g.start_s.at(start);
+  StateRV s = propagate(cfg.s0, 0.0, t1, cfg);
+  const double dv = drift_nulling_dv(s, cfg);
+  auto sample = [&](double t, const StateRV& x) {
+    h.t_h.push_back((t - t1) / 3600.0);
+    h.lon_deg.push_back(longitude_deg(x.r, cfg.jd0 + t / 86400.0));
+    h.drift_deg_day.push_back(drift_deg_per_day(drift_rate(semi_major_axis(x, cfg.mu), cfg.mu)));
+    h.ecc.push_back(norm(eccentricity_vector(x, cfg.mu)));
+  };
+  // Exact Kepler hops of history_step_s between the events, whatever the sweep's propagator.
+  TwoBurnSettings kep = cfg;
+  kep.propagator = Propagator::kepler;
+  auto coast = [&](StateRV x, double ta, double tb) {
+    for (double t = ta; t < tb;) {
+      const double tn = std::fmin(tb, t + g.history_step_s);
+      x = propagate(x, t, tn, kep);
+      t = tn;
+      sample(t, x);
+    }
+    return x;
+  };
+  sample(t1, s);
+  s = tangential_burn(s, ratio * dv);
+  s = coast(s, t1, t1 + separation_h * 3600.0);
+  s = tangential_burn(s, (1.0 - ratio) * dv);
+  coast(s, t1 + separation_h * 3600.0, t1 + separation_h * 3600.0 + cfg.t_after);
+  return h;
+}
+
+}  // namespace orbmaint::geo
