@@ -31,3 +31,12 @@ done
 mkdir -p out/figures
 /usr/bin/python3 scripts/figures.py --catalogue out/thesis-1994.h5 --out out/figures --label 234 --band 0.0086 \
   "${runs50[@]}" "${runs100[@]}"
+
+# The second study: the GEO two-burn station acquisition of Chouw (2013), Run A, and its figures.
+echo
+echo "== orbmaint geo --config configs/chouw-2013-run-a.json --out out/chouw-2013-run-a.h5 --force"
+build/release/orbmaint geo --config configs/chouw-2013-run-a.json --out out/chouw-2013-run-a.h5 --force > out/chouw-2013-run-a.txt
+head -8 out/chouw-2013-run-a.txt
+echo "  ... (all 24 first-burn times in out/chouw-2013-run-a.txt)"
+mkdir -p out/geo-figures
+/usr/bin/python3 scripts/geo_figures.py --study out/chouw-2013-run-a.h5 --out out/geo-figures
