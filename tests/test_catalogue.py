@@ -19,17 +19,13 @@ import h5py
 import numpy as np
 import xarray as xr
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import check, finish  # noqa: E402
+
 BIN, SRC = sys.argv[1], sys.argv[2]
 DATA = os.path.join(SRC, "tests", "data")
-passed = failed = 0
 
 
-def check(cond, what):
-    global passed, failed
-    passed += bool(cond)
-    failed += not cond
-    if not cond:
-        print("FAIL:", what)
 
 
 def run(*args, **kw):
@@ -181,5 +177,4 @@ check(len(ans["cells"]) == 8 and abs(sum(ans["weights"]) - 1) < 1e-12, f"8 cells
 p = run("lookup", "--catalogue", out1, "--td", "600", "--bbar", "30000", "--pbar", "1.2", "--band", "0.005")
 check(p.returncode == 2 and p.stderr.startswith("orbmaint: td: outside the catalogue's grid"), f"outside: {p.stderr!r}")
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish()

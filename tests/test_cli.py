@@ -11,17 +11,12 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import check, finish  # noqa: E402
+
 BIN, SRC = sys.argv[1], sys.argv[2]
-passed, failed = 0, 0
 
 
-def check(cond, what):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL:", what)
 
 
 def run(*args, cwd=None):
@@ -129,5 +124,4 @@ for line in examples:
     rc, out, err = run(*args, cwd=SRC)
     check(rc == 0, f"README example {line!r}: exit {rc} {err}")
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish()

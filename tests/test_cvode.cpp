@@ -22,7 +22,7 @@ double rel(double a, double b) { return std::fabs(a - b) / std::fabs(b); }
 
 }  // namespace
 
-TEST_CASE("CVODE Adams and BDF agree with RK4-with-events within their tolerance, events included", "[cvode]") {
+TEST_CASE("CVODE Adams and BDF agree with RK4-with-events and Dormand-Prince, events included", "[cvode]") {
   // Sample configuration 234 (T/D 75) and a high-thrust one (T/D 500), alpha 70 and 0.
   for (double td : {75.0, 500.0}) {
     for (double alpha : {70.0, 0.0}) {
@@ -31,6 +31,9 @@ TEST_CASE("CVODE Adams and BDF agree with RK4-with-events within their tolerance
       ref.integrator = IntegratorKind::rk4;
       ref.steps_per_orbit = 4000;  // converged to ~1e-11 (tests/test_sliding.cpp, BENCHMARKS.md)
       const Result r = simulate(p, ref);
+      Options adaptive;
+      adaptive.tol = 1e-13;  // the adaptive Runge-Kutta: within ~1e-9 of the RK4 reference here
+      const Result dp = simulate(p, adaptive);
       for (IntegratorKind k : {IntegratorKind::cvode, IntegratorKind::cvode_bdf}) {
         Options o;
         o.integrator = k;
@@ -46,6 +49,11 @@ TEST_CASE("CVODE Adams and BDF agree with RK4-with-events within their tolerance
         CHECK(rel(c.fuel, r.fuel) <= bound);
         CHECK(c.burns == r.burns);
         CHECK(c.slides == r.slides);
+        // And against the adaptive Runge-Kutta, on the same footing.
+        CHECK(rel(c.actband, dp.actband) <= bound + 2e-9);
+        CHECK(rel(c.fuel, dp.fuel) <= bound + 2e-9);
+        CHECK(c.burns == dp.burns);
+        CHECK(c.slides == dp.slides);
         CHECK(c.rhs_evals > c.steps);
       }
     }

@@ -18,16 +18,12 @@ import tempfile
 import h5py
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import check, finish  # noqa: E402
+
 BIN, SRC = sys.argv[1], sys.argv[2]
-passed = failed = 0
 
 
-def check(cond, what):
-    global passed, failed
-    passed += bool(cond)
-    failed += not cond
-    if not cond:
-        print("FAIL:", what)
 
 
 def png_size(path):
@@ -105,5 +101,4 @@ p = subprocess.run(args[:2] + ["--out", out], capture_output=True, text=True)
 check(p.returncode == 2 and p.stderr == "figures.py: the following arguments are required: --catalogue\n",
       f"missing flag: {p.stderr!r}")
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish()

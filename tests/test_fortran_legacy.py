@@ -16,16 +16,12 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import check, finish  # noqa: E402
+
 BIN, SRC = sys.argv[1], sys.argv[2]
-passed = failed = 0
 
 
-def check(cond, what):
-    global passed, failed
-    passed += bool(cond)
-    failed += not cond
-    if not cond:
-        print("FAIL:", what)
 
 
 def fortran_fields(line, columns):
@@ -83,5 +79,4 @@ with tempfile.TemporaryDirectory() as d:
                             print(f"  alpha {alpha} {name} orbit {row['orbit']} {col}: ours {row[col]} printed {text}")
             check(bad == 0, f"alpha {alpha} {name}: {bad} fields differ")
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish()

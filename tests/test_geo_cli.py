@@ -14,16 +14,12 @@ import h5py
 import numpy as np
 import xarray as xr
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import check, finish  # noqa: E402
+
 BIN, SRC = sys.argv[1], sys.argv[2]
-passed = failed = 0
 
 
-def check(cond, what):
-    global passed, failed
-    passed += bool(cond)
-    failed += not cond
-    if not cond:
-        print("FAIL:", what)
 
 
 def run(*args):
@@ -127,5 +123,4 @@ with h5py.File(out1) as h:
     g11 = json.load(open(os.path.join(figdir, "geo11.json")))
     check(g11["@ nominal"] == (100 * h["target_ratio"][:, 12]).tolist(), "geo11 plots the targeted split at 12 h")
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish()

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "h5file.hpp"
+#include "json_values.hpp"
 #include "orbmaint/leo/problem.hpp"
 #include "orbmaint/version.hpp"
 #include "sweep.hpp"
@@ -19,33 +20,8 @@ using nlohmann::json;
 
 namespace {
 
-double number(const json& v, const std::string& where) {
-  if (!v.is_number()) throw InvalidInput(where, "must be a number");
-  const double d = v.get<double>();
-  if (!std::isfinite(d)) throw InvalidInput(where, "must be finite");
-  return d;
-}
-
-std::vector<double> range(const json& v, const std::string& where) {
-  if (v.is_number()) return {number(v, where)};
-  if (!v.is_object()) throw InvalidInput(where, "must be a number or {start, stop, step}");
-  for (const auto& [k, x] : v.items())
-    if (k != "start" && k != "stop" && k != "step") throw InvalidInput(where + "." + k, "unknown key (allowed: start, stop, step)");
-  for (const char* k : {"start", "stop", "step"})
-    if (!v.contains(k)) throw InvalidInput(where + "." + k, "is required in a range");
-  const double a = number(v["start"], where + ".start"), b = number(v["stop"], where + ".stop"),
-               s = number(v["step"], where + ".step");
-  if (!(s > 0.0)) throw InvalidInput(where + ".step", "must be > 0");
-  if (b < a) throw InvalidInput(where + ".stop", "must be >= start");
-  const double count = std::round((b - a) / s);
-  if (std::fabs(count * s - (b - a)) > 1e-9 * std::fmax(1.0, b - a))
-    throw InvalidInput(where + ".step", "must divide stop - start into whole steps");
-  if (count > 1e5) throw InvalidInput(where + ".step", "gives more than 100000 values");
-  std::vector<double> out;
-  const long n = static_cast<long>(count) + 1;
-  for (long k = 0; k < n; ++k) out.push_back(n == 1 ? a : a + (b - a) * static_cast<double>(k) / (n - 1));
-  return out;
-}
+double number(const json& v, const std::string& where) { return io::json_number(v, where); }
+std::vector<double> range(const json& v, const std::string& where) { return io::json_values(v, where); }
 
 // "YYYY-MM-DDTHH:MM:SS(.sss)" -> Julian date (UTC).
 double parse_epoch(const json& v, const std::string& where) {

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "h5file.hpp"
+#include "json_values.hpp"
 #include "leo/cvode_sliding.hpp"
 #include "orbmaint/version.hpp"
 #include "sweep.hpp"
@@ -20,38 +21,10 @@ using nlohmann::json;
 
 namespace {
 
-double number(const json& v, const std::string& where) {
-  if (!v.is_number()) throw InvalidInput(where, "must be a number");
-  const double d = v.get<double>();
-  if (!std::isfinite(d)) throw InvalidInput(where, "must be finite");
-  return d;
-}
+using io::json_number;
 
-// A list of numbers, or {"start": a, "stop": b, "step": s} (inclusive, s > 0, either direction).
-std::vector<double> values(const json& v, const std::string& where) {
-  std::vector<double> out;
-  if (v.is_array()) {
-    for (std::size_t i = 0; i < v.size(); ++i) out.push_back(number(v[i], where + "[" + std::to_string(i) + "]"));
-  } else if (v.is_object()) {
-    for (const auto& [k, x] : v.items())
-      if (k != "start" && k != "stop" && k != "step") throw InvalidInput(where + "." + k, "unknown key (allowed: start, stop, step)");
-    for (const char* k : {"start", "stop", "step"})
-      if (!v.contains(k)) throw InvalidInput(where + "." + k, "is required in a range");
-    const double a = number(v["start"], where + ".start"), b = number(v["stop"], where + ".stop");
-    const double s = number(v["step"], where + ".step");
-    if (!(s > 0.0)) throw InvalidInput(where + ".step", "must be > 0");
-    const double count = std::round(std::fabs(b - a) / s);
-    if (std::fabs(count * s - std::fabs(b - a)) > 1e-9 * std::fmax(1.0, std::fabs(b - a)))
-      throw InvalidInput(where + ".step", "must divide stop - start into whole steps");
-    if (count > 1e6) throw InvalidInput(where + ".step", "gives more than a million values");
-    const long n = static_cast<long>(count) + 1;
-    for (long k = 0; k < n; ++k) out.push_back(n == 1 ? a : a + (b - a) * static_cast<double>(k) / (n - 1));
-  } else {
-    throw InvalidInput(where, "must be a list of numbers or {start, stop, step}");
-  }
-  if (out.empty()) throw InvalidInput(where, "must not be empty");
-  return out;
-}
+double number(const json& v, const std::string& where) { return json_number(v, where); }
+std::vector<double> values(const json& v, const std::string& where) { return io::json_values(v, where); }
 
 // Exactly one of two keys of an object.
 std::string one_of(const json& obj, const char* a, const char* b, const std::string& where) {
