@@ -309,7 +309,7 @@ int main(int argc, char** argv) {
       {"--band-km", "band_km", "ordered band, km: sets dr = (band/2)/r_b and E_th = -1/(2(1+dr))"},
       {"--rb-km", "rb_km", "base radius r_b for --band-km, km [6638.137]"},
       {"--orbits", "orbits", "length of run, orbits (2*pi t_b each) [50]"},
-      {"--tol", "tol", "dopri5/cvode relative and absolute tolerance [1e-12]"},
+      {"--tol", "tol", "dopri5/taylor/cvode relative and absolute tolerance [1e-12]"},
       {"--steps-per-orbit", "steps_per_orbit", "rk4 and legacy fixed steps per orbit (legacy STEP = 1/this) [5000]"},
       {"--print-interval", "print_interval", "series record interval, orbits [0.1 with --series]"},
       {"--decay-floor", "decay_floor", "sliding: stop with status decayed below this radius, r_b [0.985]"},
@@ -320,8 +320,8 @@ int main(int argc, char** argv) {
   CLI::Option* o_events = sim->add_option("--max-events", max_events, "budget of located events [1e6]");
   CLI::Option* o_law = sim->add_option("--law", law, "control law: sliding (continuous-time limit, default) or "
                                                      "legacy (the 1994 program step by step)");
-  CLI::Option* o_int = sim->add_option("--integrator", integrator, "sliding-law integrator: dopri5 (adaptive "
-                                                                   "Runge-Kutta, default), rk4 (fixed step), cvode (SUNDIALS Adams) or cvode-bdf");
+  CLI::Option* o_int = sim->add_option("--integrator", integrator, "sliding-law integrator: taylor (adaptive "
+                                                                   "Taylor series, default), dopri5 (adaptive Runge-Kutta 5(4)), rk4 (fixed step), cvode (SUNDIALS Adams) or cvode-bdf");
   sim->add_option("--series", series, "write the time series (ORBPAR+ORBEL+ORBETC columns) to this CSV file");
   sim->add_option("--arcs", arcs, "write the thrusting arcs (orbit_begin, orbit_end, burn|slide) to this CSV file");
   sim->add_flag("--json", as_json, "print one JSON object instead of the text summary");

@@ -1,7 +1,7 @@
 // bench/bench_integrators.cpp: work versus precision of every integrator on the catalogue's problem.
 //
-// Methods: RK4 with event location at fixed steps per orbit, adaptive Dormand-Prince 5(4) at
-// several tolerances, CVODE Adams (fixed point) and BDF (dense Newton) at several tolerances,
+// Methods: RK4 with event location at fixed steps per orbit, adaptive Dormand-Prince 5(4) and
+// the adaptive Taylor-series integrator at several tolerances, CVODE Adams (fixed point) and BDF (dense Newton) at several tolerances,
 // and the 1994 algorithm (legacy law) at its 5000 steps per orbit.
 // Problems: five configurations spread over Table 1 (low and high T/D and B) at three ordered
 // bands (5, 25 and 50 km), alpha 70 and 0 deg, 50 orbits: 30 trajectories.
@@ -78,6 +78,12 @@ std::vector<Method> methods(bool quick) {
     Options o;
     o.tol = tol;
     m.push_back({"dopri5", tol_setting(tol), o});
+  }
+  for (double tol : quick ? std::vector<double>{1e-10} : std::vector<double>{1e-8, 1e-9, 1e-10, 1e-12, 1e-14}) {
+    Options o;
+    o.integrator = IntegratorKind::taylor;
+    o.tol = tol;
+    m.push_back({"taylor", tol_setting(tol), o});
   }
   for (IntegratorKind k : {IntegratorKind::cvode, IntegratorKind::cvode_bdf})
     for (double tol : quick ? std::vector<double>{1e-10, 1e-14} : std::vector<double>{1e-8, 1e-10, 1e-12, 1e-13, 1e-14}) {
@@ -256,7 +262,8 @@ int main(int argc, char** argv) {
     std::printf("| method | setting | wall s | median rel err | max rel err (dr > 0) |\n|---|---|---|---|---|\n");
     for (const Method& m : ms) {
       if (m.name == "legacy-1994" || (m.name == "rk4+events" && m.opt.steps_per_orbit > 500) ||
-          (m.name.rfind("cvode", 0) == 0 && m.opt.tol < 1e-13) || (m.name == "dopri5" && m.opt.tol < 1e-12))
+          (m.name.rfind("cvode", 0) == 0 && m.opt.tol < 1e-13) || (m.name == "dopri5" && m.opt.tol < 1e-12) ||
+          (m.name == "taylor" && m.opt.tol < 1e-12))
         continue;  // slow settings: per-trajectory numbers above are enough
       Options o = spec.options;
       o.law = m.opt.law;

@@ -64,6 +64,14 @@ int main(int argc, char** argv) {
     std::snprintf(s, sizeof s, "tol %.0e", tol);
     methods.push_back({"dopri5", s, o});
   }
+  for (double tol : quick ? std::vector<double>{1e-10} : std::vector<double>{1e-8, 1e-9, 1e-10, 1e-12, 1e-14}) {
+    Options o;
+    o.integrator = IntegratorKind::taylor;
+    o.tol = tol;
+    char s[32];
+    std::snprintf(s, sizeof s, "tol %.0e", tol);
+    methods.push_back({"taylor", s, o});
+  }
   for (double n : quick ? std::vector<double>{500} : std::vector<double>{250, 500, 1000, 2000, 5000}) {
     Options o;
     o.integrator = IntegratorKind::rk4;

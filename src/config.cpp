@@ -250,7 +250,7 @@ RunSpec resolve(const json& merged_in) {
   if (merged.contains("integrator")) {
     const std::string in = merged.at("integrator").get<std::string>();
     if (!leo::parse_integrator(in, o.integrator))
-      throw InvalidInput("integrator", "must be dopri5, rk4, cvode or cvode-bdf, not '" + in + "'");
+      throw InvalidInput("integrator", "must be dopri5, rk4, taylor, cvode or cvode-bdf, not '" + in + "'");
   }
   leo::validate(p, o);
 

@@ -102,7 +102,7 @@ bad_input(["simulate", "--td", "inf"], "orbmaint: flag.td: must be finite")
 bad_input(["simulate", "--td", "abc"], "orbmaint: Could not convert: --td = abc")
 bad_input(["simulate", "--frobnicate", "3"], "orbmaint: The following arguments were not expected: 3 --frobnicate")
 bad_input(["simulate", "--law", "smart"], "orbmaint: law: must be sliding or legacy, not 'smart'")
-bad_input(["simulate", "--integrator", "euler"], "orbmaint: integrator: must be dopri5, rk4, cvode or cvode-bdf, not 'euler'")
+bad_input(["simulate", "--integrator", "euler"], "orbmaint: integrator: must be dopri5, rk4, taylor, cvode or cvode-bdf, not 'euler'")
 bad_input(["simulate", "--config", f"{SRC}/tests/data/nonexistent.json"],
           f"orbmaint: --config: File does not exist: {SRC}/tests/data/nonexistent.json")
 bad_input(["simulate", "--config", f"{SRC}/tests/data/malformed.json"],

@@ -32,6 +32,7 @@ TEST_CASE("CVODE Adams and BDF agree with RK4-with-events and Dormand-Prince, ev
       ref.steps_per_orbit = 4000;  // converged to ~1e-11 (tests/test_sliding.cpp, BENCHMARKS.md)
       const Result r = simulate(p, ref);
       Options adaptive;
+      adaptive.integrator = IntegratorKind::dopri5;
       adaptive.tol = 1e-13;  // the adaptive Runge-Kutta: within ~1e-9 of the RK4 reference here
       const Result dp = simulate(p, adaptive);
       for (IntegratorKind k : {IntegratorKind::cvode, IntegratorKind::cvode_bdf}) {

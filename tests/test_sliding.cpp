@@ -48,6 +48,54 @@ TEST_CASE("RK4 with events and adaptive Dormand-Prince agree on ACTBAND and fuel
   }
 }
 
+TEST_CASE("the Taylor-series integrator agrees with RK4-with-events to 1e-9, events included", "[sliding][taylor]") {
+  for (double alpha : {70.0, 0.0}) {
+    const Problem p = sample(alpha);
+    const Result rk = run(p, IntegratorKind::rk4, 4000);
+    for (double tol : {1e-12, 1e-14}) {
+      Options o;
+      o.integrator = IntegratorKind::taylor;
+      o.tol = tol;
+      const Result ty = simulate(p, o);
+      INFO("alpha " << alpha << ", tol " << tol << ": ACTBAND taylor " << ty.actband << " rk4 " << rk.actband);
+      CHECK(ty.status == Status::ok);
+      CHECK(rel(ty.actband, rk.actband) <= 1e-9);
+      CHECK(rel(ty.fuel, rk.fuel) <= 1e-9);
+      CHECK(ty.burns == rk.burns);
+      CHECK(ty.slides == rk.slides);
+    }
+  }
+}
+
+TEST_CASE("Taylor coefficients reproduce the equations of motion", "[sliding][taylor]") {
+  // The first-order coefficients are the right-hand side; the polynomial at 0 is the state.
+  for (Mode mode : {Mode::coast, Mode::burn, Mode::slide}) {
+    const Problem p = sample(70.0);
+    const Options o;
+    const orbmaint::leo::detail::HybridLeo sys(p, o);
+    TaylorLeo t(1e-12);
+    t.bind(sys);
+    t.set_mode(mode);
+    const State x0{1.0005, 2e-4, 0.3, 0.9991, 0.98};
+    auto f = [&](const State& x) { return sys.rhs(mode, x); };
+    t.start(f, 0.0, x0);
+    t.step(f, 1e-3);
+    const State d = sys.rhs(mode, x0);
+    const double h = t.t1();
+    // x(h) against the RK4 solution of the same mode over the same (tiny) interval.
+    Rk4 rk(h / 16);
+    rk.start(f, 0.0, x0);
+    while (rk.t1() < h) rk.step(f, h);
+    for (std::size_t i = 0; i < kStateSize; ++i) {
+      CHECK(t.dense(0.0)[i] == x0[i]);
+      CHECK(std::fabs(t.x1()[i] - rk.x1()[i]) <= 1e-14 * (1 + std::fabs(x0[i])));
+      // The slope of the polynomial at 0, by a centred difference, is the right-hand side.
+      const double eps = 1e-6 * h;
+      CHECK(std::fabs((t.dense(eps)[i] - t.dense(-eps)[i]) / (2 * eps) - d[i]) <= 1e-7 * (1 + std::fabs(d[i])));
+    }
+  }
+}
+
 TEST_CASE("switch counts do not depend on the step size or the tolerance", "[sliding][events]") {
   const Problem p = sample(70.0);
   const Result ref = run(p, IntegratorKind::rk4, 2000);

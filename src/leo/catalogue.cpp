@@ -100,7 +100,7 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
   if (j.contains("integrator")) {
     const std::string in = j["integrator"].is_string() ? j["integrator"].get<std::string>() : "";
     if (!parse_integrator(in, s.options.integrator))
-      throw InvalidInput(where + ".integrator", "must be dopri5, rk4, cvode or cvode-bdf");
+      throw InvalidInput(where + ".integrator", "must be dopri5, rk4, taylor, cvode or cvode-bdf");
   }
   r["integrator"] = to_string(s.options.integrator);
   if (j.contains("trust")) {

@@ -15,13 +15,14 @@ namespace orbmaint::leo {
 
 enum class Law { sliding, legacy };
 // cvode and cvode_bdf (SUNDIALS) live in the compiled library: orbmaint::leo::run_trajectory.
-enum class IntegratorKind { dopri5, rk4, cvode, cvode_bdf };
+enum class IntegratorKind { dopri5, rk4, taylor, cvode, cvode_bdf };
 
 inline const char* to_string(Law law) { return law == Law::sliding ? "sliding" : "legacy"; }
 inline const char* to_string(IntegratorKind k) {
   switch (k) {
     case IntegratorKind::dopri5: return "dopri5";
     case IntegratorKind::rk4: return "rk4";
+    case IntegratorKind::taylor: return "taylor";
     case IntegratorKind::cvode: return "cvode";
     case IntegratorKind::cvode_bdf: return "cvode-bdf";
   }
@@ -31,7 +32,8 @@ inline const char* to_string(IntegratorKind k) {
 inline bool uses_tolerance(IntegratorKind k) { return k != IntegratorKind::rk4; }
 
 inline bool parse_integrator(const std::string& name, IntegratorKind& out) {
-  for (IntegratorKind k : {IntegratorKind::dopri5, IntegratorKind::rk4, IntegratorKind::cvode, IntegratorKind::cvode_bdf})
+  for (IntegratorKind k : {IntegratorKind::dopri5, IntegratorKind::rk4, IntegratorKind::taylor, IntegratorKind::cvode,
+                           IntegratorKind::cvode_bdf})
     if (name == to_string(k)) {
       out = k;
       return true;
@@ -58,8 +60,8 @@ inline State initial_state(const Problem& p) {
 // How to integrate. Fields a law does not use are ignored by it.
 struct Options {
   Law law = Law::sliding;
-  IntegratorKind integrator = IntegratorKind::dopri5;
-  double tol = 1e-12;               // dopri5 and cvode: rtol = atol
+  IntegratorKind integrator = IntegratorKind::taylor;
+  double tol = 1e-12;               // dopri5, taylor and cvode: rtol = atol
   double steps_per_orbit = 5000.0;  // rk4 and legacy: fixed steps per 2*pi (legacy STEP = 1/this)
   double print_interval = 0.0;      // series output every this many orbits; 0 = no series
   long max_steps = 100'000'000;     // budget: a run never hangs

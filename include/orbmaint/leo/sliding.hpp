@@ -38,6 +38,12 @@ Result propagate_sliding(const Problem& p, const Options& o, Integrator& integ, 
     log.change(next, t);
     mode = next;
   };
+  // Integrators that evaluate the model themselves (the Taylor jet) are told the model and the mode.
+  if constexpr (requires { integ.bind(sys); }) integ.bind(sys);
+  auto restart = [&](double t, const State& xs) {
+    if constexpr (requires { integ.set_mode(mode); }) integ.set_mode(mode);
+    integ.start(f, t, xs);
+  };
 
   State x = initial_state(p);
   res.r_min = res.r_max = x[kR];
@@ -71,7 +77,7 @@ Result propagate_sliding(const Problem& p, const Options& o, Integrator& integ, 
     res.r_max = std::max(res.r_max, r);
   };
 
-  integ.start(f, 0.0, x);
+  restart(0.0, x);
   bool stop = false;
   Values g_start{};
   bool g_start_valid = false;
@@ -194,7 +200,7 @@ Result propagate_sliding(const Problem& p, const Options& o, Integrator& integ, 
         res.t_end = t_sw;
         break;
       }
-      integ.start(f, t_sw, x_sw);
+      restart(t_sw, x_sw);
       g_start_valid = false;
     } else {
       emit_until(t1);
