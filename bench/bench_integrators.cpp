@@ -76,6 +76,7 @@ std::vector<Method> methods(bool quick) {
   }
   for (double tol : quick ? std::vector<double>{1e-10, 1e-12} : std::vector<double>{1e-8, 1e-9, 1e-10, 1e-11, 1e-12, 1e-13}) {
     Options o;
+    o.integrator = IntegratorKind::dopri5;
     o.tol = tol;
     m.push_back({"dopri5", tol_setting(tol), o});
   }
@@ -183,6 +184,7 @@ int main(int argc, char** argv) {
     ro.steps_per_orbit = quick ? 4000 : 8000;
     const Result ref = run_trajectory(pc.p, ro);
     Options dpo;
+    dpo.integrator = IntegratorKind::dopri5;
     dpo.tol = 1e-14;
     const Result dp = run_trajectory(pc.p, dpo);
     std::fprintf(stderr, "config %s band %4.1f km alpha %2.0f: reference ACTBAND %.12f (dopri5 tol 1e-14 differs by %.1e)\n",

@@ -59,6 +59,7 @@ int main(int argc, char** argv) {
   std::vector<Method> methods;
   for (double tol : quick ? std::vector<double>{1e-10} : std::vector<double>{1e-8, 1e-9, 1e-10, 1e-11, 1e-12, 1e-13}) {
     Options o;
+    o.integrator = IntegratorKind::dopri5;
     o.tol = tol;
     char s[32];
     std::snprintf(s, sizeof s, "tol %.0e", tol);
@@ -98,6 +99,7 @@ int main(int argc, char** argv) {
     Options co = ro;
     co.steps_per_orbit /= 2;
     Options dpo;
+    dpo.integrator = IntegratorKind::dopri5;
     dpo.tol = 1e-14;
     const Result half = simulate(p, co), dp = simulate(p, dpo);
     std::fprintf(stderr, "alpha %g: reference ACTBAND %.15f; RK4 at half the steps differs by %.1e, dopri5 tol 1e-14 by %.1e (relative)\n",
