@@ -115,7 +115,7 @@ int run_catalogue(const std::string& config, const orbmaint::leo::BuildOptions& 
 struct LookupRequest {
   std::string catalogue, label, spacecraft, band_units = "nondim";
   double td = 0, bbar = 0, pbar = 0, band = 0;
-  bool by_parameters = false, verify = false, refine = false, as_json = false;
+  bool verify = false, refine = false, as_json = false;
 };
 
 // Achieved ACTBAND of the catalogue's run at control dr (E_th on the ordered-band line).
@@ -140,6 +140,7 @@ int run_lookup(const LookupRequest& q) {
   if (!std::isfinite(q.band) || !(q.band > 0.0)) throw leo::InvalidInput("band", "must be a finite band > 0");
   const double band = q.band_units == "km" ? q.band / spec.rb_km : q.band;
   double td = q.td, bbar = q.bbar, pbar = q.pbar;
+  std::string warning;  // a spacecraft whose atmosphere or thrust angle is not the catalogue's
   leo::LookupAnswer ans;
   if (!q.label.empty()) {
     ans = table.by_label(q.label, band);
@@ -153,6 +154,12 @@ int run_lookup(const LookupRequest& q) {
       td = sc.problem.sc.td;
       bbar = sc.problem.sc.bbar;
       pbar = sc.problem.sc.pbar;
+      const double db = std::fabs(sc.problem.sc.beta_bar / spec.base.sc.beta_bar - 1.0);
+      if (db > 1e-6 || sc.problem.sc.alpha_deg != spec.base.sc.alpha_deg)
+        warning = "the spacecraft's beta_bar " + std::to_string(sc.problem.sc.beta_bar) + " and alpha " +
+                  std::to_string(sc.problem.sc.alpha_deg) + " deg are not the catalogue's (" +
+                  std::to_string(spec.base.sc.beta_bar) + ", " + std::to_string(spec.base.sc.alpha_deg) +
+                  " deg): the catalogue's are used";
     }
     for (const auto& [v, name] : {std::pair{td, "td"}, std::pair{bbar, "bbar"}, std::pair{pbar, "pbar"}})
       if (!std::isfinite(v) || !(v > 0.0)) throw leo::InvalidInput(name, "must be a finite number > 0");
@@ -208,6 +215,7 @@ int run_lookup(const LookupRequest& q) {
               {"td", td},                 {"bbar", bbar},      {"pbar", pbar},
               {"cells", ans.cells},       {"weights", ans.weights}, {"skipped_intervals", ans.skipped_intervals},
               {"solutions", sols}};
+  if (!warning.empty()) out["warning"] = warning;
   if (q.as_json) {
     std::cout << out.dump(2) << "\n";
     return 0;
@@ -217,7 +225,12 @@ int run_lookup(const LookupRequest& q) {
   std::printf("  from configuration%s", ans.cells.size() > 1 ? "s" : "");
   for (std::size_t i = 0; i < ans.cells.size(); ++i)
     std::printf(" %s%s", ans.cells[i].c_str(),
-                ans.cells.size() > 1 ? ("(w " + std::to_string(ans.weights[i]).substr(0, 5) + ")").c_str() : "");
+                ans.cells.size() > 1 ? [&] {
+                  char w[32];
+                  std::snprintf(w, sizeof w, "(w %.3g)", ans.weights[i]);
+                  return std::string(w);
+                }().c_str()
+                                     : "");
   std::printf("\n");
   if (sols.empty()) std::printf("  no control setting of this catalogue gives that band\n");
   for (const json& s : sols) {
@@ -232,6 +245,7 @@ int run_lookup(const LookupRequest& q) {
   }
   if (!sols.empty()) std::printf("  (* most fuel-efficient)\n");
   if (ans.skipped_intervals) std::printf("  %zu grid intervals skipped: a point there is not ok\n", ans.skipped_intervals);
+  if (!warning.empty()) std::printf("  warning: %s\n", warning.c_str());
   return 0;
 }
 
