@@ -28,9 +28,9 @@ Bracket locate_root(G&& g, IsPost&& is_post, double a, double ga, double b, doub
     const double width = b - a;
     if (width <= 4.0 * eps * std::fmax(1.0, std::fabs(b))) break;
     double t = (ga == gb) ? 0.5 * (a + b) : b - gb * (b - a) / (gb - ga);
-    // Keep the trial point strictly inside, away from the ends, so the bracket always shrinks.
-    const double guard = 0.01 * width;
-    if (!(t > a + guard && t < b - guard)) t = 0.5 * (a + b);
+    // A trial point outside the open bracket (round-off in the secant) falls back to bisection;
+    // anything inside is kept, so the Illinois steps converge superlinearly.
+    if (!(t > a && t < b)) t = 0.5 * (a + b);
     const double gt = g(t);
     if (is_post(gt)) {
       b = t;

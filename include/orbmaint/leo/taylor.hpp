@@ -109,9 +109,21 @@ class TaylorLeo {
       for (int j = 0; j <= n; ++j) s += a[j] * b[n - j];
       return s;
     };
+    const bool coast = mode_ == Mode::coast, burn = mode_ == Mode::burn;
     for (int n = 0; n < order_; ++n) {
-      s1_[n] = conv(r, w, n);
-      vv_[n] = conv(u, u, n) + conv(s1_, s1_, n);
+      // Products whose order-n term needs only state terms up to n, in one pass (more work per
+      // loop trip, which is what the scalar FP pipeline needs without re-association).
+      double s1 = 0.0, uu = 0.0, wu = 0.0;
+      for (int j = 0; j <= n; ++j) {
+        s1 += r[j] * w[n - j];
+        uu += u[j] * u[n - j];
+        wu += w[j] * u[n - j];
+      }
+      s1_[n] = s1;
+      wu_[n] = wu;
+      double ss = 0.0;
+      for (int j = 0; j <= n; ++j) ss += s1_[j] * s1_[n - j];
+      vv_[n] = uu + ss;
       if (n == 0) {
         v_[0] = std::sqrt(vv_[0]);
         ex_[0] = std::exp(-beta * (r[0] - 1.0));
@@ -121,35 +133,43 @@ class TaylorLeo {
         double sv = 0.0, se = 0.0, sm = 0.0, sr = 0.0;
         for (int j = 1; j < n; ++j) sv += v_[j] * v_[n - j];
         for (int j = 1; j <= n; ++j) {
-          se += j * (-beta * r[j]) * ex_[n - j];
+          se += j * r[j] * ex_[n - j];
           sm += m[j] * im_[n - j];
           sr += r[j] * ir_[n - j];
         }
         v_[n] = (vv_[n] - sv) / (2.0 * v_[0]);
-        ex_[n] = se / n;
+        ex_[n] = -beta * se / n;
         im_[n] = -sm * im_[0];
         ir_[n] = -sr * ir_[0];
       }
       kv_[n] = conv(ex_, v_, n);
-      // COAST keeps the mass constant (im is a constant) and has no thrust terms: fewer products.
-      const bool coast = mode_ == Mode::coast;
+      // COAST keeps the mass constant (im is a constant) and has no thrust terms.
       k_[n] = c_drag * (coast ? im_[0] * kv_[n] : conv(kv_, im_, n));
       if (coast) {
         t_[n] = 0.0;
-      } else if (mode_ == Mode::burn) {
+      } else if (burn) {
         t_[n] = n == 0 ? tcap : 0.0;
       } else {
         exvv_[n] = conv(ex_, vv_, n);
         num_[n] = c_drag * conv(exvv_, v_, n);
         den_[n] = sa * u[n] + ca * s1_[n];
-        double s = 0.0;
-        for (int j = 1; j <= n; ++j) s += den_[j] * t_[n - j];
-        t_[n] = (num_[n] - s) / den_[0];
+        double sd = 0.0;
+        for (int j = 1; j <= n; ++j) sd += den_[j] * t_[n - j];
+        t_[n] = (num_[n] - sd) / den_[0];
       }
-      tim_[n] = coast ? 0.0 : (mode_ == Mode::burn ? tcap * im_[n] : conv(t_, im_, n));
-      wu_[n] = conv(w, u, n);
-      const double du = conv(s1_, w, n) - conv(ir_, ir_, n) - conv(k_, u, n) + sa * tim_[n];
-      const double dw = -2.0 * conv(wu_, ir_, n) - conv(k_, w, n) + (coast ? 0.0 : ca * conv(tim_, ir_, n));
+      tim_[n] = coast ? 0.0 : (burn ? tcap * im_[n] : conv(t_, im_, n));
+      // The right-hand sides' order-n terms, all products in one pass.
+      double s1w = 0.0, ir2 = 0.0, ku = 0.0, kw = 0.0, wuir = 0.0, timir = 0.0;
+      for (int j = 0; j <= n; ++j) {
+        s1w += s1_[j] * w[n - j];
+        ir2 += ir_[j] * ir_[n - j];
+        ku += k_[j] * u[n - j];
+        kw += k_[j] * w[n - j];
+        wuir += wu_[j] * ir_[n - j];
+        timir += tim_[j] * ir_[n - j];
+      }
+      const double du = s1w - ir2 - ku + sa * tim_[n];
+      const double dw = -2.0 * wuir - kw + ca * timir;
       const double inv = 1.0 / (n + 1);
       r[n + 1] = u[n] * inv;
       u[n + 1] = du * inv;
