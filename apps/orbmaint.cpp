@@ -352,7 +352,7 @@ int main(int argc, char** argv) {
   cat->add_flag("--resume", build.resume, "continue from the checkpoint OUT.checkpoint");
   cat->add_flag("--force", build.force, "replace an existing output (and discard its checkpoint)");
   cat->add_flag("--quiet", build.quiet, "no progress bar");
-  cat->add_option("--checkpoint-every", build.batch, "points per checkpoint batch [256]")->check(CLI::Range(1, 1000000));
+  cat->add_option("--checkpoint-every", build.batch, "points per checkpoint batch [1000]")->check(CLI::Range(1, 1000000));
   cat->add_flag("--json", cat_json, "print the summary as JSON");
 
   CLI::App* look = app.add_subcommand("lookup", "Control settings (dr, E_th) that give a requested band");

@@ -66,7 +66,7 @@ struct BuildOptions {
   std::string out;
   int threads = 0;  // 0: all cores
   bool resume = false, force = false, quiet = false;
-  std::size_t batch = 256;  // points per checkpoint
+  std::size_t batch = 1000;  // points per checkpoint: each costs an fsync and a barrier (~15 ms)
 };
 
 // Computes the whole catalogue (resuming from a checkpoint if asked) and writes it atomically.
