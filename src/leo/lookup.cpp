@@ -1,6 +1,8 @@
 // src/leo/lookup.cpp: see lookup.hpp.
 #include "leo/lookup.hpp"
 
+#include "leo/cvode_sliding.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -213,6 +215,56 @@ LookupAnswer LookupTable::by_parameters(double td, double bbar, double pbar, dou
   ans.cells = cells.cells;
   ans.weights = cells.weights;
   return ans;
+}
+
+double simulated_band(const CatalogueSpec& spec, double td, double bbar, double pbar, double dr) {
+  Problem p = spec.base;
+  p.sc.td = td;
+  p.sc.bbar = bbar;
+  p.sc.pbar = pbar;
+  p.dr = dr;
+  p.eth = -1.0 / (2.0 * (1.0 + dr));
+  return run_trajectory(p, spec.options).actband;
+}
+
+Refinement refine_by_simulation(const CatalogueSpec& spec, double td, double bbar, double pbar,
+                                const LookupSolution& estimate, double band) {
+  Refinement out;
+  auto g = [&](double dr) {
+    ++out.simulations;
+    return simulated_band(spec, td, bbar, pbar, dr) - band;
+  };
+  double a = estimate.dr_lo, b = estimate.dr_hi, ga = g(a), gb = g(b);
+  if (ga * gb > 0.0) {
+    out.status = "no sign change of the simulated band over the grid interval";
+    return out;
+  }
+  out.bracketed = true;
+  double x = estimate.dr, gx = g(x);
+  int side = 0;
+  while (std::fabs(gx) > 1e-9 * band && out.simulations < 100) {
+    if ((gx < 0) == (ga < 0)) {
+      a = x;
+      ga = gx;
+      if (side == -1) gb *= 0.5;
+      side = -1;
+    } else {
+      b = x;
+      gb = gx;
+      if (side == +1) ga *= 0.5;
+      side = +1;
+    }
+    x = b - gb * (b - a) / (gb - ga);
+    gx = g(x);
+  }
+  out.converged = std::fabs(gx) <= 1e-9 * band;
+  out.status = out.converged ? "converged" : "not converged in 100 simulations";
+  out.dr = x;
+  out.eth = -1.0 / (2.0 * (1.0 + x));
+  out.band_km = 2.0 * x * spec.rb_km;
+  out.actband = gx + band;
+  out.rel_error = gx / band;
+  return out;
 }
 
 }  // namespace orbmaint::leo

@@ -75,4 +75,20 @@ class LookupTable {
   std::vector<double> axis_td_, axis_b_, axis_p_;
 };
 
+// ACTBAND simulated with the catalogue's settings for a configuration at control dr, E_th on the
+// ordered-band line (the --verify of a lookup).
+double simulated_band(const CatalogueSpec& spec, double td, double bbar, double pbar, double dr);
+
+// The --refine of a lookup: Illinois regula falsi on simulated ACTBAND(dr) - band over the
+// solution's grid interval, from the catalogue's estimate, to 1e-9 relative (at most 100 runs).
+struct Refinement {
+  bool bracketed = false;  // the simulated band changes sign over the interval
+  bool converged = false;
+  std::string status;
+  double dr = 0, eth = 0, band_km = 0, actband = 0, rel_error = 0;
+  int simulations = 0;
+};
+Refinement refine_by_simulation(const CatalogueSpec& spec, double td, double bbar, double pbar,
+                                const LookupSolution& estimate, double band);
+
 }  // namespace orbmaint::leo

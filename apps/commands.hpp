@@ -1,0 +1,39 @@
+// apps/commands.hpp: the subcommands of the orbmaint command line, one file each.
+//
+// Each run_* returns the exit status; bad input is thrown as leo::InvalidInput (status 2 in main).
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "leo/catalogue.hpp"
+
+namespace orbmaint::cli {
+
+using nlohmann::json;
+
+// The folder a path would be written in ("." for a bare name), to check it before any work.
+inline std::string directory_of(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+}
+
+// simulate: layers legacy file < JSON config < flags, then one trajectory (apps/cmd_simulate.cpp).
+int run_simulate(const std::string& config, const std::string& legacy, const json& flags, const std::string& series,
+                 const std::string& arcs, bool as_json);
+
+// catalogue and lookup (apps/cmd_catalogue.cpp).
+int run_catalogue(const std::string& config, const leo::BuildOptions& opt, bool as_json);
+struct LookupRequest {
+  std::string catalogue, label, spacecraft, band_units = "nondim";
+  double td = 0, bbar = 0, pbar = 0, band = 0;
+  bool verify = false, refine = false, as_json = false;
+};
+
+int run_lookup(const LookupRequest& q);
+
+// geo (apps/cmd_geo.cpp).
+int run_geo(const std::string& config, const std::string& out, int threads, bool force, bool as_json);
+
+}  // namespace orbmaint::cli
