@@ -47,4 +47,35 @@ Bracket locate_root(G&& g, IsPost&& is_post, double a, double ga, double b, doub
   return {a, b, it};
 }
 
+// Illinois regula falsi to a value tolerance: a root of g in [a, b] (g(a), g(b) of opposite signs),
+// starting from the trial point x0, stopping when |g| <= g_tol or after max_evals evaluations of g.
+// For expensive g (a simulation per value), where the bracket width is not the goal.
+struct Solve {
+  double x, gx;
+  int evals;
+};
+
+template <class G>
+Solve illinois_solve(G&& g, double a, double ga, double b, double gb, double x0, double g_tol, int max_evals) {
+  double x = x0, gx = g(x);
+  int evals = 1, side = 0;
+  while (std::fabs(gx) > g_tol && evals < max_evals && b != a) {
+    if ((gx < 0) == (ga < 0)) {
+      a = x;
+      ga = gx;
+      if (side == -1) gb *= 0.5;
+      side = -1;
+    } else {
+      b = x;
+      gb = gx;
+      if (side == +1) ga *= 0.5;
+      side = +1;
+    }
+    x = b - gb * (b - a) / (gb - ga);
+    gx = g(x);
+    ++evals;
+  }
+  return {x, gx, evals};
+}
+
 }  // namespace orbmaint

@@ -2,6 +2,7 @@
 #include "leo/lookup.hpp"
 
 #include "leo/cvode_sliding.hpp"
+#include "orbmaint/root.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -107,27 +108,12 @@ LookupAnswer LookupTable::solve(const Row& row, const Interpolants& f, double ba
     }
     // The interpolant is monotone on this interval: it crosses the request once. Illinois regula
     // falsi on the cubic converges in a handful of evaluations.
-    double lo = dr_sorted_[k], hi = dr_sorted_[k + 1], glo = g0, ghi = g1;
-    double dr = g0 == 0.0 ? lo : hi;
+    double dr = g0 == 0.0 ? dr_sorted_[k] : dr_sorted_[k + 1];
     if (g0 != 0.0 && g1 != 0.0) {
-      int side = 0;
-      for (int it = 0; it < 100; ++it) {
-        dr = hi - ghi * (hi - lo) / (ghi - glo);
-        const double gm = a.eval_in(k, dr) - band;
-        if (gm == 0.0 || std::fabs(hi - lo) <= 4e-16 * std::fabs(hi)) break;
-        if ((gm < 0.0) == (glo < 0.0)) {
-          lo = dr;
-          glo = gm;
-          if (side == -1) ghi *= 0.5;
-          side = -1;
-        } else {
-          hi = dr;
-          ghi = gm;
-          if (side == +1) glo *= 0.5;
-          side = +1;
-        }
-        if (std::fabs(gm) <= 1e-15 * std::fabs(band)) break;
-      }
+      const double lo = dr_sorted_[k], hi = dr_sorted_[k + 1];
+      dr = illinois_solve([&](double x) { return a.eval_in(k, x) - band; }, lo, g0, hi, g1,
+                          hi - g1 * (hi - lo) / (g1 - g0), 1e-15 * std::fabs(band), 100)
+               .x;
     }
     LookupSolution s;
     s.dr = dr;
@@ -234,29 +220,14 @@ Refinement refine_by_simulation(const CatalogueSpec& spec, double td, double bba
     ++out.simulations;
     return simulated_band(spec, td, bbar, pbar, dr) - band;
   };
-  double a = estimate.dr_lo, b = estimate.dr_hi, ga = g(a), gb = g(b);
+  const double a = estimate.dr_lo, b = estimate.dr_hi, ga = g(a), gb = g(b);
   if (ga * gb > 0.0) {
     out.status = "no sign change of the simulated band over the grid interval";
     return out;
   }
   out.bracketed = true;
-  double x = estimate.dr, gx = g(x);
-  int side = 0;
-  while (std::fabs(gx) > 1e-9 * band && out.simulations < 100) {
-    if ((gx < 0) == (ga < 0)) {
-      a = x;
-      ga = gx;
-      if (side == -1) gb *= 0.5;
-      side = -1;
-    } else {
-      b = x;
-      gb = gx;
-      if (side == +1) ga *= 0.5;
-      side = +1;
-    }
-    x = b - gb * (b - a) / (gb - ga);
-    gx = g(x);
-  }
+  const Solve sol = illinois_solve(g, a, ga, b, gb, estimate.dr, 1e-9 * band, 98);
+  const double x = sol.x, gx = sol.gx;
   out.converged = std::fabs(gx) <= 1e-9 * band;
   out.status = out.converged ? "converged" : "not converged in 100 simulations";
   out.dr = x;
