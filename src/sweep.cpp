@@ -90,7 +90,10 @@ Progress::Progress(std::size_t total, std::size_t already_done, bool enabled)
 
 void Progress::update(std::size_t done) {
   if (!enabled_) return;
-  const double dt = wall_seconds() - t0_;
+  const double now = wall_seconds();
+  if (done < total_ && now - last_ < 0.2) return;
+  last_ = now;
+  const double dt = now - t0_;
   const double rate = dt > 0 ? static_cast<double>(done - start_done_) / dt : 0.0;
   const double eta = rate > 0 ? static_cast<double>(total_ - done) / rate : 0.0;
   const int width = 30;

@@ -9,7 +9,11 @@
 // leave the parallel region: the first is kept and rethrown after the batch.
 #pragma once
 
+#include <omp.h>
+
+#include <algorithm>
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <cstdio>
 #include <exception>
@@ -44,7 +48,8 @@ class CheckpointLog {
   std::string path_;
 };
 
-// Progress on stderr (bar, rate, ETA) when it is a terminal and not silenced.
+// Progress on stderr (bar, rate, ETA) when it is a terminal and not silenced; redrawn at most
+// five times a second.
 class Progress {
  public:
   Progress(std::size_t total, std::size_t already_done, bool enabled);
@@ -54,19 +59,21 @@ class Progress {
  private:
   std::size_t total_, start_done_;
   bool enabled_;
-  double t0_;
+  double t0_, last_ = -1.0;
 };
 
 double wall_seconds();
 
 // Runs compute(i) for every i with done[i] == 0, in ascending batches, writing results[i] and
-// calling after_batch(indices) once per batch (from the calling thread).
-template <std::size_t K, class Compute, class AfterBatch>
+// calling after_batch(indices) once per batch (from the calling thread). on_point(k), with k the
+// points finished so far in this call, runs on thread 0 only (for a progress display).
+template <std::size_t K, class Compute, class AfterBatch, class OnPoint>
 void run(std::vector<std::array<double, K>>& results, std::vector<char>& done, Compute&& compute, int threads,
-         std::size_t batch_size, AfterBatch&& after_batch) {
+         std::size_t batch_size, AfterBatch&& after_batch, OnPoint&& on_point) {
   std::vector<std::size_t> todo;
   for (std::size_t i = 0; i < done.size(); ++i)
     if (!done[i]) todo.push_back(i);
+  std::atomic<std::size_t> finished_points{0};
   for (std::size_t b = 0; b < todo.size(); b += batch_size) {
     const std::size_t e = std::min(todo.size(), b + batch_size);
     std::exception_ptr error;
@@ -78,12 +85,20 @@ void run(std::vector<std::array<double, K>>& results, std::vector<char>& done, C
 #pragma omp critical(orbmaint_sweep_error)
         if (!error) error = std::current_exception();
       }
+      const std::size_t k = ++finished_points;
+      if (omp_get_thread_num() == 0) on_point(k);
     }
     if (error) std::rethrow_exception(error);
     std::vector<std::size_t> finished(todo.begin() + static_cast<long>(b), todo.begin() + static_cast<long>(e));
     for (std::size_t i : finished) done[i] = 1;
     after_batch(finished);
   }
+}
+
+template <std::size_t K, class Compute, class AfterBatch>
+void run(std::vector<std::array<double, K>>& results, std::vector<char>& done, Compute&& compute, int threads,
+         std::size_t batch_size, AfterBatch&& after_batch) {
+  run<K>(results, done, compute, threads, batch_size, after_batch, [](std::size_t) {});
 }
 
 }  // namespace orbmaint::sweep

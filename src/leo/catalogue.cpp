@@ -324,7 +324,8 @@ void build_catalogue(const CatalogueSpec& spec, const BuildOptions& opt) {
         log.sync();
         n_done += finished.size();
         progress.update(n_done);
-      });
+      },
+      [&, start = n_done](std::size_t k) { progress.update(start + k); });
   progress.finish();
   write_catalogue(tmp, spec, results);
   if (std::rename(tmp.c_str(), opt.out.c_str()) != 0) {
