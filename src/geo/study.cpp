@@ -37,20 +37,18 @@ double parse_epoch(const json& v, const std::string& where) {
 }
 
 std::string iso_of(double jd) {
-  // Inverse of the Julian date (Meeus ch. 7), to the nearest second, for labels.
-  const double z = std::floor(jd + 0.5);
-  const double f = jd + 0.5 - z;
+  // Inverse of the Julian date (Meeus ch. 7) at whole seconds, for labels: round first, so that
+  // 23:59:59.6 becomes 00:00:00 of the next day rather than an impossible 24:00:00.
+  const long long total = std::llround((jd + 0.5) * 86400.0);
+  const double z = static_cast<double>(total / 86400);
+  const long secs = static_cast<long>(total % 86400);
   const double alpha = std::floor((z - 1867216.25) / 36524.25);
   const double a = z + 1 + alpha - std::floor(alpha / 4);
   const double b = a + 1524, c = std::floor((b - 122.1) / 365.25), d = std::floor(365.25 * c);
   const double e = std::floor((b - d) / 30.6001);
-  int day = static_cast<int>(b - d - std::floor(30.6001 * e));
+  const int day = static_cast<int>(b - d - std::floor(30.6001 * e));
   const int month = static_cast<int>(e < 14 ? e - 1 : e - 13);
   const int year = static_cast<int>(month > 2 ? c - 4716 : c - 4715);
-  long secs = std::lround(f * 86400.0);
-  if (secs >= 86400) {  // rounding reached midnight: labels only, so keep the day
-    secs = 86399;
-  }
   char buf[64];
   std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02ld:%02ld:%02ld", year, month, day, secs / 3600, (secs / 60) % 60,
                 secs % 60);
