@@ -223,13 +223,7 @@ Result propagate_sliding_cvode(const Problem& p, const Options& o) {
       rearm_at = -1.0;
     }
     if (print_dt > 0.0 && t == next_print * print_dt) {
-      const DragPoint dp = drag_at(p.sc, x);
-      const double e = specific_energy(dp.v, x[kR]);
-      const double gamma = flight_path_angle(x);
-      const Elements el = orbital_elements(e, x[kR], dp.v, gamma);
-      res.series.push_back({next_print * o.print_interval, x[kR], dp.v, p.m0 - x[kMass], e, el.sma, el.ecc,
-                            el.apogee, el.perigee, el.period, dp.drag, gamma * 180.0 / kPi,
-                            sys.thrust(ud.mode, x, dp), pbar_d0 * t});
+      res.series.push_back(sys.record(ud.mode, x, next_print * o.print_interval, t));
       ++next_print;
     }
   }

@@ -95,6 +95,16 @@ class HybridLeo {
 
   bool holdable(const State& x) const { return switches(x)[kSwSaturation] >= 0.0; }
 
+  // One series record of a consistent state (every column from x), at time t labelled `orbit`.
+  SeriesRecord record(Mode m, const State& x, double orbit, double t) const {
+    const DragPoint dp = drag_at(p_.sc, x);
+    const double e = specific_energy(dp.v, x[kR]);
+    const double gamma = flight_path_angle(x);
+    const Elements el = orbital_elements(e, x[kR], dp.v, gamma);
+    return {orbit,  x[kR],      dp.v,       p_.m0 - x[kMass], e,  el.sma,  el.ecc, el.apogee,
+            el.perigee, el.period, dp.drag, gamma * 180.0 / kPi, thrust(m, x, dp), p_.sc.pbar * d0_ * t};
+  }
+
   double r_th() const { return r_th_; }
   double d0() const { return d0_; }
   double thrust_cap() const { return t_cap_; }

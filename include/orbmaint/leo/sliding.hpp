@@ -62,12 +62,7 @@ Result propagate_sliding(const Problem& p, const Options& o, Integrator& integ, 
     if (print_dt <= 0.0) return;
     for (double tk = next_print * print_dt; tk <= t_upto && tk <= t_final * (1 + 1e-15); tk = ++next_print * print_dt) {
       const State xs = (tk <= integ.t0()) ? integ.dense(tk) : integ.advance_to(f, tk);
-      const DragPoint dp = drag_at(p.sc, xs);
-      const double e = specific_energy(dp.v, xs[kR]);
-      const double gamma = flight_path_angle(xs);
-      const Elements el = orbital_elements(e, xs[kR], dp.v, gamma);
-      res.series.push_back({next_print * o.print_interval, xs[kR], dp.v, p.m0 - xs[kMass], e, el.sma, el.ecc, el.apogee, el.perigee,
-                            el.period, dp.drag, gamma * 180.0 / kPi, sys.thrust(mode, xs, dp), pbar_d0 * tk});
+      res.series.push_back(sys.record(mode, xs, next_print * o.print_interval, tk));
     }
   };
   // Switch values for scanning in the current mode (the saturation margin only where watched).
