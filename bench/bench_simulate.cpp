@@ -57,22 +57,21 @@ int main(int argc, char** argv) {
   if (quick) repeats = 1;
 
   std::vector<Method> methods;
-  for (double tol : quick ? std::vector<double>{1e-10} : std::vector<double>{1e-8, 1e-9, 1e-10, 1e-11, 1e-12, 1e-13}) {
-    Options o;
-    o.integrator = IntegratorKind::dopri5;
-    o.tol = tol;
-    char s[32];
-    std::snprintf(s, sizeof s, "tol %.0e", tol);
-    methods.push_back({"dopri5", s, o});
-  }
-  for (double tol : quick ? std::vector<double>{1e-10} : std::vector<double>{1e-8, 1e-9, 1e-10, 1e-12, 1e-14}) {
-    Options o;
-    o.integrator = IntegratorKind::taylor;
-    o.tol = tol;
-    char s[32];
-    std::snprintf(s, sizeof s, "tol %.0e", tol);
-    methods.push_back({"taylor", s, o});
-  }
+  // Adaptive methods at a list of tolerances.
+  auto add_tolerances = [&](const char* name, IntegratorKind k, const std::vector<double>& tols) {
+    for (double tol : tols) {
+      Options o;
+      o.integrator = k;
+      o.tol = tol;
+      char s[32];
+      std::snprintf(s, sizeof s, "tol %.0e", tol);
+      methods.push_back({name, s, o});
+    }
+  };
+  add_tolerances("dopri5", IntegratorKind::dopri5,
+                 quick ? std::vector<double>{1e-10} : std::vector<double>{1e-8, 1e-9, 1e-10, 1e-11, 1e-12, 1e-13});
+  add_tolerances("taylor", IntegratorKind::taylor,
+                 quick ? std::vector<double>{1e-10} : std::vector<double>{1e-8, 1e-9, 1e-10, 1e-12, 1e-14});
   for (double n : quick ? std::vector<double>{500} : std::vector<double>{250, 500, 1000, 2000, 5000}) {
     Options o;
     o.integrator = IntegratorKind::rk4;

@@ -109,29 +109,24 @@ def main():
     # Figures 11-12: against the first-burn start time.
     sel_ratio = d["target_ratio" if has_target else "best_ratio"]
     sel_ecc = d["target_ecc" if has_target else "best_ecc"]
-    curves = {"@ nominal": (100 * sel_ratio[:, p]).tolist(), "min": (100 * sel_ratio.min(axis=1)).tolist(),
-              "max": (100 * sel_ratio.max(axis=1)).tolist()}
-    fig, ax = plt.subplots(figsize=(8, 4.5), dpi=100)
-    for k, v in curves.items():
-        ax.plot(start_h.tolist(), v, "o-", ms=3, label=f"ratio {k}")
-    ax.set(xlabel="burn 1 start (h after the epoch)", ylabel="selected burn 1 share (%)",
-           title="selected split vs burn 1 start (min/max over the separations)")
-    ax.grid(True, alpha=0.3)
-    ax.legend()
-    save(fig, a.out, "geo11", {"start_h": start_h.tolist(), **curves},
-         f"Document Figure 11: the selected split versus burn 1 start, at {sep[p]:g} h and min/max over the separations.",
-         index)
-    ecurves = {"@ nominal": sel_ecc[:, p].tolist(), "min": sel_ecc.min(axis=1).tolist()}
-    fig, ax = plt.subplots(figsize=(8, 4.5), dpi=100)
-    for k, v in ecurves.items():
-        ax.plot(start_h.tolist(), v, "o-", ms=3, label=f"ecc {k}")
-    ax.set(xlabel="burn 1 start (h after the epoch)", ylabel="final eccentricity",
-           title="eccentricity of the selected split vs burn 1 start")
-    ax.grid(True, alpha=0.3)
-    ax.legend()
-    save(fig, a.out, "geo12", {"start_h": start_h.tolist(), **ecurves},
-         f"Document Figure 12: final eccentricity of the selected split versus burn 1 start, at {sep[p]:g} h "
-         "and the minimum over the separations.", index)
+    def against_start(name, curves, prefix, ylabel, title, caption):
+        fig, ax = plt.subplots(figsize=(8, 4.5), dpi=100)
+        for k, v in curves.items():
+            ax.plot(start_h.tolist(), v, "o-", ms=3, label=f"{prefix} {k}")
+        ax.set(xlabel="burn 1 start (h after the epoch)", ylabel=ylabel, title=title)
+        ax.grid(True, alpha=0.3)
+        ax.legend()
+        save(fig, a.out, name, {"start_h": start_h.tolist(), **curves}, caption, index)
+
+    against_start("geo11", {"@ nominal": (100 * sel_ratio[:, p]).tolist(), "min": (100 * sel_ratio.min(axis=1)).tolist(),
+                            "max": (100 * sel_ratio.max(axis=1)).tolist()},
+                  "ratio", "selected burn 1 share (%)", "selected split vs burn 1 start (min/max over the separations)",
+                  f"Document Figure 11: the selected split versus burn 1 start, at {sep[p]:g} h and min/max over the "
+                  "separations.")
+    against_start("geo12", {"@ nominal": sel_ecc[:, p].tolist(), "min": sel_ecc.min(axis=1).tolist()},
+                  "ecc", "final eccentricity", "eccentricity of the selected split vs burn 1 start",
+                  f"Document Figure 12: final eccentricity of the selected split versus burn 1 start, at {sep[p]:g} h "
+                  "and the minimum over the separations.")
 
     with open(os.path.join(a.out, "index.md"), "w") as fh:
         fh.write(f"# GEO two-burn figures\n\nFrom `{a.study}` ({'targeting' if has_target else 'minimum eccentricity'}).\n\n")

@@ -74,22 +74,23 @@ void File::add_dimension(const std::string& name, std::size_t n) {
   check(H5DSset_scale(ds.get(), name.c_str()), "making " + name + " a dimension scale");
 }
 
-void File::write(const std::string& name, const std::vector<double>& data, const std::vector<std::string>& dims,
-                 const std::string& units, const std::string& long_name) {
-  Handle ds = make_dataset(name, H5T_IEEE_F64LE, dims);
-  check(H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), "writing " + name);
+void File::write_numeric(const std::string& name, const void* data, hid_t file_type, hid_t mem_type,
+                         const std::vector<std::string>& dims, const std::string& units, const std::string& long_name) {
+  Handle ds = make_dataset(name, file_type, dims);
+  check(H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "writing " + name);
   attach(ds.get(), dims);
   set_attribute(name, "units", units);
   set_attribute(name, "long_name", long_name);
 }
 
+void File::write(const std::string& name, const std::vector<double>& data, const std::vector<std::string>& dims,
+                 const std::string& units, const std::string& long_name) {
+  write_numeric(name, data.data(), H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, dims, units, long_name);
+}
+
 void File::write(const std::string& name, const std::vector<std::int32_t>& data, const std::vector<std::string>& dims,
                  const std::string& units, const std::string& long_name) {
-  Handle ds = make_dataset(name, H5T_STD_I32LE, dims);
-  check(H5Dwrite(ds.get(), H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), "writing " + name);
-  attach(ds.get(), dims);
-  set_attribute(name, "units", units);
-  set_attribute(name, "long_name", long_name);
+  write_numeric(name, data.data(), H5T_STD_I32LE, H5T_NATIVE_INT32, dims, units, long_name);
 }
 
 void File::write(const std::string& name, const std::vector<std::string>& data, const std::string& dim,
@@ -183,14 +184,6 @@ std::string File::read_string_attribute(const std::string& object, const std::st
   const auto nul = s.find('\0');
   if (nul != std::string::npos) s.resize(nul);
   return s;
-}
-
-double File::read_double_attribute(const std::string& object, const std::string& name) const {
-  Handle attr(H5Aopen_by_name(id(), object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
-              "opening attribute " + name);
-  double v = 0.0;
-  check(H5Aread(attr.get(), H5T_NATIVE_DOUBLE, &v), "reading attribute " + name);
-  return v;
 }
 
 }  // namespace orbmaint::h5

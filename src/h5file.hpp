@@ -57,12 +57,13 @@ class File {
   std::vector<std::int32_t> read_ints(const std::string& name) const;
   std::vector<std::string> read_strings(const std::string& name) const;
   std::string read_string_attribute(const std::string& object, const std::string& name) const;
-  double read_double_attribute(const std::string& object, const std::string& name) const;
   std::vector<std::size_t> shape(const std::string& name) const;
 
  private:
   explicit File(Handle h) : h_(std::move(h)) {}
   Handle make_dataset(const std::string& name, hid_t type, const std::vector<std::string>& dims);
+  void write_numeric(const std::string& name, const void* data, hid_t file_type, hid_t mem_type,
+                     const std::vector<std::string>& dims, const std::string& units, const std::string& long_name);
   void attach(hid_t dataset, const std::vector<std::string>& dims);
   Handle h_;
   std::vector<std::pair<std::string, std::size_t>> dims_;

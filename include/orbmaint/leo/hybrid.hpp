@@ -105,11 +105,9 @@ class HybridLeo {
             el.perigee, el.period, dp.drag, gamma * 180.0 / kPi, thrust(m, x, dp), p_.sc.pbar * d0_ * t};
   }
 
-  double r_th() const { return r_th_; }
   double d0() const { return d0_; }
   double thrust_cap() const { return t_cap_; }
   const Problem& problem() const { return p_; }
-  const Options& options() const { return o_; }
 
  private:
   Problem p_;
