@@ -87,14 +87,30 @@ class TaylorLeo {
  private:
   using Series = std::array<double, kMaxOrder + 1>;
 
+  // Horner's rule on the five components side by side: five independent chains in flight instead
+  // of one, since each multiply-add waits on the one before.
   State eval(double dt) const {
-    State x{};
-    for (std::size_t i = 0; i < kStateSize; ++i) {
-      double acc = c_[i][order_];
-      for (int j = order_ - 1; j >= 0; --j) acc = acc * dt + c_[i][j];
-      x[i] = acc;
-    }
+    State x;
+    for (std::size_t i = 0; i < kStateSize; ++i) x[i] = c_[i][order_];
+    for (int j = order_ - 1; j >= 0; --j)
+      for (std::size_t i = 0; i < kStateSize; ++i) x[i] = x[i] * dt + c_[i][j];
     return x;
+  }
+
+  // sum_{j=lo}^{hi} a_j b_{n-j} in four interleaved partial sums: the products are independent, and
+  // one running sum would wait out the adder's latency on every term. The order of the additions is
+  // fixed, so the result is the same on every run and thread.
+  static double dot(const Series& a, const Series& b, int lo, int hi, int n) {
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    int j = lo;
+    for (; j + 3 <= hi; j += 4) {
+      s0 += a[j] * b[n - j];
+      s1 += a[j + 1] * b[n - j - 1];
+      s2 += a[j + 2] * b[n - j - 2];
+      s3 += a[j + 3] * b[n - j - 3];
+    }
+    for (; j <= hi; ++j) s0 += a[j] * b[n - j];
+    return (s0 + s1) + (s2 + s3);
   }
 
   // Taylor coefficients c_[component][0..order_] of the solution through x0 in the current mode.
@@ -104,78 +120,62 @@ class TaylorLeo {
     const double c_drag = 1.0 / (2.0 * sc.bbar), beta = sc.beta_bar, pbar = sc.pbar, tcap = sys_->thrust_cap();
     Series &r = c_[kR], &u = c_[kRdot], &th = c_[kTheta], &w = c_[kThetadot], &m = c_[kMass];
     for (std::size_t i = 0; i < kStateSize; ++i) c_[i][0] = x0[i];
-    auto conv = [](const Series& a, const Series& b, int n) {
-      double s = 0.0;
-      for (int j = 0; j <= n; ++j) s += a[j] * b[n - j];
+    auto conv = [](const Series& a, const Series& b, int n) { return dot(a, b, 0, n, n); };
+    // sum_{j=lo}^{n-lo} a_j a_{n-j} by symmetry: half the products.
+    auto sym = [](const Series& a, int n, int lo) {
+      const int half = n > 0 ? (n - 1) / 2 : -1;  // j = lo..half pair with n - j > j
+      double s = half >= lo ? 2.0 * dot(a, a, lo, half, n) : 0.0;
+      if (n % 2 == 0) s += a[n / 2] * a[n / 2];
       return s;
     };
     const bool coast = mode_ == Mode::coast, burn = mode_ == Mode::burn;
+    // COAST: no thrust, so m is constant (im_[n>0] = 0). BURN: T = T_cap is constant.
     for (int n = 0; n < order_; ++n) {
-      // Products whose order-n term needs only state terms up to n, in one pass (more work per
-      // loop trip, which is what the scalar FP pipeline needs without re-association).
-      double s1 = 0.0, uu = 0.0, wu = 0.0;
-      for (int j = 0; j <= n; ++j) {
-        s1 += r[j] * w[n - j];
-        uu += u[j] * u[n - j];
-        wu += w[j] * u[n - j];
-      }
-      s1_[n] = s1;
-      wu_[n] = wu;
-      double ss = 0.0;
-      for (int j = 0; j <= n; ++j) ss += s1_[j] * s1_[n - j];
-      vv_[n] = uu + ss;
+      // Products whose order-n term needs only state terms up to n.
+      s1_[n] = conv(r, w, n);
+      wu_[n] = conv(w, u, n);
+      vv_[n] = sym(u, n, 0) + sym(s1_, n, 0);
       if (n == 0) {
         v_[0] = std::sqrt(vv_[0]);
         ex_[0] = std::exp(-beta * (r[0] - 1.0));
         im_[0] = 1.0 / m[0];
         ir_[0] = 1.0 / r[0];
       } else {
-        double sv = 0.0, se = 0.0, sm = 0.0, sr = 0.0;
-        for (int j = 1; j < n; ++j) sv += v_[j] * v_[n - j];
-        for (int j = 1; j <= n; ++j) {
-          se += j * r[j] * ex_[n - j];
-          sm += m[j] * im_[n - j];
-          sr += r[j] * ir_[n - j];
-        }
-        v_[n] = (vv_[n] - sv) / (2.0 * v_[0]);
+        for (int j = 1; j <= n; ++j) jr_[j] = j * r[j];
+        const double se = dot(jr_, ex_, 1, n, n), sr = dot(r, ir_, 1, n, n);
+        v_[n] = (vv_[n] - (n > 1 ? sym(v_, n, 1) : 0.0)) / (2.0 * v_[0]);
         ex_[n] = -beta * se / n;
-        im_[n] = -sm * im_[0];
         ir_[n] = -sr * ir_[0];
+        if (coast) {
+          im_[n] = 0.0;
+        } else {
+          im_[n] = -dot(m, im_, 1, n, n) * im_[0];
+        }
       }
       kv_[n] = conv(ex_, v_, n);
-      // COAST keeps the mass constant (im is a constant) and has no thrust terms.
       k_[n] = c_drag * (coast ? im_[0] * kv_[n] : conv(kv_, im_, n));
-      if (coast) {
-        t_[n] = 0.0;
-      } else if (burn) {
-        t_[n] = n == 0 ? tcap : 0.0;
+      if (coast || burn) {
+        t_[n] = (burn && n == 0) ? tcap : 0.0;
       } else {
         exvv_[n] = conv(ex_, vv_, n);
         num_[n] = c_drag * conv(exvv_, v_, n);
         den_[n] = sa * u[n] + ca * s1_[n];
-        double sd = 0.0;
-        for (int j = 1; j <= n; ++j) sd += den_[j] * t_[n - j];
-        t_[n] = (num_[n] - sd) / den_[0];
+        t_[n] = (num_[n] - dot(den_, t_, 1, n, n)) / den_[0];
       }
-      tim_[n] = coast ? 0.0 : (burn ? tcap * im_[n] : conv(t_, im_, n));
       // The right-hand sides' order-n terms, all products in one pass.
-      double s1w = 0.0, ir2 = 0.0, ku = 0.0, kw = 0.0, wuir = 0.0, timir = 0.0;
-      for (int j = 0; j <= n; ++j) {
-        s1w += s1_[j] * w[n - j];
-        ir2 += ir_[j] * ir_[n - j];
-        ku += k_[j] * u[n - j];
-        kw += k_[j] * w[n - j];
-        wuir += wu_[j] * ir_[n - j];
-        timir += tim_[j] * ir_[n - j];
+      double du = conv(s1_, w, n) - sym(ir_, n, 0) - conv(k_, u, n);
+      double dw = -2.0 * conv(wu_, ir_, n) - conv(k_, w, n);
+      if (!coast) {
+        tim_[n] = burn ? tcap * im_[n] : conv(t_, im_, n);
+        du += sa * tim_[n];
+        dw += ca * conv(tim_, ir_, n);
       }
-      const double du = s1w - ir2 - ku + sa * tim_[n];
-      const double dw = -2.0 * wuir - kw + ca * timir;
       const double inv = 1.0 / (n + 1);
       r[n + 1] = u[n] * inv;
       u[n + 1] = du * inv;
       th[n + 1] = w[n] * inv;
       w[n + 1] = dw * inv;
-      m[n + 1] = -pbar * t_[n] * inv;
+      m[n + 1] = coast ? 0.0 : -pbar * t_[n] * inv;
     }
   }
 
@@ -186,7 +186,7 @@ class TaylorLeo {
   double t0_ = 0.0, t1_ = 0.0;
   State x0_{}, x1_{};
   std::array<Series, kStateSize> c_{};
-  Series s1_{}, vv_{}, v_{}, ex_{}, im_{}, ir_{}, kv_{}, k_{}, t_{}, tim_{}, wu_{}, exvv_{}, num_{}, den_{};
+  Series jr_{}, s1_{}, vv_{}, v_{}, ex_{}, im_{}, ir_{}, kv_{}, k_{}, t_{}, tim_{}, wu_{}, exvv_{}, num_{}, den_{};
   long steps_ = 0, evals_ = 0;
 };
 
