@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include "orbmaint/leo/hybrid.hpp"
@@ -85,7 +86,16 @@ class TaylorLeo {
   long rhs_evals() const { return evals_; }
 
  private:
-  using Series = std::array<double, kMaxOrder + 1>;
+  // A Taylor series, stored forwards and mirrored: rev[kMaxOrder - j] = c[j]. The convolutions
+  // sum_j a_j b_{n-j} then read both operands forwards, in pairs.
+  struct Series {
+    std::array<double, kMaxOrder + 1> c{}, rev{};
+    double operator[](int j) const { return c[j]; }
+    void set(int j, double x) {
+      c[j] = x;
+      rev[kMaxOrder - j] = x;
+    }
+  };
 
   // Horner's rule on the five components side by side: five independent chains in flight instead
   // of one, since each multiply-add waits on the one before.
@@ -97,20 +107,51 @@ class TaylorLeo {
     return x;
   }
 
-  // sum_{j=lo}^{hi} a_j b_{n-j} in four interleaved partial sums: the products are independent, and
-  // one running sum would wait out the adder's latency on every term. The order of the additions is
-  // fixed, so the result is the same on every run and thread.
+  // sum_{j=lo}^{hi} a_j b_{n-j} (hi <= n), two terms per vector operation in four partial sums
+  // (lanes of two accumulators), added in a fixed order: the same result on every run and thread.
+  using Pair = double __attribute__((vector_size(16)));
+  static Pair load_pair(const double* p) {
+    Pair v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  }
   static double dot(const Series& a, const Series& b, int lo, int hi, int n) {
-    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-    int j = lo;
-    for (; j + 3 <= hi; j += 4) {
-      s0 += a[j] * b[n - j];
-      s1 += a[j + 1] * b[n - j - 1];
-      s2 += a[j + 2] * b[n - j - 2];
-      s3 += a[j + 3] * b[n - j - 3];
+    const double* pa = a.c.data() + lo;
+    const double* pb = b.rev.data() + (kMaxOrder - n + lo);
+    const int len = hi - lo + 1;
+    Pair s0 = {0.0, 0.0}, s1 = {0.0, 0.0};
+    int j = 0;
+    for (; j + 4 <= len; j += 4) {
+      s0 += load_pair(pa + j) * load_pair(pb + j);
+      s1 += load_pair(pa + j + 2) * load_pair(pb + j + 2);
     }
-    for (; j <= hi; ++j) s0 += a[j] * b[n - j];
-    return (s0 + s1) + (s2 + s3);
+    if (j + 2 <= len) {
+      s0 += load_pair(pa + j) * load_pair(pb + j);
+      j += 2;
+    }
+    double s = (s0[0] + s1[0]) + (s0[1] + s1[1]);
+    if (j < len) s += pa[j] * pb[j];
+    return s;
+  }
+
+  // The order-n recurrences form one long chain of dependent operations (each order needs the
+  // last), so its length, not the operation count, sets the cost. The terms of a convolution that
+  // need no order-n coefficient are summed on their own (the processor runs them ahead, off the
+  // chain) and the one or two new terms are added last; divisions are reciprocal multiplies.
+  //   inner(a, b, n)     = sum_{j=1}^{n-1} a_j b_{n-j}
+  //   inner_sym(a, n)    = the same for a = b, by symmetry (half the products)
+  static double inner(const Series& a, const Series& b, int n) { return n >= 2 ? dot(a, b, 1, n - 1, n) : 0.0; }
+  static double inner_sym(const Series& a, int n) {
+    const int half = (n - 1) / 2;  // j = 1..half pair with n - j > j
+    double s = half >= 1 ? 2.0 * dot(a, a, 1, half, n) : 0.0;
+    if (n % 2 == 0 && n >= 2) s += a[n / 2] * a[n / 2];
+    return s;
+  }
+  static double conv(const Series& a, const Series& b, int n) {
+    return n == 0 ? a[0] * b[0] : inner(a, b, n) + (a[0] * b[n] + a[n] * b[0]);
+  }
+  static double square(const Series& a, int n) {
+    return n == 0 ? a[0] * a[0] : inner_sym(a, n) + 2.0 * (a[0] * a[n]);
   }
 
   // Taylor coefficients c_[component][0..order_] of the solution through x0 in the current mode.
@@ -119,65 +160,63 @@ class TaylorLeo {
     const double sa = std::sin(sc.alpha_deg * kPi / 180.0), ca = std::cos(sc.alpha_deg * kPi / 180.0);
     const double c_drag = 1.0 / (2.0 * sc.bbar), beta = sc.beta_bar, pbar = sc.pbar, tcap = sys_->thrust_cap();
     Series &r = c_[kR], &u = c_[kRdot], &th = c_[kTheta], &w = c_[kThetadot], &m = c_[kMass];
-    for (std::size_t i = 0; i < kStateSize; ++i) c_[i][0] = x0[i];
-    auto conv = [](const Series& a, const Series& b, int n) { return dot(a, b, 0, n, n); };
-    // sum_{j=lo}^{n-lo} a_j a_{n-j} by symmetry: half the products.
-    auto sym = [](const Series& a, int n, int lo) {
-      const int half = n > 0 ? (n - 1) / 2 : -1;  // j = lo..half pair with n - j > j
-      double s = half >= lo ? 2.0 * dot(a, a, lo, half, n) : 0.0;
-      if (n % 2 == 0) s += a[n / 2] * a[n / 2];
-      return s;
-    };
+    for (std::size_t i = 0; i < kStateSize; ++i) c_[i].set(0, x0[i]);
+    jr_.set(0, 0.0);
     const bool coast = mode_ == Mode::coast, burn = mode_ == Mode::burn;
+    double inv_2v0 = 0.0, inv_den0 = 0.0;
     // COAST: no thrust, so m is constant (im_[n>0] = 0). BURN: T = T_cap is constant.
     for (int n = 0; n < order_; ++n) {
       // Products whose order-n term needs only state terms up to n.
-      s1_[n] = conv(r, w, n);
-      wu_[n] = conv(w, u, n);
-      vv_[n] = sym(u, n, 0) + sym(s1_, n, 0);
+      s1_.set(n, conv(r, w, n));
+      wu_.set(n, conv(w, u, n));
+      vv_.set(n, square(u, n) + square(s1_, n));
       if (n == 0) {
-        v_[0] = std::sqrt(vv_[0]);
-        ex_[0] = std::exp(-beta * (r[0] - 1.0));
-        im_[0] = 1.0 / m[0];
-        ir_[0] = 1.0 / r[0];
+        v_.set(0, std::sqrt(vv_[0]));
+        inv_2v0 = 1.0 / (2.0 * v_[0]);
+        ex_.set(0, std::exp(-beta * (r[0] - 1.0)));
+        im_.set(0, 1.0 / m[0]);
+        ir_.set(0, 1.0 / r[0]);
       } else {
-        for (int j = 1; j <= n; ++j) jr_[j] = j * r[j];
-        const double se = dot(jr_, ex_, 1, n, n), sr = dot(r, ir_, 1, n, n);
-        v_[n] = (vv_[n] - (n > 1 ? sym(v_, n, 1) : 0.0)) / (2.0 * v_[0]);
-        ex_[n] = -beta * se / n;
-        ir_[n] = -sr * ir_[0];
-        if (coast) {
-          im_[n] = 0.0;
-        } else {
-          im_[n] = -dot(m, im_, 1, n, n) * im_[0];
-        }
+        v_.set(n, (vv_[n] - inner_sym(v_, n)) * inv_2v0);
+        ex_.set(n, -beta * (inner(jr_, ex_, n) + jr_[n] * ex_[0]) * kInverse[n]);
+        ir_.set(n, -(inner(r, ir_, n) + r[n] * ir_[0]) * ir_[0]);
+        im_.set(n, coast ? 0.0 : -(inner(m, im_, n) + m[n] * im_[0]) * im_[0]);
       }
-      kv_[n] = conv(ex_, v_, n);
-      k_[n] = c_drag * (coast ? im_[0] * kv_[n] : conv(kv_, im_, n));
+      kv_.set(n, conv(ex_, v_, n));
+      k_.set(n, c_drag * (coast ? im_[0] * kv_[n] : conv(kv_, im_, n)));
       if (coast || burn) {
-        t_[n] = (burn && n == 0) ? tcap : 0.0;
+        t_.set(n, (burn && n == 0) ? tcap : 0.0);
       } else {
-        exvv_[n] = conv(ex_, vv_, n);
-        num_[n] = c_drag * conv(exvv_, v_, n);
-        den_[n] = sa * u[n] + ca * s1_[n];
-        t_[n] = (num_[n] - dot(den_, t_, 1, n, n)) / den_[0];
+        exvv_.set(n, conv(ex_, vv_, n));
+        num_.set(n, c_drag * conv(exvv_, v_, n));
+        den_.set(n, sa * u[n] + ca * s1_[n]);
+        if (n == 0) inv_den0 = 1.0 / den_[0];
+        t_.set(n, (num_[n] - (n == 0 ? 0.0 : inner(den_, t_, n) + den_[n] * t_[0])) * inv_den0);
       }
-      // The right-hand sides' order-n terms, all products in one pass.
-      double du = conv(s1_, w, n) - sym(ir_, n, 0) - conv(k_, u, n);
+      // The right-hand sides' order-n terms.
+      double du = conv(s1_, w, n) - square(ir_, n) - conv(k_, u, n);
       double dw = -2.0 * conv(wu_, ir_, n) - conv(k_, w, n);
       if (!coast) {
-        tim_[n] = burn ? tcap * im_[n] : conv(t_, im_, n);
+        tim_.set(n, burn ? tcap * im_[n] : conv(t_, im_, n));
         du += sa * tim_[n];
         dw += ca * conv(tim_, ir_, n);
       }
-      const double inv = 1.0 / (n + 1);
-      r[n + 1] = u[n] * inv;
-      u[n + 1] = du * inv;
-      th[n + 1] = w[n] * inv;
-      w[n + 1] = dw * inv;
-      m[n + 1] = coast ? 0.0 : -pbar * t_[n] * inv;
+      const double inv = kInverse[n + 1];
+      r.set(n + 1, u[n] * inv);
+      jr_.set(n + 1, (n + 1) * r[n + 1]);
+      u.set(n + 1, du * inv);
+      th.set(n + 1, w[n] * inv);
+      w.set(n + 1, dw * inv);
+      m.set(n + 1, coast ? 0.0 : -pbar * t_[n] * inv);
     }
   }
+
+  // 1/n for n = 1..kMaxOrder + 1 (index 0 unused).
+  static constexpr std::array<double, kMaxOrder + 2> kInverse = [] {
+    std::array<double, kMaxOrder + 2> a{};
+    for (int n = 1; n <= kMaxOrder + 1; ++n) a[n] = 1.0 / n;
+    return a;
+  }();
 
   double tol_, h_max_, h_ = 0.0;
   int order_;
