@@ -12,7 +12,9 @@
 // printed for every problem. --catalogue also times the whole thesis catalogue (2625 points,
 // OpenMP on all cores) for the methods fast enough, against a dopri5 tol 1e-14 reference.
 //
-//   orbmaint_bench_integrators [--quick] [--repeats N] [--csv FILE] [--catalogue CONFIG.json]
+// It ends with the thread scaling (1 thread against all) of the fastest setting within 1e-8.
+//
+//   orbmaint_bench_integrators [--quick] [--repeats N] [--csv FILE] [--catalogue CONFIG.json] [--methods A,B]
 #include <omp.h>
 
 #include <algorithm>
@@ -80,7 +82,7 @@ std::vector<Method> methods(bool quick) {
     o.tol = tol;
     m.push_back({"dopri5", tol_setting(tol), o});
   }
-  for (double tol : quick ? std::vector<double>{1e-10} : std::vector<double>{1e-8, 1e-9, 1e-10, 1e-12, 1e-14}) {
+  for (double tol : quick ? std::vector<double>{1e-10} : std::vector<double>{1e-8, 1e-9, 1e-10, 1e-11, 1e-12, 1e-14}) {
     Options o;
     o.integrator = IntegratorKind::taylor;
     o.tol = tol;
@@ -157,19 +159,30 @@ CatalogueRun run_catalogue(const CatalogueSpec& spec, const Options& o, const st
 int main(int argc, char** argv) {
   bool quick = false;
   int repeats = 3;
-  std::string csv = "work_precision.csv", catalogue;
+  std::string csv = "work_precision.csv", catalogue, only;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--quick")) quick = true;
     else if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--csv") && i + 1 < argc) csv = argv[++i];
     else if (!std::strcmp(argv[i], "--catalogue") && i + 1 < argc) catalogue = argv[++i];
+    else if (!std::strcmp(argv[i], "--methods") && i + 1 < argc) only = std::string(",") + argv[++i] + ",";
     else {
-      std::fprintf(stderr, "usage: %s [--quick] [--repeats N] [--csv FILE] [--catalogue CONFIG.json]\n", argv[0]);
+      std::fprintf(stderr,
+                   "usage: %s [--quick] [--repeats N] [--csv FILE] [--catalogue CONFIG.json] [--methods NAME,...]\n"
+                   "  methods: rk4+events, dopri5, taylor, cvode-adams, cvode-bdf, legacy-1994 (default: all)\n",
+                   argv[0]);
       return 2;
     }
   }
   if (quick) repeats = 1;
-  const std::vector<Method> ms = methods(quick);
+  std::vector<Method> ms = methods(quick);
+  if (!only.empty()) {
+    std::erase_if(ms, [&](const Method& m) { return only.find("," + m.name + ",") == std::string::npos; });
+    if (ms.empty()) {
+      std::fprintf(stderr, "error: --methods: no known method named in %s\n", only.c_str());
+      return 2;
+    }
+  }
   const std::vector<ProblemCase> ps = problems(quick);
   std::ofstream out(csv);
   out << "method,setting,config,band_km,alpha_deg,steps,rhs_evals,us_per_traj,actband_rel_err,fuel_rel_err\n";
@@ -238,7 +251,8 @@ int main(int argc, char** argv) {
       vs_cvode.push_back(b.at("cvode-adams") / w);
       cvode_us.push_back(b.at("cvode-adams"));
     }
-    vs_legacy.push_back(rows[{"legacy-1994", "5000 steps/orbit"}][pi].first / w);
+    if (const auto lg = rows.find({"legacy-1994", "5000 steps/orbit"}); lg != rows.end())
+      vs_legacy.push_back(lg->second[pi].first / w);
   }
   auto med = [](std::vector<double> v) {
     if (v.empty()) return std::nan("");
@@ -262,6 +276,9 @@ int main(int argc, char** argv) {
     std::printf("\nWhole catalogue (%zu points, %d threads; reference dopri5 tol 1e-14 took %.1f s):\n\n",
                 spec.n_config() * spec.n_band(), omp_get_max_threads(), ref.seconds);
     std::printf("| method | setting | wall s | median rel err | max rel err (dr > 0) |\n|---|---|---|---|---|\n");
+    const int threads = omp_get_max_threads();
+    const Method* fastest_ok = nullptr;
+    double fastest_ok_s = 0.0;
     for (const Method& m : ms) {
       if (m.name == "legacy-1994" || (m.name == "rk4+events" && m.opt.steps_per_orbit > 500) ||
           (m.name.rfind("cvode", 0) == 0 && m.opt.tol < 1e-13) || (m.name == "dopri5" && m.opt.tol < 1e-12) ||
@@ -276,6 +293,31 @@ int main(int argc, char** argv) {
       std::printf("| %s | %s | %.2f | %.1e | %.1e |\n", m.name.c_str(), m.setting.c_str(), r.seconds, r.median_err,
                   r.max_err);
       std::fflush(stdout);
+      if (r.max_err <= 1e-8 && (!fastest_ok || r.seconds < fastest_ok_s)) {
+        fastest_ok = &m;
+        fastest_ok_s = r.seconds;
+      }
+    }
+    // Thread scaling of the fastest setting that met 1e-8 everywhere: 1 thread against all,
+    // alternating, median of 5 each.
+    if (fastest_ok && threads > 1) {
+      Options o = spec.options;
+      o.law = fastest_ok->opt.law;
+      o.integrator = fastest_ok->opt.integrator;
+      o.tol = fastest_ok->opt.tol;
+      o.steps_per_orbit = fastest_ok->opt.steps_per_orbit;
+      std::vector<double> t1, tn;
+      for (int k = 0; k < 5; ++k) {
+        omp_set_num_threads(1);
+        t1.push_back(run_catalogue(spec, o, nullptr).seconds);
+        omp_set_num_threads(threads);
+        tn.push_back(run_catalogue(spec, o, nullptr).seconds);
+      }
+      std::sort(t1.begin(), t1.end());
+      std::sort(tn.begin(), tn.end());
+      std::printf("\nFastest setting within 1e-8 everywhere: %s %s. Median of 5 (alternating): 1 thread %.3f s, "
+                  "%d threads %.3f s, speed-up %.2fx\n",
+                  fastest_ok->name.c_str(), fastest_ok->setting.c_str(), t1[2], threads, tn[2], t1[2] / tn[2]);
     }
   }
   return 0;

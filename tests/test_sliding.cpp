@@ -96,6 +96,39 @@ TEST_CASE("Taylor coefficients reproduce the equations of motion", "[sliding][ta
   }
 }
 
+TEST_CASE("a full Taylor step matches a fine RK4 solution in every mode, so every order is right", "[sliding][taylor]") {
+  // At h of a quarter orbit the high-order terms matter (c_j h^j ~ 1e-12 at j ~ 15); an error in
+  // any recurrence would show far above the 1e-11 allowed here. RK4 at 2^14 steps over the same
+  // interval is accurate to ~1e-14 (16x per halving, test_physics).
+  for (Mode mode : {Mode::coast, Mode::burn, Mode::slide}) {
+    for (double alpha : {70.0, 0.0}) {
+      const Problem p = sample(alpha);
+      const Options o;
+      const orbmaint::leo::detail::HybridLeo sys(p, o);
+      TaylorLeo t(1e-14, kTwoPi / 4.0);
+      t.bind(sys);
+      t.set_mode(mode);
+      const State x0{1.0021, 1.5e-3, 0.3, 0.9957, 0.97};
+      auto f = [&](const State& x) { return sys.rhs(mode, x); };
+      t.start(f, 0.0, x0);
+      t.step(f, 10.0);
+      const double h = t.t1();
+      INFO(to_string(mode) << ", alpha " << alpha << ", h " << h);
+      REQUIRE(h > 0.05);
+      Rk4 rk(h / 16384);
+      rk.start(f, 0.0, x0);
+      while (rk.t1() < 0.5 * h) rk.step(f, 0.5 * h);
+      const State mid = rk.x1();
+      while (rk.t1() < h) rk.step(f, h);
+      for (std::size_t i = 0; i < kStateSize; ++i) {
+        INFO("component " << i);
+        CHECK(std::fabs(t.x1()[i] - rk.x1()[i]) <= 1e-11 * (1 + std::fabs(x0[i])));
+        CHECK(std::fabs(t.dense(0.5 * h)[i] - mid[i]) <= 1e-11 * (1 + std::fabs(x0[i])));
+      }
+    }
+  }
+}
+
 TEST_CASE("switch counts do not depend on the step size or the tolerance", "[sliding][events]") {
   const Problem p = sample(70.0);
   const Result ref = run(p, IntegratorKind::rk4, 2000);

@@ -18,15 +18,16 @@ struct Bracket {
   int iterations;
 };
 
-// g(t) is the switch function; is_post(g) tells which side a value lies on.
+// g(t) is the switch function; is_post(g) tells which side a value lies on. The bracket is narrowed
+// to a few ulps of t, or to width_tol if that is wider (for roots whose time matters less).
 template <class G, class IsPost>
-Bracket locate_root(G&& g, IsPost&& is_post, double a, double ga, double b, double gb) {
+Bracket locate_root(G&& g, IsPost&& is_post, double a, double ga, double b, double gb, double width_tol = 0.0) {
   constexpr double eps = std::numeric_limits<double>::epsilon();
   int side = 0;  // which end was kept last time (Illinois halves the stale end's weight)
   int it = 0;
   for (; it < 200; ++it) {
     const double width = b - a;
-    if (width <= 4.0 * eps * std::fmax(1.0, std::fabs(b))) break;
+    if (width <= std::fmax(width_tol, 4.0 * eps * std::fmax(1.0, std::fabs(b)))) break;
     double t = (ga == gb) ? 0.5 * (a + b) : b - gb * (b - a) / (gb - ga);
     // A trial point outside the open bracket (round-off in the secant) falls back to bisection;
     // anything inside is kept, so the Illinois steps converge superlinearly.

@@ -22,6 +22,12 @@
 
 namespace orbmaint::leo {
 
+// An extremum of r is located to this width in time (orbit radians): r is stationary there, so the
+// error in r is about |r''| * 1e-18, far below the integration error, and the locator saves the
+// last half of its iterations. Switch crossings, where the state's derivative jumps, are located
+// to a few ulps.
+inline constexpr double kExtremumTimeTol = 1e-9;
+
 template <class Integrator>
 Result propagate_sliding(const Problem& p, const Options& o, Integrator& integ, int samples_per_step) {
   using namespace detail;
@@ -172,7 +178,7 @@ Result propagate_sliding(const Problem& p, const Options& o, Integrator& integ, 
         // An extremum of r inside: split the piece there.
         const Crossing c = ra < 0.0 ? Crossing::up_incl : Crossing::down_incl;
         auto g = [&](double t) { return integ.dense(t)[kRdot]; };
-        const Bracket br = locate_root(g, [c](double v) { return is_post(c, v); }, ta, ra, tb, rb);
+        const Bracket br = locate_root(g, [c](double v) { return is_post(c, v); }, ta, ra, tb, rb, kExtremumTimeTol);
         const double tm = br.post;
         const State xm = integ.advance_to(f, tm);
         const Values gm = sample(xm);

@@ -97,61 +97,127 @@ class TaylorLeo {
     }
   };
 
-  // Horner's rule on the five components side by side: five independent chains in flight instead
-  // of one, since each multiply-add waits on the one before.
+  // The polynomial at dt as even and odd parts, P(dt) = E(dt^2) + dt O(dt^2), each by Horner's rule
+  // in dt^2, for the five components side by side: ten independent chains of half the length in
+  // flight instead of one long one, since each multiply-add waits on the one before.
   State eval(double dt) const {
+    const double dt2 = dt * dt;
+    const int top = order_ & ~1;  // highest even index
+    State even, odd;
+    for (std::size_t i = 0; i < kStateSize; ++i) {
+      even[i] = c_[i][top];
+      odd[i] = top + 1 <= order_ ? c_[i][top + 1] : 0.0;
+    }
+    for (int j = top - 2; j >= 0; j -= 2)
+      for (std::size_t i = 0; i < kStateSize; ++i) {
+        even[i] = even[i] * dt2 + c_[i][j];
+        odd[i] = odd[i] * dt2 + c_[i][j + 1];
+      }
     State x;
-    for (std::size_t i = 0; i < kStateSize; ++i) x[i] = c_[i][order_];
-    for (int j = order_ - 1; j >= 0; --j)
-      for (std::size_t i = 0; i < kStateSize; ++i) x[i] = x[i] * dt + c_[i][j];
+    for (std::size_t i = 0; i < kStateSize; ++i) x[i] = even[i] + dt * odd[i];
     return x;
   }
 
-  // sum_{j=lo}^{hi} a_j b_{n-j} (hi <= n), two terms per vector operation in four partial sums
-  // (lanes of two accumulators), added in a fixed order: the same result on every run and thread.
+  // The order-n term of a product a b is sum_{j=0}^{n} a_j b_{n-j}: the two end terms need an
+  // order-n coefficient, the inner ones (j = 1..n-1) only coefficients of lower orders. So every
+  // inner sum of order n is computed first, in one pass over j, and the order-n coefficients then
+  // follow one another, each adding its end terms. This keeps the chain of dependent operations
+  // from order to order short (its length, more than the operation count, set the cost) and the
+  // loop overhead shared. The sums run two terms per vector operation, with the lanes added in a
+  // fixed order: the same result on every run and thread.
   using Pair = double __attribute__((vector_size(16)));
-  static Pair load_pair(const double* p) {
+  static Pair fwd(const Series& a, int j) {
     Pair v;
-    std::memcpy(&v, p, sizeof v);
+    std::memcpy(&v, a.c.data() + j, sizeof v);
     return v;
   }
-  static double dot(const Series& a, const Series& b, int lo, int hi, int n) {
-    const double* pa = a.c.data() + lo;
-    const double* pb = b.rev.data() + (kMaxOrder - n + lo);
-    const int len = hi - lo + 1;
-    Pair s0 = {0.0, 0.0}, s1 = {0.0, 0.0};
-    int j = 0;
-    for (; j + 4 <= len; j += 4) {
-      s0 += load_pair(pa + j) * load_pair(pb + j);
-      s1 += load_pair(pa + j + 2) * load_pair(pb + j + 2);
-    }
-    if (j + 2 <= len) {
-      s0 += load_pair(pa + j) * load_pair(pb + j);
-      j += 2;
-    }
-    double s = (s0[0] + s1[0]) + (s0[1] + s1[1]);
-    if (j < len) s += pa[j] * pb[j];
-    return s;
+  // (a_{n-j}, a_{n-j-1}) as a pair reading the mirror forwards.
+  static Pair back(const Series& a, int j, int n) {
+    Pair v;
+    std::memcpy(&v, a.rev.data() + (kMaxOrder - n + j), sizeof v);
+    return v;
   }
 
-  // The order-n recurrences form one long chain of dependent operations (each order needs the
-  // last), so its length, not the operation count, sets the cost. The terms of a convolution that
-  // need no order-n coefficient are summed on their own (the processor runs them ahead, off the
-  // chain) and the one or two new terms are added last; divisions are reciprocal multiplies.
-  //   inner(a, b, n)     = sum_{j=1}^{n-1} a_j b_{n-j}
-  //   inner_sym(a, n)    = the same for a = b, by symmetry (half the products)
-  static double inner(const Series& a, const Series& b, int n) { return n >= 2 ? dot(a, b, 1, n - 1, n) : 0.0; }
-  static double inner_sym(const Series& a, int n) {
-    const int half = (n - 1) / 2;  // j = 1..half pair with n - j > j
-    double s = half >= 1 ? 2.0 * dot(a, a, 1, half, n) : 0.0;
-    if (n % 2 == 0 && n >= 2) s += a[n / 2] * a[n / 2];
-    return s;
+  // Inner sums of the products every mode needs.
+  struct CommonInner {
+    double rw = 0, wu = 0, uu = 0, ss = 0, vv = 0, jr_ex = 0, r_ir = 0, ex_v = 0;
+    double s1w = 0, irir = 0, ku = 0, wu_ir = 0, kw = 0;
+  };
+  // Inner sums of the products of the thrusting modes (T im, and in SLIDE the holding thrust).
+  struct ThrustInner {
+    double m_im = 0, kv_im = 0, tim_ir = 0, ex_vv = 0, exvv_v = 0, den_t = 0, t_im = 0;
+  };
+
+  static double lanes(Pair p) { return p[0] + p[1]; }
+
+  // The inner sums over j = 1..n-1 (zero below n = 2).
+  void common_inner(int n, CommonInner& s) const {
+    const Series &r = c_[kR], &u = c_[kRdot], &w = c_[kThetadot];
+    Pair rw{}, wu{}, uu{}, ss{}, vv{}, jr_ex{}, r_ir{}, ex_v{}, s1w{}, irir{}, ku{}, wu_ir{}, kw{};
+    int j = 1;
+    for (; j + 1 <= n - 1; j += 2) {
+      rw += fwd(r, j) * back(w, j, n);
+      wu += fwd(w, j) * back(u, j, n);
+      uu += fwd(u, j) * back(u, j, n);
+      ss += fwd(s1_, j) * back(s1_, j, n);
+      vv += fwd(v_, j) * back(v_, j, n);
+      jr_ex += fwd(jr_, j) * back(ex_, j, n);
+      r_ir += fwd(r, j) * back(ir_, j, n);
+      ex_v += fwd(ex_, j) * back(v_, j, n);
+      s1w += fwd(s1_, j) * back(w, j, n);
+      irir += fwd(ir_, j) * back(ir_, j, n);
+      ku += fwd(k_, j) * back(u, j, n);
+      wu_ir += fwd(wu_, j) * back(ir_, j, n);
+      kw += fwd(k_, j) * back(w, j, n);
+    }
+    s = {lanes(rw), lanes(wu), lanes(uu), lanes(ss), lanes(vv), lanes(jr_ex), lanes(r_ir), lanes(ex_v),
+         lanes(s1w), lanes(irir), lanes(ku), lanes(wu_ir), lanes(kw)};
+    if (j == n - 1) {  // an odd count leaves one term
+      const int i = n - j;
+      s.rw += r[j] * w[i];
+      s.wu += w[j] * u[i];
+      s.uu += u[j] * u[i];
+      s.ss += s1_[j] * s1_[i];
+      s.vv += v_[j] * v_[i];
+      s.jr_ex += jr_[j] * ex_[i];
+      s.r_ir += r[j] * ir_[i];
+      s.ex_v += ex_[j] * v_[i];
+      s.s1w += s1_[j] * w[i];
+      s.irir += ir_[j] * ir_[i];
+      s.ku += k_[j] * u[i];
+      s.wu_ir += wu_[j] * ir_[i];
+      s.kw += k_[j] * w[i];
+    }
   }
-  static double conv(const Series& a, const Series& b, int n) {
-    return n == 0 ? a[0] * b[0] : inner(a, b, n) + (a[0] * b[n] + a[n] * b[0]);
-  }
-  static double square(const Series& a, int n) {
-    return n == 0 ? a[0] * a[0] : inner_sym(a, n) + 2.0 * (a[0] * a[n]);
+
+  void thrust_inner(int n, bool slide, ThrustInner& s) const {
+    const Series& m = c_[kMass];
+    Pair m_im{}, kv_im{}, tim_ir{}, ex_vv{}, exvv_v{}, den_t{}, t_im{};
+    int j = 1;
+    for (; j + 1 <= n - 1; j += 2) {
+      m_im += fwd(m, j) * back(im_, j, n);
+      kv_im += fwd(kv_, j) * back(im_, j, n);
+      tim_ir += fwd(tim_, j) * back(ir_, j, n);
+      if (slide) {
+        ex_vv += fwd(ex_, j) * back(vv_, j, n);
+        exvv_v += fwd(exvv_, j) * back(v_, j, n);
+        den_t += fwd(den_, j) * back(t_, j, n);
+        t_im += fwd(t_, j) * back(im_, j, n);
+      }
+    }
+    s = {lanes(m_im), lanes(kv_im), lanes(tim_ir), lanes(ex_vv), lanes(exvv_v), lanes(den_t), lanes(t_im)};
+    if (j == n - 1) {
+      const int i = n - j;
+      s.m_im += m[j] * im_[i];
+      s.kv_im += kv_[j] * im_[i];
+      s.tim_ir += tim_[j] * ir_[i];
+      if (slide) {
+        s.ex_vv += ex_[j] * vv_[i];
+        s.exvv_v += exvv_[j] * v_[i];
+        s.den_t += den_[j] * t_[i];
+        s.t_im += t_[j] * im_[i];
+      }
+    }
   }
 
   // Taylor coefficients c_[component][0..order_] of the solution through x0 in the current mode.
@@ -161,45 +227,69 @@ class TaylorLeo {
     const double c_drag = 1.0 / (2.0 * sc.bbar), beta = sc.beta_bar, pbar = sc.pbar, tcap = sys_->thrust_cap();
     Series &r = c_[kR], &u = c_[kRdot], &th = c_[kTheta], &w = c_[kThetadot], &m = c_[kMass];
     for (std::size_t i = 0; i < kStateSize; ++i) c_[i].set(0, x0[i]);
+    const bool coast = mode_ == Mode::coast, burn = mode_ == Mode::burn, slide = mode_ == Mode::slide;
+
+    // Order 0: the auxiliary quantities themselves.
     jr_.set(0, 0.0);
-    const bool coast = mode_ == Mode::coast, burn = mode_ == Mode::burn;
-    double inv_2v0 = 0.0, inv_den0 = 0.0;
-    // COAST: no thrust, so m is constant (im_[n>0] = 0). BURN: T = T_cap is constant.
+    s1_.set(0, r[0] * w[0]);
+    wu_.set(0, w[0] * u[0]);
+    vv_.set(0, u[0] * u[0] + s1_[0] * s1_[0]);
+    v_.set(0, std::sqrt(vv_[0]));
+    ex_.set(0, std::exp(-beta * (r[0] - 1.0)));
+    im_.set(0, 1.0 / m[0]);
+    ir_.set(0, 1.0 / r[0]);
+    kv_.set(0, ex_[0] * v_[0]);
+    k_.set(0, c_drag * (kv_[0] * im_[0]));
+    double inv_den0 = 0.0;
+    if (slide) {
+      exvv_.set(0, ex_[0] * vv_[0]);
+      num_.set(0, c_drag * (exvv_[0] * v_[0]));
+      den_.set(0, sa * u[0] + ca * s1_[0]);
+      inv_den0 = 1.0 / den_[0];
+      t_.set(0, num_[0] * inv_den0);
+    } else {
+      t_.set(0, burn ? tcap : 0.0);
+    }
+    tim_.set(0, t_[0] * im_[0]);
+    const double inv_2v0 = 1.0 / (2.0 * v_[0]);
+
+    CommonInner s;
+    ThrustInner q;
     for (int n = 0; n < order_; ++n) {
-      // Products whose order-n term needs only state terms up to n.
-      s1_.set(n, conv(r, w, n));
-      wu_.set(n, conv(w, u, n));
-      vv_.set(n, square(u, n) + square(s1_, n));
-      if (n == 0) {
-        v_.set(0, std::sqrt(vv_[0]));
-        inv_2v0 = 1.0 / (2.0 * v_[0]);
-        ex_.set(0, std::exp(-beta * (r[0] - 1.0)));
-        im_.set(0, 1.0 / m[0]);
-        ir_.set(0, 1.0 / r[0]);
-      } else {
-        v_.set(n, (vv_[n] - inner_sym(v_, n)) * inv_2v0);
-        ex_.set(n, -beta * (inner(jr_, ex_, n) + jr_[n] * ex_[0]) * kInverse[n]);
-        ir_.set(n, -(inner(r, ir_, n) + r[n] * ir_[0]) * ir_[0]);
-        im_.set(n, coast ? 0.0 : -(inner(m, im_, n) + m[n] * im_[0]) * im_[0]);
+      if (n > 0) {
+        // Order n of each auxiliary series: inner sum, then the end terms, in dependency order.
+        common_inner(n, s);
+        if (!coast) thrust_inner(n, slide, q);
+        s1_.set(n, s.rw + (r[0] * w[n] + r[n] * w[0]));
+        wu_.set(n, s.wu + (w[0] * u[n] + w[n] * u[0]));
+        vv_.set(n, (s.uu + 2.0 * (u[0] * u[n])) + (s.ss + 2.0 * (s1_[0] * s1_[n])));
+        v_.set(n, (vv_[n] - s.vv) * inv_2v0);
+        ex_.set(n, -beta * (s.jr_ex + jr_[n] * ex_[0]) * kInverse[n]);
+        ir_.set(n, -(s.r_ir + r[n] * ir_[0]) * ir_[0]);
+        // COAST: no thrust, so m is constant and im_[n > 0] = 0.
+        im_.set(n, coast ? 0.0 : -(q.m_im + m[n] * im_[0]) * im_[0]);
+        kv_.set(n, s.ex_v + (ex_[0] * v_[n] + ex_[n] * v_[0]));
+        k_.set(n, c_drag * (coast ? im_[0] * kv_[n] : q.kv_im + (kv_[0] * im_[n] + kv_[n] * im_[0])));
+        if (slide) {
+          exvv_.set(n, q.ex_vv + (ex_[0] * vv_[n] + ex_[n] * vv_[0]));
+          num_.set(n, c_drag * (q.exvv_v + (exvv_[0] * v_[n] + exvv_[n] * v_[0])));
+          den_.set(n, sa * u[n] + ca * s1_[n]);
+          t_.set(n, (num_[n] - (q.den_t + den_[n] * t_[0])) * inv_den0);
+          tim_.set(n, q.t_im + (t_[0] * im_[n] + t_[n] * im_[0]));
+        } else {
+          t_.set(n, 0.0);  // BURN: T = T_cap is constant
+          tim_.set(n, t_[0] * im_[n]);
+        }
       }
-      kv_.set(n, conv(ex_, v_, n));
-      k_.set(n, c_drag * (coast ? im_[0] * kv_[n] : conv(kv_, im_, n)));
-      if (coast || burn) {
-        t_.set(n, (burn && n == 0) ? tcap : 0.0);
-      } else {
-        exvv_.set(n, conv(ex_, vv_, n));
-        num_.set(n, c_drag * conv(exvv_, v_, n));
-        den_.set(n, sa * u[n] + ca * s1_[n]);
-        if (n == 0) inv_den0 = 1.0 / den_[0];
-        t_.set(n, (num_[n] - (n == 0 ? 0.0 : inner(den_, t_, n) + den_[n] * t_[0])) * inv_den0);
-      }
-      // The right-hand sides' order-n terms.
-      double du = conv(s1_, w, n) - square(ir_, n) - conv(k_, u, n);
-      double dw = -2.0 * conv(wu_, ir_, n) - conv(k_, w, n);
+      // The right-hand sides' order-n terms (n = 0: s is all zeros and the end terms count once).
+      const double end = n == 0 ? 0.5 : 1.0;
+      double du = (s.s1w + end * (s1_[0] * w[n] + s1_[n] * w[0])) - (s.irir + 2.0 * end * (ir_[0] * ir_[n])) -
+                  (s.ku + end * (k_[0] * u[n] + k_[n] * u[0]));
+      double dw = -2.0 * (s.wu_ir + end * (wu_[0] * ir_[n] + wu_[n] * ir_[0])) -
+                  (s.kw + end * (k_[0] * w[n] + k_[n] * w[0]));
       if (!coast) {
-        tim_.set(n, burn ? tcap * im_[n] : conv(t_, im_, n));
         du += sa * tim_[n];
-        dw += ca * conv(tim_, ir_, n);
+        dw += ca * (q.tim_ir + end * (tim_[0] * ir_[n] + tim_[n] * ir_[0]));
       }
       const double inv = kInverse[n + 1];
       r.set(n + 1, u[n] * inv);
