@@ -23,27 +23,43 @@ struct Bracket {
 template <class G, class IsPost>
 Bracket locate_root(G&& g, IsPost&& is_post, double a, double ga, double b, double gb, double width_tol = 0.0) {
   constexpr double eps = std::numeric_limits<double>::epsilon();
-  int side = 0;  // which end was kept last time (Illinois halves the stale end's weight)
+  int side = 0;               // which end was replaced last (Illinois halves the stale end's weight)
+  bool probe_failed = false;  // the last trial was a probe that did not cross
   int it = 0;
   for (; it < 200; ++it) {
-    const double width = b - a;
-    if (width <= std::fmax(width_tol, 4.0 * eps * std::fmax(1.0, std::fabs(b)))) break;
+    const double width = b - a, tol = std::fmax(width_tol, 4.0 * eps * std::fmax(1.0, std::fabs(b)));
+    if (width <= tol) break;
     double t = (ga == gb) ? 0.5 * (a + b) : b - gb * (b - a) / (gb - ga);
-    // A trial point outside the open bracket (round-off in the secant) falls back to bisection;
-    // anything inside is kept, so the Illinois steps converge superlinearly.
-    if (!(t > a && t < b)) t = 0.5 * (a + b);
+    // Once the secant has converged onto the root from one side it would creep towards it, or,
+    // where g is round-off near the root (or exactly 0 at an end), land on the end itself. Such a
+    // trial (within half the tolerance of the end last replaced, or outside the bracket) becomes
+    // a probe at that distance from the end: past the root, it closes the bracket. A probe that
+    // did not cross is followed by a bisection (so g = 0 on a stretch costs at most two trials
+    // per halving).
+    const double gap = 0.5 * tol;
+    bool probe = false;
+    if (probe_failed || t != t) {
+      t = 0.5 * (a + b);
+    } else if (!(t < b - gap) && (side == +1 || !(t < b))) {
+      t = b - gap;
+      probe = true;
+    } else if (!(t > a + gap) && (side == -1 || !(t > a))) {
+      t = a + gap;
+      probe = true;
+    }
     const double gt = g(t);
-    if (is_post(gt)) {
+    const int now = is_post(gt) ? +1 : -1;
+    probe_failed = probe && ((now == +1) == (t > 0.5 * (a + b)));  // stayed on the side of its end
+    if (now == +1) {
       b = t;
       gb = gt;
       if (side == +1) ga *= 0.5;
-      side = +1;
     } else {
       a = t;
       ga = gt;
       if (side == -1) gb *= 0.5;
-      side = -1;
     }
+    side = now;
   }
   return {a, b, it};
 }

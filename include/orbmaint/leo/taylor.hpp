@@ -62,8 +62,8 @@ class TaylorLeo {
     const double scale = std::fmax(1.0, std::fmax(std::fabs(x0_[kR]), std::fabs(x0_[kMass])));
     double h = h_max_;
     for (int j = order_ - 1; j <= order_; ++j) {
-      const double nj = std::fmax(std::fmax(std::fabs(c_[kR][j]), std::fabs(c_[kRdot][j])),
-                                  std::fmax(std::fabs(c_[kThetadot][j]), std::fabs(c_[kMass][j])));
+      const double nj = std::fmax(std::fmax(std::fabs(s_[kR][j]), std::fabs(s_[kRdot][j])),
+                                  std::fmax(std::fabs(s_[kThetadot][j]), std::fabs(s_[kMass][j])));
       if (nj > 0.0) h = std::fmin(h, 0.9 * std::pow(tol_ * scale / nj, 1.0 / j));
     }
     h = std::fmin(h, t_limit - t0_);
@@ -105,199 +105,153 @@ class TaylorLeo {
     const int top = order_ & ~1;  // highest even index
     State even, odd;
     for (std::size_t i = 0; i < kStateSize; ++i) {
-      even[i] = c_[i][top];
-      odd[i] = top + 1 <= order_ ? c_[i][top + 1] : 0.0;
+      even[i] = s_[i][top];
+      odd[i] = top + 1 <= order_ ? s_[i][top + 1] : 0.0;
     }
     for (int j = top - 2; j >= 0; j -= 2)
       for (std::size_t i = 0; i < kStateSize; ++i) {
-        even[i] = even[i] * dt2 + c_[i][j];
-        odd[i] = odd[i] * dt2 + c_[i][j + 1];
+        even[i] = even[i] * dt2 + s_[i][j];
+        odd[i] = odd[i] * dt2 + s_[i][j + 1];
       }
     State x;
     for (std::size_t i = 0; i < kStateSize; ++i) x[i] = even[i] + dt * odd[i];
     return x;
   }
 
-  // The order-n term of a product a b is sum_{j=0}^{n} a_j b_{n-j}: the two end terms need an
-  // order-n coefficient, the inner ones (j = 1..n-1) only coefficients of lower orders. So every
-  // inner sum of order n is computed first, in one pass over j, and the order-n coefficients then
-  // follow one another, each adding its end terms. This keeps the chain of dependent operations
-  // from order to order short (its length, more than the operation count, set the cost) and the
-  // loop overhead shared. The sums run two terms per vector operation, with the lanes added in a
-  // fixed order: the same result on every run and thread.
+  // The series: the state's five components first (StateIndex), then the auxiliary quantities of
+  // the banner, and jr = j r_j (the exponential's recurrence).
+  enum Aux : int { kJr = kStateSize, kS1, kWu, kVv, kV, kEx, kIm, kIr, kKv, kK, kT, kTim, kExvv, kNum, kDen, kSeriesCount };
+
+  // A product a b whose order-n term sum_{j=0}^{n} a_j b_{n-j} the recurrences need.
+  struct Product {
+    int a, b;
+  };
+  // Products of every mode, of the thrusting modes (T im), and of SLIDE (the holding thrust).
+  enum Common { pRW, pWU, pUU, pSS, pVV, pJrEx, pRIr, pExV, pS1W, pIrIr, pKU, pWuIr, pKW, kCommonCount };
+  static constexpr std::array<Product, kCommonCount> kCommon{{{kR, kThetadot}, {kThetadot, kRdot}, {kRdot, kRdot},
+                                                              {kS1, kS1}, {kV, kV}, {kJr, kEx}, {kR, kIr}, {kEx, kV},
+                                                              {kS1, kThetadot}, {kIr, kIr}, {kK, kRdot}, {kWu, kIr},
+                                                              {kK, kThetadot}}};
+  enum Thrust { pMIm, pKvIm, pTimIr, kThrustCount };
+  static constexpr std::array<Product, kThrustCount> kThrust{{{kMass, kIm}, {kKv, kIm}, {kTim, kIr}}};
+  enum Slide { pExVv, pExvvV, pDenT, pTIm, kSlideCount };
+  static constexpr std::array<Product, kSlideCount> kSlide{{{kEx, kVv}, {kExvv, kV}, {kDen, kT}, {kT, kIm}}};
+
+  // Of the order-n term of a product, the two end terms (j = 0, n) need an order-n coefficient and
+  // the inner ones only lower orders. So all inner sums of an order are computed first and the
+  // order-n coefficients then follow one another, each adding its end terms: the chain of
+  // dependent operations from order to order (its length, more than the operation count, sets the
+  // cost) stays short, and the inner sums share one loop, two terms per vector operation. Lanes
+  // and terms are added in a fixed order: the same result on every run and thread.
   using Pair = double __attribute__((vector_size(16)));
-  static Pair fwd(const Series& a, int j) {
+  Pair fwd(int a, int j) const {  // (a_j, a_{j+1})
     Pair v;
-    std::memcpy(&v, a.c.data() + j, sizeof v);
+    std::memcpy(&v, s_[a].c.data() + j, sizeof v);
     return v;
   }
-  // (a_{n-j}, a_{n-j-1}) as a pair reading the mirror forwards.
-  static Pair back(const Series& a, int j, int n) {
+  Pair back(int b, int j, int n) const {  // (b_{n-j}, b_{n-j-1}), reading the mirror forwards
     Pair v;
-    std::memcpy(&v, a.rev.data() + (kMaxOrder - n + j), sizeof v);
+    std::memcpy(&v, s_[b].rev.data() + (kMaxOrder - n + j), sizeof v);
     return v;
   }
+  double term(const Product& p, int j, int n) const { return s_[p.a][j] * s_[p.b][n - j]; }
 
-  // Inner sums of the products every mode needs.
-  struct CommonInner {
-    double rw = 0, wu = 0, uu = 0, ss = 0, vv = 0, jr_ex = 0, r_ir = 0, ex_v = 0;
-    double s1w = 0, irir = 0, ku = 0, wu_ir = 0, kw = 0;
-  };
-  // Inner sums of the products of the thrusting modes (T im, and in SLIDE the holding thrust).
-  struct ThrustInner {
-    double m_im = 0, kv_im = 0, tim_ir = 0, ex_vv = 0, exvv_v = 0, den_t = 0, t_im = 0;
-  };
-
-  static double lanes(Pair p) { return p[0] + p[1]; }
-
-  // The inner sums over j = 1..n-1 (zero below n = 2).
-  void common_inner(int n, CommonInner& s) const {
-    const Series &r = c_[kR], &u = c_[kRdot], &w = c_[kThetadot];
-    Pair rw{}, wu{}, uu{}, ss{}, vv{}, jr_ex{}, r_ir{}, ex_v{}, s1w{}, irir{}, ku{}, wu_ir{}, kw{};
+  // out[k] = sum_{j=1}^{n-1} of the product List[k] (zero below n = 2).
+  template <const auto& List, std::size_t K = List.size()>
+  void inner_sums(int n, std::array<double, K>& out) const {
+    std::array<Pair, K> acc{};
     int j = 1;
-    for (; j + 1 <= n - 1; j += 2) {
-      rw += fwd(r, j) * back(w, j, n);
-      wu += fwd(w, j) * back(u, j, n);
-      uu += fwd(u, j) * back(u, j, n);
-      ss += fwd(s1_, j) * back(s1_, j, n);
-      vv += fwd(v_, j) * back(v_, j, n);
-      jr_ex += fwd(jr_, j) * back(ex_, j, n);
-      r_ir += fwd(r, j) * back(ir_, j, n);
-      ex_v += fwd(ex_, j) * back(v_, j, n);
-      s1w += fwd(s1_, j) * back(w, j, n);
-      irir += fwd(ir_, j) * back(ir_, j, n);
-      ku += fwd(k_, j) * back(u, j, n);
-      wu_ir += fwd(wu_, j) * back(ir_, j, n);
-      kw += fwd(k_, j) * back(w, j, n);
-    }
-    s = {lanes(rw), lanes(wu), lanes(uu), lanes(ss), lanes(vv), lanes(jr_ex), lanes(r_ir), lanes(ex_v),
-         lanes(s1w), lanes(irir), lanes(ku), lanes(wu_ir), lanes(kw)};
-    if (j == n - 1) {  // an odd count leaves one term
-      const int i = n - j;
-      s.rw += r[j] * w[i];
-      s.wu += w[j] * u[i];
-      s.uu += u[j] * u[i];
-      s.ss += s1_[j] * s1_[i];
-      s.vv += v_[j] * v_[i];
-      s.jr_ex += jr_[j] * ex_[i];
-      s.r_ir += r[j] * ir_[i];
-      s.ex_v += ex_[j] * v_[i];
-      s.s1w += s1_[j] * w[i];
-      s.irir += ir_[j] * ir_[i];
-      s.ku += k_[j] * u[i];
-      s.wu_ir += wu_[j] * ir_[i];
-      s.kw += k_[j] * w[i];
-    }
+    for (; j + 1 <= n - 1; j += 2)
+#pragma GCC unroll 16
+      for (std::size_t k = 0; k < K; ++k) acc[k] += fwd(List[k].a, j) * back(List[k].b, j, n);
+    const bool odd = j == n - 1;
+#pragma GCC unroll 16
+    for (std::size_t k = 0; k < K; ++k) out[k] = (acc[k][0] + acc[k][1]) + (odd ? term(List[k], j, n) : 0.0);
   }
 
-  void thrust_inner(int n, bool slide, ThrustInner& s) const {
-    const Series& m = c_[kMass];
-    Pair m_im{}, kv_im{}, tim_ir{}, ex_vv{}, exvv_v{}, den_t{}, t_im{};
-    int j = 1;
-    for (; j + 1 <= n - 1; j += 2) {
-      m_im += fwd(m, j) * back(im_, j, n);
-      kv_im += fwd(kv_, j) * back(im_, j, n);
-      tim_ir += fwd(tim_, j) * back(ir_, j, n);
-      if (slide) {
-        ex_vv += fwd(ex_, j) * back(vv_, j, n);
-        exvv_v += fwd(exvv_, j) * back(v_, j, n);
-        den_t += fwd(den_, j) * back(t_, j, n);
-        t_im += fwd(t_, j) * back(im_, j, n);
-      }
-    }
-    s = {lanes(m_im), lanes(kv_im), lanes(tim_ir), lanes(ex_vv), lanes(exvv_v), lanes(den_t), lanes(t_im)};
-    if (j == n - 1) {
-      const int i = n - j;
-      s.m_im += m[j] * im_[i];
-      s.kv_im += kv_[j] * im_[i];
-      s.tim_ir += tim_[j] * ir_[i];
-      if (slide) {
-        s.ex_vv += ex_[j] * vv_[i];
-        s.exvv_v += exvv_[j] * v_[i];
-        s.den_t += den_[j] * t_[i];
-        s.t_im += t_[j] * im_[i];
-      }
-    }
-  }
-
-  // Taylor coefficients c_[component][0..order_] of the solution through x0 in the current mode.
+  // Taylor coefficients s_[component][0..order_] of the solution through x0 in the current mode.
   void jet(const State& x0) {
     const Spacecraft& sc = sys_->problem().sc;
     const double sa = std::sin(sc.alpha_deg * kPi / 180.0), ca = std::cos(sc.alpha_deg * kPi / 180.0);
     const double c_drag = 1.0 / (2.0 * sc.bbar), beta = sc.beta_bar, pbar = sc.pbar, tcap = sys_->thrust_cap();
-    Series &r = c_[kR], &u = c_[kRdot], &th = c_[kTheta], &w = c_[kThetadot], &m = c_[kMass];
-    for (std::size_t i = 0; i < kStateSize; ++i) c_[i].set(0, x0[i]);
+    Series &r = s_[kR], &u = s_[kRdot], &th = s_[kTheta], &w = s_[kThetadot], &m = s_[kMass];
+    Series &jr = s_[kJr], &s1 = s_[kS1], &wu = s_[kWu], &vv = s_[kVv], &v = s_[kV], &ex = s_[kEx];
+    Series &im = s_[kIm], &ir = s_[kIr], &kv = s_[kKv], &k = s_[kK], &t = s_[kT], &tim = s_[kTim];
+    Series &exvv = s_[kExvv], &num = s_[kNum], &den = s_[kDen];
+    for (std::size_t i = 0; i < kStateSize; ++i) s_[i].set(0, x0[i]);
     const bool coast = mode_ == Mode::coast, burn = mode_ == Mode::burn, slide = mode_ == Mode::slide;
 
     // Order 0: the auxiliary quantities themselves.
-    jr_.set(0, 0.0);
-    s1_.set(0, r[0] * w[0]);
-    wu_.set(0, w[0] * u[0]);
-    vv_.set(0, u[0] * u[0] + s1_[0] * s1_[0]);
-    v_.set(0, std::sqrt(vv_[0]));
-    ex_.set(0, std::exp(-beta * (r[0] - 1.0)));
-    im_.set(0, 1.0 / m[0]);
-    ir_.set(0, 1.0 / r[0]);
-    kv_.set(0, ex_[0] * v_[0]);
-    k_.set(0, c_drag * (kv_[0] * im_[0]));
+    jr.set(0, 0.0);
+    s1.set(0, r[0] * w[0]);
+    wu.set(0, w[0] * u[0]);
+    vv.set(0, u[0] * u[0] + s1[0] * s1[0]);
+    v.set(0, std::sqrt(vv[0]));
+    ex.set(0, std::exp(-beta * (r[0] - 1.0)));
+    im.set(0, 1.0 / m[0]);
+    ir.set(0, 1.0 / r[0]);
+    kv.set(0, ex[0] * v[0]);
+    k.set(0, c_drag * (kv[0] * im[0]));
     double inv_den0 = 0.0;
     if (slide) {
-      exvv_.set(0, ex_[0] * vv_[0]);
-      num_.set(0, c_drag * (exvv_[0] * v_[0]));
-      den_.set(0, sa * u[0] + ca * s1_[0]);
-      inv_den0 = 1.0 / den_[0];
-      t_.set(0, num_[0] * inv_den0);
+      exvv.set(0, ex[0] * vv[0]);
+      num.set(0, c_drag * (exvv[0] * v[0]));
+      den.set(0, sa * u[0] + ca * s1[0]);
+      inv_den0 = 1.0 / den[0];
+      t.set(0, num[0] * inv_den0);
     } else {
-      t_.set(0, burn ? tcap : 0.0);
+      t.set(0, burn ? tcap : 0.0);
     }
-    tim_.set(0, t_[0] * im_[0]);
-    const double inv_2v0 = 1.0 / (2.0 * v_[0]);
+    tim.set(0, t[0] * im[0]);
+    const double inv_2v0 = 1.0 / (2.0 * v[0]);
 
-    CommonInner s;
-    ThrustInner q;
+    std::array<double, kCommonCount> c{};
+    std::array<double, kThrustCount> q{};
+    std::array<double, kSlideCount> sl{};
     for (int n = 0; n < order_; ++n) {
       if (n > 0) {
         // Order n of each auxiliary series: inner sum, then the end terms, in dependency order.
-        common_inner(n, s);
-        if (!coast) thrust_inner(n, slide, q);
-        s1_.set(n, s.rw + (r[0] * w[n] + r[n] * w[0]));
-        wu_.set(n, s.wu + (w[0] * u[n] + w[n] * u[0]));
-        vv_.set(n, (s.uu + 2.0 * (u[0] * u[n])) + (s.ss + 2.0 * (s1_[0] * s1_[n])));
-        v_.set(n, (vv_[n] - s.vv) * inv_2v0);
-        ex_.set(n, -beta * (s.jr_ex + jr_[n] * ex_[0]) * kInverse[n]);
-        ir_.set(n, -(s.r_ir + r[n] * ir_[0]) * ir_[0]);
-        // COAST: no thrust, so m is constant and im_[n > 0] = 0.
-        im_.set(n, coast ? 0.0 : -(q.m_im + m[n] * im_[0]) * im_[0]);
-        kv_.set(n, s.ex_v + (ex_[0] * v_[n] + ex_[n] * v_[0]));
-        k_.set(n, c_drag * (coast ? im_[0] * kv_[n] : q.kv_im + (kv_[0] * im_[n] + kv_[n] * im_[0])));
+        inner_sums<kCommon>(n, c);
+        if (!coast) inner_sums<kThrust>(n, q);
+        if (slide) inner_sums<kSlide>(n, sl);
+        s1.set(n, c[pRW] + (r[0] * w[n] + r[n] * w[0]));
+        wu.set(n, c[pWU] + (w[0] * u[n] + w[n] * u[0]));
+        vv.set(n, (c[pUU] + 2.0 * (u[0] * u[n])) + (c[pSS] + 2.0 * (s1[0] * s1[n])));
+        v.set(n, (vv[n] - c[pVV]) * inv_2v0);
+        ex.set(n, -beta * (c[pJrEx] + jr[n] * ex[0]) * kInverse[n]);
+        ir.set(n, -(c[pRIr] + r[n] * ir[0]) * ir[0]);
+        // COAST: no thrust, so m is constant and im[n > 0] = 0.
+        im.set(n, coast ? 0.0 : -(q[pMIm] + m[n] * im[0]) * im[0]);
+        kv.set(n, c[pExV] + (ex[0] * v[n] + ex[n] * v[0]));
+        k.set(n, c_drag * (coast ? im[0] * kv[n] : q[pKvIm] + (kv[0] * im[n] + kv[n] * im[0])));
         if (slide) {
-          exvv_.set(n, q.ex_vv + (ex_[0] * vv_[n] + ex_[n] * vv_[0]));
-          num_.set(n, c_drag * (q.exvv_v + (exvv_[0] * v_[n] + exvv_[n] * v_[0])));
-          den_.set(n, sa * u[n] + ca * s1_[n]);
-          t_.set(n, (num_[n] - (q.den_t + den_[n] * t_[0])) * inv_den0);
-          tim_.set(n, q.t_im + (t_[0] * im_[n] + t_[n] * im_[0]));
+          exvv.set(n, sl[pExVv] + (ex[0] * vv[n] + ex[n] * vv[0]));
+          num.set(n, c_drag * (sl[pExvvV] + (exvv[0] * v[n] + exvv[n] * v[0])));
+          den.set(n, sa * u[n] + ca * s1[n]);
+          t.set(n, (num[n] - (sl[pDenT] + den[n] * t[0])) * inv_den0);
+          tim.set(n, sl[pTIm] + (t[0] * im[n] + t[n] * im[0]));
         } else {
-          t_.set(n, 0.0);  // BURN: T = T_cap is constant
-          tim_.set(n, t_[0] * im_[n]);
+          t.set(n, 0.0);  // T = 0 or T_cap, a constant
+          tim.set(n, t[0] * im[n]);
         }
       }
-      // The right-hand sides' order-n terms (n = 0: s is all zeros and the end terms count once).
+      // The right-hand sides' order-n terms (n = 0: the inner sums are zero and the two end
+      // terms are one, hence the half).
       const double end = n == 0 ? 0.5 : 1.0;
-      double du = (s.s1w + end * (s1_[0] * w[n] + s1_[n] * w[0])) - (s.irir + 2.0 * end * (ir_[0] * ir_[n])) -
-                  (s.ku + end * (k_[0] * u[n] + k_[n] * u[0]));
-      double dw = -2.0 * (s.wu_ir + end * (wu_[0] * ir_[n] + wu_[n] * ir_[0])) -
-                  (s.kw + end * (k_[0] * w[n] + k_[n] * w[0]));
+      double du = (c[pS1W] + end * (s1[0] * w[n] + s1[n] * w[0])) - (c[pIrIr] + 2.0 * end * (ir[0] * ir[n])) -
+                  (c[pKU] + end * (k[0] * u[n] + k[n] * u[0]));
+      double dw = -2.0 * (c[pWuIr] + end * (wu[0] * ir[n] + wu[n] * ir[0])) - (c[pKW] + end * (k[0] * w[n] + k[n] * w[0]));
       if (!coast) {
-        du += sa * tim_[n];
-        dw += ca * (q.tim_ir + end * (tim_[0] * ir_[n] + tim_[n] * ir_[0]));
+        du += sa * tim[n];
+        dw += ca * (q[pTimIr] + end * (tim[0] * ir[n] + tim[n] * ir[0]));
       }
       const double inv = kInverse[n + 1];
       r.set(n + 1, u[n] * inv);
-      jr_.set(n + 1, (n + 1) * r[n + 1]);
+      jr.set(n + 1, (n + 1) * r[n + 1]);
       u.set(n + 1, du * inv);
       th.set(n + 1, w[n] * inv);
       w.set(n + 1, dw * inv);
-      m.set(n + 1, coast ? 0.0 : -pbar * t_[n] * inv);
+      m.set(n + 1, coast ? 0.0 : -pbar * t[n] * inv);
     }
   }
 
@@ -314,8 +268,7 @@ class TaylorLeo {
   Mode mode_ = Mode::coast;
   double t0_ = 0.0, t1_ = 0.0;
   State x0_{}, x1_{};
-  std::array<Series, kStateSize> c_{};
-  Series jr_{}, s1_{}, vv_{}, v_{}, ex_{}, im_{}, ir_{}, kv_{}, k_{}, t_{}, tim_{}, wu_{}, exvv_{}, num_{}, den_{};
+  std::array<Series, kSeriesCount> s_{};
   long steps_ = 0, evals_ = 0;
 };
 
