@@ -10,7 +10,8 @@
 // the relative ACTBAND and fuel errors against a reference shown to be converged: RK4 with events
 // at 8000 steps/orbit, whose distance to Dormand-Prince at tol 1e-14 (an independent method) is
 // printed for every problem. --catalogue also times the whole thesis catalogue (2625 points,
-// OpenMP on all cores) for the methods fast enough, against a dopri5 tol 1e-14 reference.
+// OpenMP on all cores) for the methods fast enough, against a Taylor tol 1e-15 reference that is
+// checked against Dormand-Prince at tol 1e-14.
 //
 // It ends with the thread scaling (1 thread against all) of the fastest setting within 1e-8.
 //
@@ -82,7 +83,7 @@ std::vector<Method> methods(bool quick) {
     o.tol = tol;
     m.push_back({"dopri5", tol_setting(tol), o});
   }
-  for (double tol : quick ? std::vector<double>{1e-10} : std::vector<double>{1e-8, 1e-9, 1e-10, 1e-11, 1e-12, 1e-14}) {
+  for (double tol : quick ? std::vector<double>{1e-10} : std::vector<double>{1e-8, 1e-9, 1e-10, 1e-11, 3e-12, 1e-12, 1e-14}) {
     Options o;
     o.integrator = IntegratorKind::taylor;
     o.tol = tol;
@@ -269,12 +270,22 @@ int main(int argc, char** argv) {
 
   if (!catalogue.empty()) {
     const CatalogueSpec spec = read_catalogue_spec(io::read_json_file(catalogue), "catalogue");
-    Options refo = spec.options;
-    refo.integrator = IntegratorKind::dopri5;
-    refo.tol = 1e-14;
-    const CatalogueRun ref = run_catalogue(spec, refo, nullptr);
-    std::printf("\nWhole catalogue (%zu points, %d threads; reference dopri5 tol 1e-14 took %.1f s):\n\n",
-                spec.n_config() * spec.n_band(), omp_get_max_threads(), ref.seconds);
+    // Reference: the Taylor integrator at its tightest tolerance, shown converged by tol 1e-14
+    // (self-convergence) and checked against Dormand-Prince at tol 1e-14 (an independent method,
+    // whose own error on this catalogue is larger: it is the looser of the two).
+    auto with = [&](IntegratorKind k, double tol) {
+      Options o = spec.options;
+      o.integrator = k;
+      o.tol = tol;
+      return o;
+    };
+    const CatalogueRun ref = run_catalogue(spec, with(IntegratorKind::taylor, 1e-15), nullptr);
+    const CatalogueRun self = run_catalogue(spec, with(IntegratorKind::taylor, 1e-14), &ref.actband);
+    const CatalogueRun indep = run_catalogue(spec, with(IntegratorKind::dopri5, 1e-14), &ref.actband);
+    std::printf("\nWhole catalogue (%zu points, %d threads). Reference: taylor tol 1e-15 (%.2f s); taylor tol 1e-14 "
+                "differs from it by median %.1e, max %.1e; dopri5 tol 1e-14 (independent) by median %.1e, max %.1e.\n\n",
+                spec.n_config() * spec.n_band(), omp_get_max_threads(), ref.seconds, self.median_err, self.max_err,
+                indep.median_err, indep.max_err);
     std::printf("| method | setting | wall s | median rel err | max rel err (dr > 0) |\n|---|---|---|---|---|\n");
     const int threads = omp_get_max_threads();
     const Method* fastest_ok = nullptr;
