@@ -127,11 +127,13 @@ class TaylorLeo {
     int a, b;
   };
   // Products of every mode, of the thrusting modes (T im), and of SLIDE (the holding thrust).
-  enum Common { pRW, pWU, pUU, pSS, pVV, pJrEx, pRIr, pExV, pS1W, pIrIr, pKU, pWuIr, pKW, kCommonCount };
-  static constexpr std::array<Product, kCommonCount> kCommon{{{kR, kThetadot}, {kThetadot, kRdot}, {kRdot, kRdot},
-                                                              {kS1, kS1}, {kV, kV}, {kJr, kEx}, {kR, kIr}, {kEx, kV},
-                                                              {kS1, kThetadot}, {kIr, kIr}, {kK, kRdot}, {kWu, kIr},
-                                                              {kK, kThetadot}}};
+  enum Common { pRW, pWU, pJrEx, pRIr, pExV, pS1W, pKU, pWuIr, pKW, kCommonCount };
+  static constexpr std::array<Product, kCommonCount> kCommon{{{kR, kThetadot}, {kThetadot, kRdot}, {kJr, kEx},
+                                                              {kR, kIr}, {kEx, kV}, {kS1, kThetadot}, {kK, kRdot},
+                                                              {kWu, kIr}, {kK, kThetadot}}};
+  // Squares, whose inner sums are symmetric in j and n - j.
+  enum Square { pUU, pSS, pVV, pIrIr, kSquareCount };
+  static constexpr std::array<Product, kSquareCount> kSquare{{{kRdot, kRdot}, {kS1, kS1}, {kV, kV}, {kIr, kIr}}};
   enum Thrust { pMIm, pKvIm, pTimIr, kThrustCount };
   static constexpr std::array<Product, kThrustCount> kThrust{{{kMass, kIm}, {kKv, kIm}, {kTim, kIr}}};
   enum Slide { pExVv, pExvvV, pDenT, pTIm, kSlideCount };
@@ -167,6 +169,21 @@ class TaylorLeo {
     const bool odd = j == n - 1;
 #pragma GCC unroll 16
     for (std::size_t k = 0; k < K; ++k) out[k] = (acc[k][0] + acc[k][1]) + (odd ? term(List[k], j, n) : 0.0);
+  }
+  // The same for squares: twice the sum over j < n - j, plus the middle term of an even n.
+  template <const auto& List, std::size_t K = List.size()>
+  void inner_squares(int n, std::array<double, K>& out) const {
+    std::array<Pair, K> acc{};
+    const int half = (n - 1) / 2;  // j = 1..half pair with n - j > j
+    int j = 1;
+    for (; j + 1 <= half; j += 2)
+#pragma GCC unroll 16
+      for (std::size_t k = 0; k < K; ++k) acc[k] += fwd(List[k].a, j) * back(List[k].a, j, n);
+    const bool odd = j == half, even_n = n % 2 == 0 && n >= 2;
+#pragma GCC unroll 16
+    for (std::size_t k = 0; k < K; ++k)
+      out[k] = 2.0 * ((acc[k][0] + acc[k][1]) + (odd ? term(List[k], j, n) : 0.0)) +
+               (even_n ? term(List[k], n / 2, n) : 0.0);
   }
 
   // Taylor coefficients s_[component][0..order_] of the solution through x0 in the current mode.
@@ -206,18 +223,20 @@ class TaylorLeo {
     const double inv_2v0 = 1.0 / (2.0 * v[0]);
 
     std::array<double, kCommonCount> c{};
+    std::array<double, kSquareCount> sq{};
     std::array<double, kThrustCount> q{};
     std::array<double, kSlideCount> sl{};
     for (int n = 0; n < order_; ++n) {
       if (n > 0) {
         // Order n of each auxiliary series: inner sum, then the end terms, in dependency order.
         inner_sums<kCommon>(n, c);
+        inner_squares<kSquare>(n, sq);
         if (!coast) inner_sums<kThrust>(n, q);
         if (slide) inner_sums<kSlide>(n, sl);
         s1.set(n, c[pRW] + (r[0] * w[n] + r[n] * w[0]));
         wu.set(n, c[pWU] + (w[0] * u[n] + w[n] * u[0]));
-        vv.set(n, (c[pUU] + 2.0 * (u[0] * u[n])) + (c[pSS] + 2.0 * (s1[0] * s1[n])));
-        v.set(n, (vv[n] - c[pVV]) * inv_2v0);
+        vv.set(n, (sq[pUU] + 2.0 * (u[0] * u[n])) + (sq[pSS] + 2.0 * (s1[0] * s1[n])));
+        v.set(n, (vv[n] - sq[pVV]) * inv_2v0);
         ex.set(n, -beta * (c[pJrEx] + jr[n] * ex[0]) * kInverse[n]);
         ir.set(n, -(c[pRIr] + r[n] * ir[0]) * ir[0]);
         // COAST: no thrust, so m is constant and im[n > 0] = 0.
@@ -238,7 +257,7 @@ class TaylorLeo {
       // The right-hand sides' order-n terms (n = 0: the inner sums are zero and the two end
       // terms are one, hence the half).
       const double end = n == 0 ? 0.5 : 1.0;
-      double du = (c[pS1W] + end * (s1[0] * w[n] + s1[n] * w[0])) - (c[pIrIr] + 2.0 * end * (ir[0] * ir[n])) -
+      double du = (c[pS1W] + end * (s1[0] * w[n] + s1[n] * w[0])) - (sq[pIrIr] + 2.0 * end * (ir[0] * ir[n])) -
                   (c[pKU] + end * (k[0] * u[n] + k[n] * u[0]));
       double dw = -2.0 * (c[pWuIr] + end * (wu[0] * ir[n] + wu[n] * ir[0])) - (c[pKW] + end * (k[0] * w[n] + k[n] * w[0]));
       if (!coast) {
