@@ -42,7 +42,11 @@ class TaylorLeo {
   int order() const { return order_; }
 
   // The propagator hands over the model and the current mode before every start().
-  void bind(const detail::HybridLeo& sys) { sys_ = &sys; }
+  void bind(const detail::HybridLeo& sys) {
+    sys_ = &sys;
+    sin_alpha_ = std::sin(sys.problem().sc.alpha_deg * kPi / 180.0);
+    cos_alpha_ = std::cos(sys.problem().sc.alpha_deg * kPi / 180.0);
+  }
   void set_mode(Mode m) { mode_ = m; }
 
   template <class F>
@@ -64,7 +68,8 @@ class TaylorLeo {
     for (int j = order_ - 1; j <= order_; ++j) {
       const double nj = std::fmax(std::fmax(std::fabs(s_[kR][j]), std::fabs(s_[kRdot][j])),
                                   std::fmax(std::fabs(s_[kThetadot][j]), std::fabs(s_[kMass][j])));
-      if (nj > 0.0) h = std::fmin(h, 0.9 * std::pow(tol_ * scale / nj, 1.0 / j));
+      // (The step is a heuristic: single precision is plenty, and its exp and log are cheaper.)
+      if (nj > 0.0) h = std::fmin(h, 0.9 * std::exp(std::log(static_cast<float>(tol_ * scale / nj)) / j));
     }
     h = std::fmin(h, t_limit - t0_);
     h_ = h;
@@ -189,7 +194,7 @@ class TaylorLeo {
   // Taylor coefficients s_[component][0..order_] of the solution through x0 in the current mode.
   void jet(const State& x0) {
     const Spacecraft& sc = sys_->problem().sc;
-    const double sa = std::sin(sc.alpha_deg * kPi / 180.0), ca = std::cos(sc.alpha_deg * kPi / 180.0);
+    const double sa = sin_alpha_, ca = cos_alpha_;
     const double c_drag = 1.0 / (2.0 * sc.bbar), beta = sc.beta_bar, pbar = sc.pbar, tcap = sys_->thrust_cap();
     Series &r = s_[kR], &u = s_[kRdot], &th = s_[kTheta], &w = s_[kThetadot], &m = s_[kMass];
     Series &jr = s_[kJr], &s1 = s_[kS1], &wu = s_[kWu], &vv = s_[kVv], &v = s_[kV], &ex = s_[kEx];
@@ -281,7 +286,7 @@ class TaylorLeo {
     return a;
   }();
 
-  double tol_, h_max_, h_ = 0.0;
+  double tol_, h_max_, h_ = 0.0, sin_alpha_ = 0.0, cos_alpha_ = 1.0;
   int order_;
   const detail::HybridLeo* sys_ = nullptr;
   Mode mode_ = Mode::coast;
