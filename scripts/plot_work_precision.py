@@ -21,7 +21,7 @@ methods = {}
 for r in rows:
     methods.setdefault(r["method"], {}).setdefault(r["setting"], []).append(r)
 
-fig, ax = plt.subplots(figsize=(8, 5.5), dpi=120)
+fig, ax = plt.subplots(figsize=(9.5, 5.5), dpi=120)
 for method, settings in methods.items():
     pts = []
     for setting, rs in settings.items():
@@ -38,7 +38,7 @@ ax.set_ylabel("relative ACTBAND error (median over problems)")
 n_problems = len({(r["config"], r["band_km"], r["alpha_deg"]) for r in rows})
 ax.set_title(f"orbmaint integrators: work versus precision ({n_problems} problems)")
 ax.grid(True, which="both", alpha=0.3)
-ax.legend()
+ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0))  # outside: every corner holds data
 fig.tight_layout()
 fig.savefig(dst)
 print(f"wrote {dst}")
