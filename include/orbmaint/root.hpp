@@ -7,6 +7,7 @@
 // holds there exactly (r strictly above r_th when leaving SLIDE, NOTES.md section 4).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -27,7 +28,7 @@ Bracket locate_root(G&& g, IsPost&& is_post, double a, double ga, double b, doub
   bool probe_failed = false;  // the last trial was a probe that did not cross
   int it = 0;
   for (; it < 200; ++it) {
-    const double width = b - a, tol = std::fmax(width_tol, 4.0 * eps * std::fmax(1.0, std::fabs(b)));
+    const double width = b - a, tol = std::max(width_tol, 4.0 * eps * std::max(1.0, std::fabs(b)));
     if (width <= tol) break;
     double t = (ga == gb) ? 0.5 * (a + b) : b - gb * (b - a) / (gb - ga);
     // Once the secant has converged onto the root from one side it would creep towards it, or,

@@ -62,16 +62,17 @@ class TaylorLeo {
     t0_ = t1_;
     x0_ = x1_;
     jet(x0_);
-    // Step size from the last two orders (absolute-relative mix on r, u, w, m).
-    const double scale = std::fmax(1.0, std::fmax(std::fabs(x0_[kR]), std::fabs(x0_[kMass])));
+    // Step size from the last two orders (absolute-relative mix on r, u, w, m). std::max, not
+    // fmax: the values are finite (a NaN fails nj > 0 and leaves h alone) and fmax is a call.
+    const double scale = std::max(1.0, std::max(std::fabs(x0_[kR]), std::fabs(x0_[kMass])));
     double h = h_max_;
     for (int j = order_ - 1; j <= order_; ++j) {
-      const double nj = std::fmax(std::fmax(std::fabs(s_[kR][j]), std::fabs(s_[kRdot][j])),
-                                  std::fmax(std::fabs(s_[kThetadot][j]), std::fabs(s_[kMass][j])));
+      const double nj = std::max(std::max(std::fabs(s_[kR][j]), std::fabs(s_[kRdot][j])),
+                                 std::max(std::fabs(s_[kThetadot][j]), std::fabs(s_[kMass][j])));
       // (The step is a heuristic: single precision is plenty, and its exp and log are cheaper.)
-      if (nj > 0.0) h = std::fmin(h, 0.9 * std::exp(std::log(static_cast<float>(tol_ * scale / nj)) / j));
+      if (nj > 0.0) h = std::min(h, 0.9 * std::exp(std::log(static_cast<float>(tol_ * scale / nj)) / j));
     }
-    h = std::fmin(h, t_limit - t0_);
+    h = std::min(h, t_limit - t0_);
     h_ = h;
     t1_ = (t0_ + h >= t_limit) ? t_limit : t0_ + h;
     x1_ = eval(t1_ - t0_);
