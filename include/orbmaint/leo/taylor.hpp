@@ -7,7 +7,10 @@
 // Zou, 2005) and the order p = ceil(-ln(tol)/2) + 1. The step's polynomial is the dense output,
 // exact to the truncation error everywhere in the step, so locating an event and landing on it
 // cost a polynomial evaluation, not a partial step. rhs_evals counts (p + 1) per step: one
-// evaluation-equivalent per order.
+// evaluation-equivalent per order. The recurrences are arranged for speed (see jet()): every
+// product's inner sum of an order in one vectorised pass, the terms that need the new order's
+// coefficients added last, squares by symmetry, constant series skipped; BENCHMARKS.md section 1
+// has what each step bought.
 //
 // Series of the auxiliary quantities (each a Taylor series in t):
 //   s1 = r w, vv = u^2 + s1^2, v = sqrt(vv), ex = exp(-beta (r - 1)), im = 1/m, ir = 1/r,
