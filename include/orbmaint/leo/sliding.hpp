@@ -49,6 +49,18 @@ Result propagate_sliding(const Problem& p, const Options& o, Integrator& integ, 
   auto restart = [&](double t, const State& xs) {
     if constexpr (requires { integ.set_mode(mode); }) integ.set_mode(mode);
     integ.start(f, t, xs);
+    // A thrust arc usually lasts about as long as the one before it of the same kind (they change
+    // slowly from orbit to orbit): an integrator that can use it is told, with a margin.
+    if constexpr (requires { integ.set_step_hint(0.0); }) {
+      double expected = 0.0;
+      if (mode != Mode::coast)
+        for (auto a = res.arcs.rbegin(); a != res.arcs.rend(); ++a)
+          if (a->slide == (mode == Mode::slide)) {
+            expected = 1.5 * (a->t_end - a->t_begin);
+            break;
+          }
+      integ.set_step_hint(expected);
+    }
   };
 
   State x = initial_state(p);

@@ -52,6 +52,14 @@ class TaylorLeo {
   }
   void set_mode(Mode m) { mode_ = m; }
 
+  // A step the propagator expects to be enough (the next switch is due within it), for the next
+  // step only; 0: none. The jet then stops at the lowest order, from kMinHintedOrder up, whose
+  // last two terms already meet the tolerance over that length: a burn arc of 0.03 orbit needs
+  // about half the order of a quarter-orbit coast step, at a quarter of the cost. The step is still
+  // sized by the error estimate of the order used, so a short hint costs a step, never accuracy.
+  void set_step_hint(double h) { hint_ = h > 0.0 ? std::min(h, h_max_) : 0.0; }
+  static constexpr int kMinHintedOrder = 6;
+
   template <class F>
   void start(F&, double t, const State& x) {
     t0_ = t1_ = t;
@@ -64,14 +72,13 @@ class TaylorLeo {
     if (!sys_) throw std::logic_error("TaylorLeo: bind() the model before stepping");
     t0_ = t1_;
     x0_ = x1_;
-    jet(x0_);
-    // Step size from the last two orders (absolute-relative mix on r, u, w, m). std::max, not
-    // fmax: the values are finite (a NaN fails nj > 0 and leaves h alone) and fmax is a call.
+    // Step size from the last two orders (absolute-relative mix on r, u, w, m).
     const double scale = std::max(1.0, std::max(std::fabs(x0_[kR]), std::fabs(x0_[kMass])));
+    used_ = jet(x0_, tol_ * scale);
+    hint_ = 0.0;
     double h = h_max_;
-    for (int j = order_ - 1; j <= order_; ++j) {
-      const double nj = std::max(std::max(std::fabs(s_[kR][j]), std::fabs(s_[kRdot][j])),
-                                 std::max(std::fabs(s_[kThetadot][j]), std::fabs(s_[kMass][j])));
+    for (int j = used_ - 1; j <= used_; ++j) {
+      const double nj = norm(j);
       // (The step is a heuristic: single precision is plenty, and its exp and log are cheaper.)
       if (nj > 0.0) h = std::min(h, 0.9 * std::exp(std::log(static_cast<float>(tol_ * scale / nj)) / j));
     }
@@ -80,7 +87,7 @@ class TaylorLeo {
     t1_ = (t0_ + h >= t_limit) ? t_limit : t0_ + h;
     x1_ = eval(t1_ - t0_);
     ++steps_;
-    evals_ += order_ + 1;
+    evals_ += used_ + 1;
   }
 
   double t0() const { return t0_; }
@@ -111,11 +118,11 @@ class TaylorLeo {
   // flight instead of one long one, since each multiply-add waits on the one before.
   State eval(double dt) const {
     const double dt2 = dt * dt;
-    const int top = order_ & ~1;  // highest even index
+    const int top = used_ & ~1;  // highest even index
     State even, odd;
     for (std::size_t i = 0; i < kStateSize; ++i) {
       even[i] = s_[i][top];
-      odd[i] = top + 1 <= order_ ? s_[i][top + 1] : 0.0;
+      odd[i] = top + 1 <= used_ ? s_[i][top + 1] : 0.0;
     }
     for (int j = top - 2; j >= 0; j -= 2)
       for (std::size_t i = 0; i < kStateSize; ++i) {
@@ -195,8 +202,16 @@ class TaylorLeo {
                (even_n ? term(List[k], n / 2, n) : 0.0);
   }
 
-  // Taylor coefficients s_[component][0..order_] of the solution through x0 in the current mode.
-  void jet(const State& x0) {
+  // The largest order-j coefficient of r, rdot, thetadot, m (std::max, not fmax: the values are
+  // finite, a NaN fails the callers' tests, and fmax is a call).
+  double norm(int j) const {
+    return std::max(std::max(std::fabs(s_[kR][j]), std::fabs(s_[kRdot][j])),
+                    std::max(std::fabs(s_[kThetadot][j]), std::fabs(s_[kMass][j])));
+  }
+
+  // Taylor coefficients s_[component][0..p] of the solution through x0 in the current mode, with
+  // p = order_, or lower under a step hint (see set_step_hint); returns p. abs_tol: tol * scale.
+  int jet(const State& x0, double abs_tol) {
     const Spacecraft& sc = sys_->problem().sc;
     const double sa = sin_alpha_, ca = cos_alpha_;
     const double c_drag = 1.0 / (2.0 * sc.bbar), beta = sc.beta_bar, pbar = sc.pbar, tcap = sys_->thrust_cap();
@@ -235,6 +250,7 @@ class TaylorLeo {
     std::array<double, kSquareCount> sq{};
     std::array<double, kThrustCount> q{};
     std::array<double, kSlideCount> sl{};
+    double hint_pow = 1.0;
     for (int n = 0; n < order_; ++n) {
       if (n > 0) {
         // Order n of each auxiliary series: inner sum, then the end terms, in dependency order.
@@ -280,7 +296,13 @@ class TaylorLeo {
       th.set(n + 1, w[n] * inv);
       w.set(n + 1, dw * inv);
       m.set(n + 1, coast ? 0.0 : -pbar * t[n] * inv);
+      if (hint_ > 0.0) {
+        hint_pow *= hint_;  // hint^(n + 1)
+        if (n + 1 >= kMinHintedOrder && norm(n + 1) * hint_pow <= abs_tol && norm(n) * hint_pow <= abs_tol * hint_)
+          return n + 1;
+      }
     }
+    return order_;
   }
 
   // 1/n for n = 1..kMaxOrder + 1 (index 0 unused).
@@ -291,7 +313,8 @@ class TaylorLeo {
   }();
 
   double tol_, h_max_, h_ = 0.0, sin_alpha_ = 0.0, cos_alpha_ = 1.0;
-  int order_;
+  int order_, used_ = 0;
+  double hint_ = 0.0;
   const detail::HybridLeo* sys_ = nullptr;
   Mode mode_ = Mode::coast;
   double t0_ = 0.0, t1_ = 0.0;
