@@ -129,6 +129,38 @@ TEST_CASE("a full Taylor step matches a fine RK4 solution in every mode, so ever
   }
 }
 
+TEST_CASE("a step hint lowers the Taylor order, not the accuracy", "[sliding][taylor]") {
+  const Problem p = sample(70.0);
+  const Options o;
+  const orbmaint::leo::detail::HybridLeo sys(p, o);
+  const State x0{1.0021, 1.5e-3, 0.3, 0.9957, 0.97};
+  for (Mode mode : {Mode::coast, Mode::burn, Mode::slide}) {
+    auto f = [&](const State& x) { return sys.rhs(mode, x); };
+    TaylorLeo full(1e-12, kTwoPi / 4.0), hinted(1e-12, kTwoPi / 4.0);
+    for (TaylorLeo* t : {&full, &hinted}) {
+      t->bind(sys);
+      t->set_mode(mode);
+      t->start(f, 0.0, x0);
+    }
+    hinted.set_step_hint(0.02 * kTwoPi);
+    full.step(f, 10.0);
+    hinted.step(f, 10.0);
+    INFO(to_string(mode) << ": hinted step " << hinted.t1() << ", " << hinted.rhs_evals() << " evaluations");
+    CHECK(hinted.rhs_evals() < full.rhs_evals());  // a lower order
+    CHECK(hinted.t1() >= 0.9 * 0.02 * kTwoPi);     // still covers (0.9 of) the hinted length
+    CHECK(hinted.t1() < full.t1());
+    // Against fine RK4 over the hinted step: the tolerance holds.
+    Rk4 rk(hinted.t1() / 4096);
+    rk.start(f, 0.0, x0);
+    while (rk.t1() < hinted.t1()) rk.step(f, hinted.t1());
+    for (std::size_t i = 0; i < kStateSize; ++i) CHECK(std::fabs(hinted.x1()[i] - rk.x1()[i]) <= 1e-12 * (1 + std::fabs(x0[i])));
+    // The next step has no hint: the full order again.
+    const long before = hinted.rhs_evals();
+    hinted.step(f, 10.0);
+    CHECK(hinted.rhs_evals() - before == full.rhs_evals());
+  }
+}
+
 TEST_CASE("switch counts do not depend on the step size or the tolerance", "[sliding][events]") {
   const Problem p = sample(70.0);
   const Result ref = run(p, IntegratorKind::rk4, 2000);
