@@ -107,10 +107,6 @@ class TaylorLeo {
   struct Series {
     std::array<double, kMaxOrder + 1> c{}, rev{};
     double operator[](int j) const { return c[j]; }
-    void set(int j, double x) {
-      c[j] = x;
-      rev[kMaxOrder - j] = x;
-    }
   };
 
   // The polynomial at dt as even and odd parts, P(dt) = E(dt^2) + dt O(dt^2), each by Horner's rule
@@ -172,6 +168,20 @@ class TaylorLeo {
     std::memcpy(&v, s_[b].rev.data() + (kMaxOrder - n + j), sizeof v);
     return v;
   }
+  // Only the series read as the second factor of a product (or squared) need the mirror; the
+  // others skip its store (a third of the stores of a jet).
+  static constexpr std::array<bool, kSeriesCount> kMirrored = [] {
+    std::array<bool, kSeriesCount> m{};
+    for (const Product& p : kCommon) m[p.b] = true;
+    for (const Product& p : kSquare) m[p.a] = true;
+    for (const Product& p : kThrust) m[p.b] = true;
+    for (const Product& p : kSlide) m[p.b] = true;
+    return m;
+  }();
+  void put(int i, int j, double x) {
+    s_[i].c[j] = x;
+    if (kMirrored[i]) s_[i].rev[kMaxOrder - j] = x;
+  }
   double term(const Product& p, int j, int n) const { return s_[p.a][j] * s_[p.b][n - j]; }
 
   // out[k] = sum_{j=1}^{n-1} of the product List[k] (zero below n = 2).
@@ -215,35 +225,35 @@ class TaylorLeo {
     const Spacecraft& sc = sys_->problem().sc;
     const double sa = sin_alpha_, ca = cos_alpha_;
     const double c_drag = 1.0 / (2.0 * sc.bbar), beta = sc.beta_bar, pbar = sc.pbar, tcap = sys_->thrust_cap();
-    Series &r = s_[kR], &u = s_[kRdot], &th = s_[kTheta], &w = s_[kThetadot], &m = s_[kMass];
+    Series &r = s_[kR], &u = s_[kRdot], &w = s_[kThetadot], &m = s_[kMass];
     Series &jr = s_[kJr], &s1 = s_[kS1], &wu = s_[kWu], &vv = s_[kVv], &v = s_[kV], &ex = s_[kEx];
     Series &im = s_[kIm], &ir = s_[kIr], &kv = s_[kKv], &k = s_[kK], &t = s_[kT], &tim = s_[kTim];
     Series &exvv = s_[kExvv], &num = s_[kNum], &den = s_[kDen];
-    for (std::size_t i = 0; i < kStateSize; ++i) s_[i].set(0, x0[i]);
+    for (int i = 0; i < static_cast<int>(kStateSize); ++i) put(i, 0, x0[i]);
     const bool coast = mode_ == Mode::coast, burn = mode_ == Mode::burn, slide = mode_ == Mode::slide;
 
     // Order 0: the auxiliary quantities themselves.
-    jr.set(0, 0.0);
-    s1.set(0, r[0] * w[0]);
-    wu.set(0, w[0] * u[0]);
-    vv.set(0, u[0] * u[0] + s1[0] * s1[0]);
-    v.set(0, std::sqrt(vv[0]));
-    ex.set(0, std::exp(-beta * (r[0] - 1.0)));
-    im.set(0, 1.0 / m[0]);
-    ir.set(0, 1.0 / r[0]);
-    kv.set(0, ex[0] * v[0]);
-    k.set(0, c_drag * (kv[0] * im[0]));
+    put(kJr, 0, 0.0);
+    put(kS1, 0, r[0] * w[0]);
+    put(kWu, 0, w[0] * u[0]);
+    put(kVv, 0, u[0] * u[0] + s1[0] * s1[0]);
+    put(kV, 0, std::sqrt(vv[0]));
+    put(kEx, 0, std::exp(-beta * (r[0] - 1.0)));
+    put(kIm, 0, 1.0 / m[0]);
+    put(kIr, 0, 1.0 / r[0]);
+    put(kKv, 0, ex[0] * v[0]);
+    put(kK, 0, c_drag * (kv[0] * im[0]));
     double inv_den0 = 0.0;
     if (slide) {
-      exvv.set(0, ex[0] * vv[0]);
-      num.set(0, c_drag * (exvv[0] * v[0]));
-      den.set(0, sa * u[0] + ca * s1[0]);
+      put(kExvv, 0, ex[0] * vv[0]);
+      put(kNum, 0, c_drag * (exvv[0] * v[0]));
+      put(kDen, 0, sa * u[0] + ca * s1[0]);
       inv_den0 = 1.0 / den[0];
-      t.set(0, num[0] * inv_den0);
+      put(kT, 0, num[0] * inv_den0);
     } else {
-      t.set(0, burn ? tcap : 0.0);
+      put(kT, 0, burn ? tcap : 0.0);
     }
-    tim.set(0, t[0] * im[0]);
+    put(kTim, 0, t[0] * im[0]);
     const double inv_2v0 = 1.0 / (2.0 * v[0]);
 
     std::array<double, kCommonCount> c{};
@@ -258,25 +268,25 @@ class TaylorLeo {
         inner_squares<kSquare>(n, sq);
         if (!coast) inner_sums<kThrust>(n, q);
         if (slide) inner_sums<kSlide>(n, sl);
-        s1.set(n, c[pRW] + (r[0] * w[n] + r[n] * w[0]));
-        wu.set(n, c[pWU] + (w[0] * u[n] + w[n] * u[0]));
-        vv.set(n, (sq[pUU] + 2.0 * (u[0] * u[n])) + (sq[pSS] + 2.0 * (s1[0] * s1[n])));
-        v.set(n, (vv[n] - sq[pVV]) * inv_2v0);
-        ex.set(n, -beta * (c[pJrEx] + jr[n] * ex[0]) * kInverse[n]);
-        ir.set(n, -(c[pRIr] + r[n] * ir[0]) * ir[0]);
+        put(kS1, n, c[pRW] + (r[0] * w[n] + r[n] * w[0]));
+        put(kWu, n, c[pWU] + (w[0] * u[n] + w[n] * u[0]));
+        put(kVv, n, (sq[pUU] + 2.0 * (u[0] * u[n])) + (sq[pSS] + 2.0 * (s1[0] * s1[n])));
+        put(kV, n, (vv[n] - sq[pVV]) * inv_2v0);
+        put(kEx, n, -beta * (c[pJrEx] + jr[n] * ex[0]) * kInverse[n]);
+        put(kIr, n, -(c[pRIr] + r[n] * ir[0]) * ir[0]);
         // COAST: no thrust, so m is constant and im[n > 0] = 0.
-        im.set(n, coast ? 0.0 : -(q[pMIm] + m[n] * im[0]) * im[0]);
-        kv.set(n, c[pExV] + (ex[0] * v[n] + ex[n] * v[0]));
-        k.set(n, c_drag * (coast ? im[0] * kv[n] : q[pKvIm] + (kv[0] * im[n] + kv[n] * im[0])));
+        put(kIm, n, coast ? 0.0 : -(q[pMIm] + m[n] * im[0]) * im[0]);
+        put(kKv, n, c[pExV] + (ex[0] * v[n] + ex[n] * v[0]));
+        put(kK, n, c_drag * (coast ? im[0] * kv[n] : q[pKvIm] + (kv[0] * im[n] + kv[n] * im[0])));
         if (slide) {
-          exvv.set(n, sl[pExVv] + (ex[0] * vv[n] + ex[n] * vv[0]));
-          num.set(n, c_drag * (sl[pExvvV] + (exvv[0] * v[n] + exvv[n] * v[0])));
-          den.set(n, sa * u[n] + ca * s1[n]);
-          t.set(n, (num[n] - (sl[pDenT] + den[n] * t[0])) * inv_den0);
-          tim.set(n, sl[pTIm] + (t[0] * im[n] + t[n] * im[0]));
+          put(kExvv, n, sl[pExVv] + (ex[0] * vv[n] + ex[n] * vv[0]));
+          put(kNum, n, c_drag * (sl[pExvvV] + (exvv[0] * v[n] + exvv[n] * v[0])));
+          put(kDen, n, sa * u[n] + ca * s1[n]);
+          put(kT, n, (num[n] - (sl[pDenT] + den[n] * t[0])) * inv_den0);
+          put(kTim, n, sl[pTIm] + (t[0] * im[n] + t[n] * im[0]));
         } else {
-          t.set(n, 0.0);  // T = 0 or T_cap, a constant
-          tim.set(n, t[0] * im[n]);
+          put(kT, n, 0.0);  // T = 0 or T_cap, a constant
+          put(kTim, n, t[0] * im[n]);
         }
       }
       // The right-hand sides' order-n terms (n = 0: the inner sums are zero and the two end
@@ -290,12 +300,12 @@ class TaylorLeo {
         dw += ca * (q[pTimIr] + end * (tim[0] * ir[n] + tim[n] * ir[0]));
       }
       const double inv = kInverse[n + 1];
-      r.set(n + 1, u[n] * inv);
-      jr.set(n + 1, (n + 1) * r[n + 1]);
-      u.set(n + 1, du * inv);
-      th.set(n + 1, w[n] * inv);
-      w.set(n + 1, dw * inv);
-      m.set(n + 1, coast ? 0.0 : -pbar * t[n] * inv);
+      put(kR, n + 1, u[n] * inv);
+      put(kJr, n + 1, (n + 1) * r[n + 1]);
+      put(kRdot, n + 1, du * inv);
+      put(kTheta, n + 1, w[n] * inv);
+      put(kThetadot, n + 1, dw * inv);
+      put(kMass, n + 1, coast ? 0.0 : -pbar * t[n] * inv);
       if (hint_ > 0.0) {
         hint_pow *= hint_;  // hint^(n + 1)
         if (n + 1 >= kMinHintedOrder && norm(n + 1) * hint_pow <= abs_tol && norm(n) * hint_pow <= abs_tol * hint_)
