@@ -17,7 +17,7 @@
 //   k = ex v im / (2 B)  (drag over m v), T (mode), Tim = T im
 //   r' = u, theta' = w, m' = -p T
 //   u' = s1 w - ir^2 - k u + sin(alpha) Tim
-//   w' = -2 w u ir - k w + cos(alpha) Tim ir
+//   w' = -g w + cos(alpha) Tim ir,  g = 2 u ir + k
 //   SLIDE: T = T_eq = (ex vv v / (2 B)) / (u sin(alpha) + s1 cos(alpha))
 #pragma once
 
@@ -132,17 +132,17 @@ class TaylorLeo {
 
   // The series: the state's five components first (StateIndex), then the auxiliary quantities of
   // the banner, and jr = j r_j (the exponential's recurrence).
-  enum Aux : int { kJr = kStateSize, kS1, kWu, kVv, kV, kEx, kIm, kIr, kKv, kK, kT, kTim, kExvv, kNum, kDen, kSeriesCount };
+  enum Aux : int { kJr = kStateSize, kS1, kUIr, kG, kVv, kV, kEx, kIm, kIr, kKv, kK, kT, kTim, kExvv, kNum, kDen, kSeriesCount };
 
   // A product a b whose order-n term sum_{j=0}^{n} a_j b_{n-j} the recurrences need.
   struct Product {
     int a, b;
   };
   // Products of every mode, of the thrusting modes (T im), and of SLIDE (the holding thrust).
-  enum Common { pRW, pWU, pJrEx, pRIr, pExV, pS1W, pKU, pWuIr, pKW, kCommonCount };
-  static constexpr std::array<Product, kCommonCount> kCommon{{{kR, kThetadot}, {kThetadot, kRdot}, {kJr, kEx},
+  enum Common { pRW, pUIr, pJrEx, pRIr, pExV, pS1W, pKU, pGW, kCommonCount };
+  static constexpr std::array<Product, kCommonCount> kCommon{{{kR, kThetadot}, {kRdot, kIr}, {kJr, kEx},
                                                               {kR, kIr}, {kEx, kV}, {kS1, kThetadot}, {kK, kRdot},
-                                                              {kWu, kIr}, {kK, kThetadot}}};
+                                                              {kG, kThetadot}}};
   // Squares, whose inner sums are symmetric in j and n - j.
   enum Square { pUU, pSS, pVV, pIrIr, kSquareCount };
   static constexpr std::array<Product, kSquareCount> kSquare{{{kRdot, kRdot}, {kS1, kS1}, {kV, kV}, {kIr, kIr}}};
@@ -226,7 +226,7 @@ class TaylorLeo {
     const double sa = sin_alpha_, ca = cos_alpha_;
     const double c_drag = 1.0 / (2.0 * sc.bbar), beta = sc.beta_bar, pbar = sc.pbar, tcap = sys_->thrust_cap();
     Series &r = s_[kR], &u = s_[kRdot], &w = s_[kThetadot], &m = s_[kMass];
-    Series &jr = s_[kJr], &s1 = s_[kS1], &wu = s_[kWu], &vv = s_[kVv], &v = s_[kV], &ex = s_[kEx];
+    Series &jr = s_[kJr], &s1 = s_[kS1], &uir = s_[kUIr], &g = s_[kG], &vv = s_[kVv], &v = s_[kV], &ex = s_[kEx];
     Series &im = s_[kIm], &ir = s_[kIr], &kv = s_[kKv], &k = s_[kK], &t = s_[kT], &tim = s_[kTim];
     Series &exvv = s_[kExvv], &num = s_[kNum], &den = s_[kDen];
     for (int i = 0; i < static_cast<int>(kStateSize); ++i) put(i, 0, x0[i]);
@@ -235,7 +235,6 @@ class TaylorLeo {
     // Order 0: the auxiliary quantities themselves.
     put(kJr, 0, 0.0);
     put(kS1, 0, r[0] * w[0]);
-    put(kWu, 0, w[0] * u[0]);
     put(kVv, 0, u[0] * u[0] + s1[0] * s1[0]);
     put(kV, 0, std::sqrt(vv[0]));
     put(kEx, 0, std::exp(-beta * (r[0] - 1.0)));
@@ -243,6 +242,8 @@ class TaylorLeo {
     put(kIr, 0, 1.0 / r[0]);
     put(kKv, 0, ex[0] * v[0]);
     put(kK, 0, c_drag * (kv[0] * im[0]));
+    put(kUIr, 0, u[0] * ir[0]);
+    put(kG, 0, 2.0 * uir[0] + k[0]);
     double inv_den0 = 0.0;
     if (slide) {
       put(kExvv, 0, ex[0] * vv[0]);
@@ -269,7 +270,6 @@ class TaylorLeo {
         if (!coast) inner_sums<kThrust>(n, q);
         if (slide) inner_sums<kSlide>(n, sl);
         put(kS1, n, c[pRW] + (r[0] * w[n] + r[n] * w[0]));
-        put(kWu, n, c[pWU] + (w[0] * u[n] + w[n] * u[0]));
         put(kVv, n, (sq[pUU] + 2.0 * (u[0] * u[n])) + (sq[pSS] + 2.0 * (s1[0] * s1[n])));
         put(kV, n, (vv[n] - sq[pVV]) * inv_2v0);
         put(kEx, n, -beta * (c[pJrEx] + jr[n] * ex[0]) * kInverse[n]);
@@ -278,6 +278,8 @@ class TaylorLeo {
         put(kIm, n, coast ? 0.0 : -(q[pMIm] + m[n] * im[0]) * im[0]);
         put(kKv, n, c[pExV] + (ex[0] * v[n] + ex[n] * v[0]));
         put(kK, n, c_drag * (coast ? im[0] * kv[n] : q[pKvIm] + (kv[0] * im[n] + kv[n] * im[0])));
+        put(kUIr, n, c[pUIr] + (u[0] * ir[n] + u[n] * ir[0]));
+        put(kG, n, 2.0 * uir[n] + k[n]);
         if (slide) {
           put(kExvv, n, sl[pExVv] + (ex[0] * vv[n] + ex[n] * vv[0]));
           put(kNum, n, c_drag * (sl[pExvvV] + (exvv[0] * v[n] + exvv[n] * v[0])));
@@ -294,7 +296,7 @@ class TaylorLeo {
       const double end = n == 0 ? 0.5 : 1.0;
       double du = (c[pS1W] + end * (s1[0] * w[n] + s1[n] * w[0])) - (sq[pIrIr] + 2.0 * end * (ir[0] * ir[n])) -
                   (c[pKU] + end * (k[0] * u[n] + k[n] * u[0]));
-      double dw = -2.0 * (c[pWuIr] + end * (wu[0] * ir[n] + wu[n] * ir[0])) - (c[pKW] + end * (k[0] * w[n] + k[n] * w[0]));
+      double dw = -(c[pGW] + end * (g[0] * w[n] + g[n] * w[0]));
       if (!coast) {
         du += sa * tim[n];
         dw += ca * (q[pTimIr] + end * (tim[0] * ir[n] + tim[n] * ir[0]));
