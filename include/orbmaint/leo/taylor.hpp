@@ -18,7 +18,7 @@
 //   r' = u, theta' = w, m' = -p T
 //   u' = s1 w - ir^2 - k u + sin(alpha) Tim
 //   w' = -g w + cos(alpha) Tim ir,  g = 2 u ir + k
-//   SLIDE: T = T_eq = (ex vv v / (2 B)) / (u sin(alpha) + s1 cos(alpha))
+//   SLIDE: T = T_eq, Tim = T_eq im = D v / (m along) = k vv / (u sin(alpha) + s1 cos(alpha))
 #pragma once
 
 #include <algorithm>
@@ -132,7 +132,7 @@ class TaylorLeo {
 
   // The series: the state's five components first (StateIndex), then the auxiliary quantities of
   // the banner, and jr = j r_j (the exponential's recurrence).
-  enum Aux : int { kJr = kStateSize, kS1, kUIr, kG, kVv, kV, kEx, kIm, kIr, kKv, kK, kT, kTim, kExvv, kNum, kDen, kSeriesCount };
+  enum Aux : int { kJr = kStateSize, kS1, kUIr, kG, kVv, kV, kEx, kIm, kIr, kKv, kK, kT, kTim, kKvv, kDen, kSeriesCount };
 
   // A product a b whose order-n term sum_{j=0}^{n} a_j b_{n-j} the recurrences need.
   struct Product {
@@ -148,8 +148,8 @@ class TaylorLeo {
   static constexpr std::array<Product, kSquareCount> kSquare{{{kRdot, kRdot}, {kS1, kS1}, {kV, kV}, {kIr, kIr}}};
   enum Thrust { pMIm, pKvIm, pTimIr, kThrustCount };
   static constexpr std::array<Product, kThrustCount> kThrust{{{kMass, kIm}, {kKv, kIm}, {kTim, kIr}}};
-  enum Slide { pExVv, pExvvV, pDenT, pTIm, kSlideCount };
-  static constexpr std::array<Product, kSlideCount> kSlide{{{kEx, kVv}, {kExvv, kV}, {kDen, kT}, {kT, kIm}}};
+  enum Slide { pKVv, pDenTim, pTimM, kSlideCount };
+  static constexpr std::array<Product, kSlideCount> kSlide{{{kK, kVv}, {kDen, kTim}, {kTim, kMass}}};
 
   // Of the order-n term of a product, the two end terms (j = 0, n) need an order-n coefficient and
   // the inner ones only lower orders. So all inner sums of an order are computed first and the
@@ -228,7 +228,7 @@ class TaylorLeo {
     Series &r = s_[kR], &u = s_[kRdot], &w = s_[kThetadot], &m = s_[kMass];
     Series &jr = s_[kJr], &s1 = s_[kS1], &uir = s_[kUIr], &g = s_[kG], &vv = s_[kVv], &v = s_[kV], &ex = s_[kEx];
     Series &im = s_[kIm], &ir = s_[kIr], &kv = s_[kKv], &k = s_[kK], &t = s_[kT], &tim = s_[kTim];
-    Series &exvv = s_[kExvv], &num = s_[kNum], &den = s_[kDen];
+    Series &kvv = s_[kKvv], &den = s_[kDen];
     for (int i = 0; i < static_cast<int>(kStateSize); ++i) put(i, 0, x0[i]);
     const bool coast = mode_ == Mode::coast, burn = mode_ == Mode::burn, slide = mode_ == Mode::slide;
 
@@ -244,17 +244,17 @@ class TaylorLeo {
     put(kK, 0, c_drag * (kv[0] * im[0]));
     put(kUIr, 0, u[0] * ir[0]);
     put(kG, 0, 2.0 * uir[0] + k[0]);
+    // SLIDE: T/m = D v / (m along) = k vv / den, a quotient series; m' = -p (T/m) m.
     double inv_den0 = 0.0;
+    put(kT, 0, burn ? tcap : 0.0);
     if (slide) {
-      put(kExvv, 0, ex[0] * vv[0]);
-      put(kNum, 0, c_drag * (exvv[0] * v[0]));
+      put(kKvv, 0, k[0] * vv[0]);
       put(kDen, 0, sa * u[0] + ca * s1[0]);
       inv_den0 = 1.0 / den[0];
-      put(kT, 0, num[0] * inv_den0);
+      put(kTim, 0, kvv[0] * inv_den0);
     } else {
-      put(kT, 0, burn ? tcap : 0.0);
+      put(kTim, 0, t[0] * im[0]);
     }
-    put(kTim, 0, t[0] * im[0]);
     const double inv_2v0 = 1.0 / (2.0 * v[0]);
 
     std::array<double, kCommonCount> c{};
@@ -281,11 +281,9 @@ class TaylorLeo {
         put(kUIr, n, c[pUIr] + (u[0] * ir[n] + u[n] * ir[0]));
         put(kG, n, 2.0 * uir[n] + k[n]);
         if (slide) {
-          put(kExvv, n, sl[pExVv] + (ex[0] * vv[n] + ex[n] * vv[0]));
-          put(kNum, n, c_drag * (sl[pExvvV] + (exvv[0] * v[n] + exvv[n] * v[0])));
+          put(kKvv, n, sl[pKVv] + (k[0] * vv[n] + k[n] * vv[0]));
           put(kDen, n, sa * u[n] + ca * s1[n]);
-          put(kT, n, (num[n] - (sl[pDenT] + den[n] * t[0])) * inv_den0);
-          put(kTim, n, sl[pTIm] + (t[0] * im[n] + t[n] * im[0]));
+          put(kTim, n, (kvv[n] - (sl[pDenTim] + den[n] * tim[0])) * inv_den0);
         } else {
           put(kT, n, 0.0);  // T = 0 or T_cap, a constant
           put(kTim, n, t[0] * im[n]);
@@ -307,7 +305,8 @@ class TaylorLeo {
       put(kRdot, n + 1, du * inv);
       put(kTheta, n + 1, w[n] * inv);
       put(kThetadot, n + 1, dw * inv);
-      put(kMass, n + 1, coast ? 0.0 : -pbar * t[n] * inv);
+      const double thrust_n = slide ? sl[pTimM] + end * (tim[0] * m[n] + tim[n] * m[0]) : t[n];
+      put(kMass, n + 1, coast ? 0.0 : -pbar * thrust_n * inv);
       if (hint_ > 0.0) {
         hint_pow *= hint_;  // hint^(n + 1)
         if (n + 1 >= kMinHintedOrder && norm(n + 1) * hint_pow <= abs_tol && norm(n) * hint_pow <= abs_tol * hint_)
