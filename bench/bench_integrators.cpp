@@ -279,6 +279,15 @@ int main(int argc, char** argv) {
       o.tol = tol;
       return o;
     };
+    // The catalogue's grid and settings, run with a method's law, integrator, tolerance and steps.
+    auto with_method = [&](const Options& m) {
+      Options o = spec.options;
+      o.law = m.law;
+      o.integrator = m.integrator;
+      o.tol = m.tol;
+      o.steps_per_orbit = m.steps_per_orbit;
+      return o;
+    };
     const CatalogueRun ref = run_catalogue(spec, with(IntegratorKind::taylor, 1e-15), nullptr);
     const CatalogueRun self = run_catalogue(spec, with(IntegratorKind::taylor, 1e-14), &ref.actband);
     const CatalogueRun indep = run_catalogue(spec, with(IntegratorKind::dopri5, 1e-14), &ref.actband);
@@ -295,12 +304,7 @@ int main(int argc, char** argv) {
           (m.name.rfind("cvode", 0) == 0 && m.opt.tol < 1e-13) || (m.name == "dopri5" && m.opt.tol < 1e-12) ||
           (m.name == "taylor" && m.opt.tol < 1e-12))
         continue;  // slow settings: per-trajectory numbers above are enough
-      Options o = spec.options;
-      o.law = m.opt.law;
-      o.integrator = m.opt.integrator;
-      o.tol = m.opt.tol;
-      o.steps_per_orbit = m.opt.steps_per_orbit;
-      const CatalogueRun r = run_catalogue(spec, o, &ref.actband);
+      const CatalogueRun r = run_catalogue(spec, with_method(m.opt), &ref.actband);
       std::printf("| %s | %s | %.2f | %.1e | %.1e |\n", m.name.c_str(), m.setting.c_str(), r.seconds, r.median_err,
                   r.max_err);
       std::fflush(stdout);
@@ -312,11 +316,7 @@ int main(int argc, char** argv) {
     // Thread scaling of the fastest setting that met 1e-8 everywhere: 1 thread against all,
     // alternating, median of 5 each.
     if (fastest_ok && threads > 1) {
-      Options o = spec.options;
-      o.law = fastest_ok->opt.law;
-      o.integrator = fastest_ok->opt.integrator;
-      o.tol = fastest_ok->opt.tol;
-      o.steps_per_orbit = fastest_ok->opt.steps_per_orbit;
+      const Options o = with_method(fastest_ok->opt);
       std::vector<double> t1, tn;
       for (int k = 0; k < 5; ++k) {
         omp_set_num_threads(1);

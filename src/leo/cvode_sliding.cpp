@@ -97,7 +97,6 @@ Result propagate_sliding_cvode(const Problem& p, const Options& o) {
   validate(p, o);
   const HybridLeo sys(p, o);
   const double t_final = kTwoPi * p.orbits;
-  const double pbar_d0 = p.sc.pbar * sys.d0();
   Result res;
   ModeLog log(res);
   UserData ud{&sys, Mode::coast, {}, 0};
@@ -229,14 +228,7 @@ Result propagate_sliding_cvode(const Problem& p, const Options& o) {
   }
   collect();
   note(x[kR]);
-  res.t_end = t;
-  log.close(t);
-  res.actband = res.r_max - res.r_min;
-  res.fuel = p.m0 - x[kMass];
-  res.fkt_fuel = pbar_d0 * t;
-  res.steps = steps;
-  res.rhs_evals = nfe + nge;
-  res.final_state = x;
+  finish_run(res, log, p, sys, x, t, steps, nfe + nge);
   return res;
 }
 

@@ -183,6 +183,20 @@ class ModeLog {
   double start_ = 0.0;
 };
 
+// The end of a run, shared by every propagator: closes the running mode's time and arc and fills
+// in the band, the fuel against the FKT, the work counts and the final state (x at t_end).
+inline void finish_run(Result& res, ModeLog& log, const Problem& p, const HybridLeo& sys, const State& x,
+                       double t_end, long steps, long rhs_evals) {
+  res.t_end = t_end;
+  log.close(t_end);
+  res.actband = res.r_max - res.r_min;
+  res.fuel = p.m0 - x[kMass];
+  res.fkt_fuel = p.sc.pbar * sys.d0() * t_end;
+  res.steps = steps;
+  res.rhs_evals = rhs_evals;
+  res.final_state = x;
+}
+
 }  // namespace detail
 
 }  // namespace orbmaint::leo

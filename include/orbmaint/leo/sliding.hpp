@@ -34,7 +34,6 @@ Result propagate_sliding(const Problem& p, const Options& o, Integrator& integ, 
   validate(p, o);
   const HybridLeo sys(p, o);
   const double t_final = kTwoPi * p.orbits;
-  const double pbar_d0 = p.sc.pbar * sys.d0();
 
   Result res;
   ModeLog log(res);
@@ -221,16 +220,9 @@ Result propagate_sliding(const Problem& p, const Options& o, Integrator& integ, 
       g_start_valid = true;
     }
   }
-  if (!stop) res.t_end = integ.t1();
   if (!stop) x = integ.x1();
   note_extremum(x[kR]);
-  log.close(res.t_end);  // closes the running mode's time and arc
-  res.actband = res.r_max - res.r_min;
-  res.fuel = p.m0 - x[kMass];
-  res.fkt_fuel = pbar_d0 * res.t_end;
-  res.steps = integ.steps();
-  res.rhs_evals = integ.rhs_evals();
-  res.final_state = x;
+  finish_run(res, log, p, sys, x, stop ? res.t_end : integ.t1(), integ.steps(), integ.rhs_evals());
   return res;
 }
 

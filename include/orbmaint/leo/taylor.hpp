@@ -64,7 +64,6 @@ class TaylorLeo {
   void start(F&, double t, const State& x) {
     t0_ = t1_ = t;
     x0_ = x1_ = x;
-    h_ = 0.0;
   }
 
   template <class F>
@@ -83,7 +82,6 @@ class TaylorLeo {
       if (nj > 0.0) h = std::min(h, 0.9 * std::exp(std::log(static_cast<float>(tol_ * scale / nj)) / j));
     }
     h = std::min(h, t_limit - t0_);
-    h_ = h;
     t1_ = (t0_ + h >= t_limit) ? t_limit : t0_ + h;
     x1_ = eval(t1_ - t0_);
     ++steps_;
@@ -323,7 +321,7 @@ class TaylorLeo {
     return a;
   }();
 
-  double tol_, h_max_, h_ = 0.0, sin_alpha_ = 0.0, cos_alpha_ = 1.0;
+  double tol_, h_max_, sin_alpha_ = 0.0, cos_alpha_ = 1.0;
   int order_, used_ = 0;
   double hint_ = 0.0;
   const detail::HybridLeo* sys_ = nullptr;
