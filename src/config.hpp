@@ -17,7 +17,7 @@ namespace orbmaint::io {
 
 using nlohmann::json;
 
-// Default base radius: 6378.137 km + 260 km, the thesis's mapping altitude (NOTES.md section 1).
+// Default base radius: 6378.137 km + 260 km, the thesis's mapping altitude (docs/model.md section 1).
 inline constexpr double kDefaultRbKm = 6638.137;
 
 // Reads a JSON object from a file; malformed or missing files throw InvalidInput naming the file.

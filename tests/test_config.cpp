@@ -54,7 +54,7 @@ TEST_CASE("the JSON sample and the legacy file with the typed-in values resolve 
 
 TEST_CASE("a dimensional spacecraft converts with Appendix B", "[config]") {
   // Table 1: B = 150 kg/m^2 is B_bar 2.404e4 with rho_b = 9.400e-10 kg/m^3 and r_b = 6638.137 km
-  // (NOTES.md: B_bar = 2.403901513e4 * B/150). Here m/(Cd A) = 150 exactly (m = 19800, A = 60, Cd = 2.2).
+  // (docs/model.md section 4: B_bar = 2.403901513e4 * B/150). Here m/(Cd A) = 150 exactly (m = 19800, A = 60, Cd = 2.2).
   const json nd = io::spacecraft_to_nondimensional({{"mass_kg", 19800.0}, {"area_m2", 60.0}, {"cd", 2.2},
                                                     {"thrust_to_drag", 75.0}, {"isp_s", 1000.0},
                                                     {"rb_km", 6638.137}, {"rho_b_kg_m3", 9.4e-10},

@@ -38,13 +38,13 @@ TEST_CASE("CVODE Adams and BDF agree with RK4-with-events and Dormand-Prince, ev
       for (IntegratorKind k : {IntegratorKind::cvode, IntegratorKind::cvode_bdf}) {
         Options o;
         o.integrator = k;
-        o.tol = 1e-14;  // NOTES.md section 5: CVODE needs rtol = atol = 1e-14 to reach 1e-8
+        o.tol = 1e-14;  // BENCHMARKS.md section 1: CVODE needs rtol = atol = 1e-14 to reach 1e-8
         const Result c = run_trajectory(p, o);
         INFO("T/D " << td << ", alpha " << alpha << ", " << to_string(k) << ": ACTBAND " << c.actband << " vs "
                     << r.actband << ", fuel " << c.fuel << " vs " << r.fuel);
         CHECK(c.status == Status::ok);
         // The RK4 reference agrees with dopri5 at tol 1e-14 to ~1e-10. CVODE Adams at 1e-14 reaches
-        // 1e-8 (NOTES.md); BDF, lower order, was measured at 1.6e-8 at alpha 0: allowed 3e-8.
+        // 1e-8 (BENCHMARKS.md section 1); BDF, lower order, was measured at 1.6e-8 at alpha 0: allowed 3e-8.
         const double bound = k == IntegratorKind::cvode ? 1e-8 : 3e-8;
         CHECK(rel(c.actband, r.actband) <= bound);
         CHECK(rel(c.fuel, r.fuel) <= bound);

@@ -35,7 +35,7 @@ summary = json.loads(p.stdout)
 check(summary["points"] == 24 * 25 * 101, f"points {summary['points']}")
 check(abs(summary["initial_drift_deg_day"] - 1.0039) < 1e-4, "Run A drifts 1 deg/day east")
 check(len(summary["starts"]) == 24, "one summary row per first-burn time")
-# The document's qualitative claims (decoded section 2.6): the targeted split goes to 0 % when the
+# The document's qualitative claims (docs/geo-study.md section 7): the targeted split goes to 0 % when the
 # burns start too early and to 100 % when they start too late.
 ratios = [s["target"]["ratio"] for s in summary["starts"]]
 check(ratios[0] == 0.0 and ratios[-1] == 1.0 and all(b >= a for a, b in zip(ratios, ratios[1:])),

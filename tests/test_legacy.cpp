@@ -36,7 +36,7 @@ const char* const kAppendixD[20][14] = {
     {"19.00", "1.002785952", "0.997677081", "0.006406547", "-.499543844", "1.000916822", "0.002971", "1.003890236", "0.997943408", "6.2918", "0.000013988", "-0.1324", "0.000000000", "0.001962189069"},
     {"20.00", "1.002513219", "0.997947130", "0.006674541", "-.499543844", "1.000913145", "0.002969", "1.003884904", "0.997941385", "6.2918", "0.000014543", "-0.1434", "0.000000000", "0.002065462178"},};
 
-// Three cells are wrong in the print itself (NOTES.md section 2): orbit-4 semi-major axis (copied
+// Three cells are wrong in the print itself (docs/legacy-1994.md section 6): orbit-4 semi-major axis (copied
 // from orbit 5), orbit-15 velocity (an extra digit), orbit-19 energy (copied from orbit 20).
 bool faulty_print(int orbit, int column) {
   return (orbit == 4 && column == 5) || (orbit == 15 && column == 2) || (orbit == 19 && column == 4);
@@ -57,7 +57,7 @@ Problem appendix_d_problem(double orbits) {
   Problem p;  // the defaults are the Appendix D input file: TD 75, B_bar 2.403901513e4, p_bar 0.7902309754
   p.sc.alpha_deg = 70.0;
   p.dr = 0.001035681;  // DLTRBR as printed
-  p.eth = -0.499492695;  // ETHBR: the printed header's -0.499482695 has a one-digit typo (NOTES.md section 1)
+  p.eth = -0.499492695;  // ETHBR: the printed header's -0.499482695 has a one-digit typo (docs/legacy-1994.md section 4)
   p.orbits = orbits;
   return p;
 }
@@ -90,7 +90,7 @@ TEST_CASE("legacy law reproduces every printed Appendix D value at orbits 1-20",
   CHECK(compared == 20 * 14 - 3);
   // "ACHIEVED BAND: 0.0059946" (Appendix D header).
   CHECK(std::fabs(r.actband - 0.0059946) <= 0.5e-7);
-  // Floating-point time accumulation: 20 orbits take 100001 steps (NOTES.md section 2).
+  // Floating-point time accumulation: 20 orbits take 100001 steps (docs/legacy-1994.md section 3).
   CHECK(r.steps == 100001);
 }
 
@@ -111,7 +111,7 @@ TEST_CASE("legacy law gives the published actual bands of configuration 234", "[
 }
 
 TEST_CASE("the ordered band converts to the sample's DLTRBR", "[legacy]") {
-  // Appendix D: 13.75 km ordered band at r_b = 6638.137 km is DLTRBR 0.001035681 (NOTES.md section 1).
+  // Appendix D: 13.75 km ordered band at r_b = 6638.137 km is DLTRBR 0.001035681 (docs/model.md section 5).
   // By hand 6.875/6638.137 = 0.00103568215: the printed value is that band to 1.1e-6 relative
   // (0.015 m of the 13.75 km), so the check allows 2e-9.
   const BandControl c = control_for_band_km(13.75, 6638.137);

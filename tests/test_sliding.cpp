@@ -10,7 +10,7 @@ using namespace orbmaint::leo;
 
 namespace {
 
-// The Appendix D sample (configuration 234, DLTRBR and ETHBR of NOTES.md section 1), 50 orbits.
+// The Appendix D sample (configuration 234, DLTRBR and ETHBR of docs/legacy-1994.md section 4), 50 orbits.
 Problem sample(double alpha_deg) {
   Problem p;
   p.sc.alpha_deg = alpha_deg;
@@ -197,7 +197,7 @@ TEST_CASE("thrusting arcs are ordered, disjoint and add up to the thrust time", 
 }
 
 TEST_CASE("the 1994 step-wise law approaches the sliding law at first order as STEP shrinks", "[sliding][legacy]") {
-  // NOTES.md section 3: the fixed-step rule converges to the sliding limit only at first order, and
+  // docs/control-law.md section 2: the fixed-step rule converges to the sliding limit only at first order, and
   // not smoothly: the chattering's phase makes the error oscillate inside an O(h) envelope. Measured
   // here (alpha 0 and 70): |relative ACTBAND error| * steps_per_orbit stays between 0.01 and 1.3
   // from 500 to 100 000 steps per orbit. The test checks that envelope, and that the error does
@@ -263,7 +263,7 @@ TEST_CASE("a first threshold crossing inside the very first step is found", "[sl
   REQUIRE(!rk.arcs.empty());
   REQUIRE(!dp.arcs.empty());
   // Both find the crossing inside the first RK4 step. Its time is ill-conditioned (rdot ~ 0 at the
-  // start: a 1e-16 change in r moves it by ~1e-7), and dr ~ 0 is ill-conditioned (NOTES.md
+  // start: a 1e-16 change in r moves it by ~1e-7), and dr ~ 0 is ill-conditioned (docs/control-law.md
   // section 3), so the two agree on the switch sequence and on the first time only to 1e-6.
   CHECK(rk.arcs.front().t_begin < kTwoPi / 1000.0);
   CHECK(dp.arcs.front().t_begin < kTwoPi / 1000.0);

@@ -1,6 +1,6 @@
 C     Gardner (1994) Appendix C, program ORBMAINT, transcribed for a side-by-side
 C     benchmark and an independent check of orbmaint's legacy law. Changes from the
-C     print, all OCR repairs listed in NOTES.md section 2: CALL spellings, FORMAT 2 gets
+C     print, all OCR repairs listed in docs/legacy-1994.md section 5: CALL spellings, FORMAT 2 gets
 C     its fifth field, FORMAT 4 reads F15.12, ORBELMTS computes ABAR=-1/(2*EBAR), RK4 has
 C     label 40, THBAR starts at 0 and RK4's saved arrays persist (SAVE). Additions, marked
 C     ADDED: the files are opened as 'UNKNOWN', the output files are named by argument-free

@@ -4,7 +4,7 @@
 // side before the switch ("pre") and b on the side after it ("post"), as decided by a predicate.
 // The Illinois variant of regula falsi narrows the bracket without ever giving up either side, and
 // returns the post end: the point the hybrid propagator lands on, so that the switch condition
-// holds there exactly (r strictly above r_th when leaving SLIDE, NOTES.md section 4).
+// holds there exactly (r strictly above r_th when leaving SLIDE, docs/control-law.md section 4).
 #pragma once
 
 #include <algorithm>

@@ -17,7 +17,7 @@
 
 namespace orbmaint::leo {
 
-// Table 1 in full precision (NOTES.md section 1): B_bar = 2.403901513e4 * B/150 with B in kg/m^2,
+// Table 1 in full precision (docs/model.md section 4): B_bar = 2.403901513e4 * B/150 with B in kg/m^2,
 // p_bar = 0.7902309754 * 1000/Isp with Isp in s.
 inline constexpr double kBbarPerB = 2.403901513e4 / 150.0;
 inline constexpr double kPbarTimesIsp = 0.7902309754 * 1000.0;

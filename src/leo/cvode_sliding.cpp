@@ -3,7 +3,7 @@
 // CVODE follows the SUNDIALS rocket example's shape: a root return -> CVodeGetRootInfo -> the
 // switch rules of hybrid.hpp -> CVodeRootInit with the new mode's mask and CVodeReInit. Root
 // functions that are identically zero in a mode (E - E_th while sliding) are never active
-// (NOTES.md section 4), and COAST watches "E falls to E_th" only when it starts above E_th (after
+// (docs/control-law.md section 4), and COAST watches "E falls to E_th" only when it starts above E_th (after
 // BURN or SLIDE the energy leaves E_th downward, so its round-off sign must not fire). The right-
 // hand side is the very same HybridLeo::rhs the Runge-Kutta steppers call.
 #include "leo/cvode_sliding.hpp"

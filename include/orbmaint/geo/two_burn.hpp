@@ -1,5 +1,5 @@
 // orbmaint/geo/two_burn.hpp: the last station-acquisition delta-V split into two tangential burns
-// (Chouw 2013, decoded in ../shared/seeds/chouw-2013-decoded.md).
+// (Chouw 2013; the decoded inputs and every reading choice are in docs/geo-study.md).
 //
 //   A = (mu/omega_E^2)^(1/3) (42164.17 km), drift D = -1.5 (a - A)/A (radians of longitude per radian
 //   of Earth rotation, reported in deg/day as D * omega_E * 86400 s: the sidereal day, 360.9856 deg),

@@ -1,6 +1,6 @@
 // orbmaint/leo/hybrid.hpp: the single-burn law as a hybrid system: modes, switch functions, rules.
 //
-// Modes (NOTES.md section 3), with r_th = r0 - dr and T_cap = TD * D0:
+// Modes (docs/control-law.md section 3), with r_th = r0 - dr and T_cap = TD * D0:
 //   COAST  T = 0.      -> BURN  when r falls to r_th with E < E_th
 //                      -> SLIDE when E falls to E_th with r <= r_th
 //   BURN   T = T_cap.  -> COAST when E rises to E_th with r > r_th, else -> SLIDE

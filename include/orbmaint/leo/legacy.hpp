@@ -1,6 +1,6 @@
 // orbmaint/leo/legacy.hpp: the 1994 program ORBMAINT (Gardner, Appendix C), bit for bit.
 //
-// What makes it the 1994 algorithm rather than a clean integration (NOTES.md section 2):
+// What makes it the 1994 algorithm rather than a clean integration (docs/legacy-1994.md section 3):
 // - DRAG, the energy, CONTROL and EQN run at every one of the four RK4 stages, so the thruster
 //   can switch between stages of one step;
 // - CONTROL: thrust that is on stays on until E >= E_th; thrust that is off turns on when

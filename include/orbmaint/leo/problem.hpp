@@ -109,7 +109,7 @@ inline void validate(const Problem& p, const Options& o) {
           "must be in (0, r0 - dr)");
 }
 
-// Ordered band in km -> control parameters (NOTES.md section 1): dr = (b/2)/r_b, E_th = -1/(2(1+dr)).
+// Ordered band in km -> control parameters (docs/model.md section 5): dr = (b/2)/r_b, E_th = -1/(2(1+dr)).
 struct BandControl {
   double dr, eth;
 };
