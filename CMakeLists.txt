@@ -55,7 +55,7 @@ target_compile_options(orbmaint_io PRIVATE ${ORBMAINT_WARNINGS})
 
 if(ORBMAINT_BUILD_APPS)
   find_package(CLI11 REQUIRED)
-  add_executable(orbmaint apps/orbmaint.cpp apps/cmd_simulate.cpp apps/cmd_catalogue.cpp apps/cmd_geo.cpp)
+  add_executable(orbmaint apps/orbmaint.cpp apps/cmd_simulate.cpp apps/cmd_catalogue.cpp apps/cmd_lookup.cpp apps/cmd_geo.cpp)
   target_link_libraries(orbmaint PRIVATE orbmaint::io CLI11::CLI11)
   target_compile_options(orbmaint PRIVATE ${ORBMAINT_WARNINGS})
 endif()

@@ -23,11 +23,16 @@ inline std::string directory_of(const std::string& path) {
 int run_simulate(const std::string& config, const std::string& legacy, const json& flags, const std::string& series,
                  const std::string& arcs, bool as_json);
 
-// catalogue and lookup (apps/cmd_catalogue.cpp).
+// catalogue (apps/cmd_catalogue.cpp).
 int run_catalogue(const std::string& config, const leo::BuildOptions& opt, bool as_json);
+
+// lookup (apps/cmd_lookup.cpp). The band asked for is the actual band (ACTBAND), given as --band
+// (in --band-units) or --band-km.
 struct LookupRequest {
   std::string catalogue, label, spacecraft, band_units = "nondim";
-  double td = 0, bbar = 0, pbar = 0, band = 0;
+  double td = 0, bbar = 0, pbar = 0, band = 0, band_km = 0;
+  bool has_band = false, has_band_km = false;
+  long scan_points = 400;  // off-grid scan resolution (leo::kScanPoints)
   bool verify = false, refine = false, as_json = false;
 };
 

@@ -20,6 +20,7 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
+#include "leo/table1.hpp"
 #include "orbmaint/leo/problem.hpp"
 #include "orbmaint/version.hpp"
 
@@ -63,8 +64,9 @@ int main(int argc, char** argv) {
       {"--m0", "m0", "initial mass, m_b [1]"},
       {"--dr", "dr", "allowed decay before thrusting, r_th = r0 - dr (r_b) [0.001035681]"},
       {"--eth", "eth", "thrust cut-off specific energy E_th (mu/r_b, < 0) [-0.499492695]"},
-      {"--band-km", "band_km", "ordered band, km: sets dr = (band/2)/r_b and E_th = -1/(2(1+dr))"},
-      {"--rb-km", "rb_km", "base radius r_b for --band-km, km [6638.137]"},
+      {"--band-km", "band_km", "ordered band (the control setting, not the achieved ACTBAND), km: sets "
+                               "dr = (ordered band/2)/r_b and E_th = -1/(2(1+dr))"},
+      {"--rb-km", "rb_km", "base radius r_b for the ordered band --band-km, km [6638.137]"},
       {"--orbits", "orbits", "length of run, orbits (2*pi t_b each) [50]"},
       {"--tol", "tol", "dopri5/taylor/cvode relative and absolute tolerance [1e-12]"},
       {"--steps-per-orbit", "steps_per_orbit", "rk4 and legacy fixed steps per orbit (legacy STEP = 1/this) [5000]"},
@@ -72,6 +74,10 @@ int main(int argc, char** argv) {
       {"--decay-floor", "decay_floor", "sliding: stop with status decayed below this radius, r_b [0.985]"},
   };
   for (NumberFlag& n : numbers) n.opt = sim->add_option(n.flag, n.value, n.help);
+  std::string sim_label;
+  CLI::Option* o_sim_label =
+      sim->add_option("--label", sim_label, "a Table 1 configuration by its three 1-based indices (T/D, B, Isp): "
+                                            "234 = T/D 75, B 150 kg/m^2, Isp 1000 s; sets td, bbar, pbar");
   long max_steps = 0, max_events = 0;
   CLI::Option* o_steps = sim->add_option("--max-steps", max_steps, "budget of integration steps [1e8]");
   CLI::Option* o_events = sim->add_option("--max-events", max_events, "budget of located events [1e6]");
@@ -98,19 +104,31 @@ int main(int argc, char** argv) {
   cat->add_option("--checkpoint-every", build.batch, "points per checkpoint batch [1000]")->check(CLI::Range(1, 1000000));
   cat->add_flag("--json", cat_json, "print the summary as JSON");
 
-  CLI::App* look = app.add_subcommand("lookup", "Control settings (dr, E_th) that give a requested band");
+  CLI::App* look = app.add_subcommand(
+      "lookup", "Control settings (dr, E_th) that give a requested actual band (ACTBAND): from the catalogue for a "
+                "grid configuration, by simulating the spacecraft for any other");
+  look->footer("Exit status: 0 an answer (also when no setting gives the band: then `solutions` is empty and the "
+               "reachable band range is printed), 2 bad input (one line on stderr naming the parameter), 1 any "
+               "other failure.");
   LookupRequest lq;
   look->add_option("--catalogue", lq.catalogue, "catalogue HDF5 file from orbmaint catalogue")->required();
-  CLI::Option* o_label = look->add_option("--label", lq.label, "configuration label, e.g. 234");
-  CLI::Option* o_ltd = look->add_option("--td", lq.td, "T/D (with --bbar and --pbar: interpolated between grid configurations)");
+  CLI::Option* o_label = look->add_option("--label", lq.label, "configuration label, e.g. 234 (Table 1 indices of "
+                                                                "T/D, B, Isp)");
+  CLI::Option* o_ltd = look->add_option("--td", lq.td, "T/D (with --bbar and --pbar; off the grid: simulated)");
   CLI::Option* o_lb = look->add_option("--bbar", lq.bbar, "nondimensional ballistic coefficient");
   CLI::Option* o_lp = look->add_option("--pbar", lq.pbar, "nondimensional mass-flow parameter");
-  CLI::Option* o_lsc = look->add_option("--spacecraft", lq.spacecraft, "a simulate run file (dimensional spacecraft or td/bbar/pbar)")
+  CLI::Option* o_lsc = look->add_option("--spacecraft", lq.spacecraft, "a simulate run file (dimensional spacecraft "
+                                                                        "block: results also in km, kg, days; or td/bbar/pbar)")
                            ->check(CLI::ExistingFile);
-  look->add_option("--band", lq.band, "requested actual band (ACTBAND), in --band-units")->required();
-  look->add_option("--band-units", lq.band_units, "nondim (r_b, default) or km");
-  look->add_flag("--verify", lq.verify, "re-simulate each solution and report the achieved band");
-  look->add_flag("--refine", lq.refine, "solve for dr by simulation until the band matches to 1e-9 relative");
+  CLI::Option* o_band = look->add_option("--band", lq.band, "requested actual band (ACTBAND), in --band-units");
+  CLI::Option* o_band_km = look->add_option("--band-km", lq.band_km, "requested actual band (ACTBAND), km "
+                                                                      "(with the catalogue's r_b)");
+  o_band->excludes(o_band_km);
+  look->add_option("--band-units", lq.band_units, "units of --band: nondim (r_b, default) or km");
+  look->add_option("--scan-points", lq.scan_points, "off the grid: settings scanned along the ordered-band line [400]");
+  look->add_flag("--verify", lq.verify, "on the grid: re-simulate each solution and report the achieved band");
+  look->add_flag("--refine", lq.refine, "on the grid: solve for dr by simulation until the band matches to 1e-9 "
+                                        "relative (off the grid every answer is refined)");
   look->add_flag("--json", lq.as_json, "print one JSON object");
 
   CLI::App* geo_cmd = app.add_subcommand("geo", "GEO two-burn station acquisition: split ratio x burn times map (Chouw 2013)");
@@ -148,6 +166,15 @@ int main(int argc, char** argv) {
       if (o_events->count()) flags["max_events"] = max_events;
       if (o_law->count()) flags["law"] = law;
       if (o_int->count()) flags["integrator"] = integrator;
+      if (o_sim_label->count()) {
+        for (const char* k : {"td", "bbar", "pbar"})
+          if (flags.contains(k))
+            throw orbmaint::leo::InvalidInput("label", std::string("conflicts with --") + k + ": give one or the other");
+        const orbmaint::leo::Table1Configuration c = orbmaint::leo::table1_configuration(sim_label, "label");
+        flags["td"] = c.td;
+        flags["bbar"] = c.bbar;
+        flags["pbar"] = c.pbar;
+      }
       return run_simulate(config, legacy, flags, series, arcs, as_json);
     }
     if (cat->parsed()) return run_catalogue(cat_config, build, cat_json);
@@ -158,6 +185,9 @@ int main(int argc, char** argv) {
       if (ways != 1) throw orbmaint::leo::InvalidInput("lookup", "give exactly one of --label, --td/--bbar/--pbar, --spacecraft");
       if (!o_label->count() && !o_lsc->count() && !(o_ltd->count() && o_lb->count() && o_lp->count()))
         throw orbmaint::leo::InvalidInput("lookup", "--td, --bbar and --pbar go together");
+      lq.has_band = o_band->count() > 0;
+      lq.has_band_km = o_band_km->count() > 0;
+      if (!lq.has_band && !lq.has_band_km) throw orbmaint::leo::InvalidInput("band", "is required: --band or --band-km");
       return run_lookup(lq);
     }
   } catch (const orbmaint::leo::InvalidInput& e) {

@@ -203,38 +203,185 @@ LookupAnswer LookupTable::by_parameters(double td, double bbar, double pbar, dou
   return ans;
 }
 
-double simulated_band(const CatalogueSpec& spec, double td, double bbar, double pbar, double dr) {
+SimulatedSetting simulate_setting(const CatalogueSpec& spec, double td, double bbar, double pbar, double dr) {
   Problem p = spec.base;
   p.sc.td = td;
   p.sc.bbar = bbar;
   p.sc.pbar = pbar;
   p.dr = dr;
   p.eth = -1.0 / (2.0 * (1.0 + dr));
-  return run_trajectory(p, spec.options).actband;
+  const Result r = run_trajectory(p, spec.options);
+  SimulatedSetting s;
+  s.dr = dr;
+  s.eth = p.eth;
+  s.actband = r.actband;
+  s.r_min = r.r_min;
+  s.r_max = r.r_max;
+  s.fuel = r.fuel;
+  s.fkt_fuel = r.fkt_fuel;
+  s.thrust_time = r.thrust_time;
+  s.burns = r.burns;
+  s.slides = r.slides;
+  s.status = r.status;
+  return s;
+}
+
+double simulated_band(const CatalogueSpec& spec, double td, double bbar, double pbar, double dr) {
+  return simulate_setting(spec, td, bbar, pbar, dr).actband;
+}
+
+BracketedSolution solve_bracket(const CatalogueSpec& spec, double td, double bbar, double pbar, double band,
+                                const SimulatedSetting& lo, const SimulatedSetting& hi) {
+  // Illinois regula falsi written out here rather than root.hpp's illinois_solve, because it must
+  // also stop when the bracket closes on a jump and must keep both ends' simulations.
+  BracketedSolution out;
+  const double tol = kRefineRelTol * band;
+  SimulatedSetting a = lo, b = hi;
+  double ga = a.actband - band, gb = b.actband - band;
+  auto finish = [&](const SimulatedSetting& at, bool converged) {
+    out.at = at;
+    out.converged = converged;
+    out.rel_error = (at.actband - band) / band;
+    out.lo = a.dr;
+    out.hi = b.dr;
+    return out;
+  };
+  if (std::fabs(ga) <= tol) return finish(a, true);
+  if (std::fabs(gb) <= tol) return finish(b, true);
+  int side = 0;
+  while (out.simulations < kMaxRefineSimulations) {
+    if (b.dr - a.dr <= 1e-11 * b.dr) {
+      out.jump = true;
+      out.band_below = std::min(a.actband, b.actband);
+      out.band_above = std::max(a.actband, b.actband);
+      return finish(std::fabs(ga) < std::fabs(gb) ? a : b, false);
+    }
+    double x = b.dr - gb * (b.dr - a.dr) / (gb - ga);
+    // Keep the trial strictly inside (a secant that lands on an end would repeat it).
+    const double margin = 0.01 * (b.dr - a.dr);
+    if (!(x > a.dr + margin && x < b.dr - margin)) x = 0.5 * (a.dr + b.dr);
+    const SimulatedSetting t = simulate_setting(spec, td, bbar, pbar, x);
+    ++out.simulations;
+    const double gt = t.actband - band;
+    if (std::fabs(gt) <= tol) return finish(t, true);
+    if ((gt < 0) == (ga < 0)) {
+      a = t;
+      ga = gt;
+      if (side == -1) gb *= 0.5;
+      side = -1;
+    } else {
+      b = t;
+      gb = gt;
+      if (side == +1) ga *= 0.5;
+      side = +1;
+    }
+  }
+  return finish(std::fabs(ga) < std::fabs(gb) ? a : b, false);
+}
+
+std::vector<SimulatedSetting> scan_band_line(const CatalogueSpec& spec, double td, double bbar, double pbar,
+                                             const std::vector<double>& seeds, std::size_t points) {
+  const double dr_max = *std::max_element(spec.dr.begin(), spec.dr.end());
+  std::vector<double> drs;
+  for (std::size_t k = 1; k <= points; ++k) drs.push_back(dr_max * static_cast<double>(k) / static_cast<double>(points));
+  for (double d : seeds)
+    if (d > 0.0 && d <= dr_max) drs.push_back(d);
+  std::sort(drs.begin(), drs.end());
+  drs.erase(std::unique(drs.begin(), drs.end()), drs.end());
+  std::vector<SimulatedSetting> scan;
+  scan.reserve(drs.size());
+  for (double d : drs) scan.push_back(simulate_setting(spec, td, bbar, pbar, d));
+  return scan;
+}
+
+SimulatedLookup solve_scan(const CatalogueSpec& spec, double td, double bbar, double pbar, double band,
+                           const std::vector<SimulatedSetting>& scan) {
+  SimulatedLookup out;
+  out.scan_points = scan.size();
+  out.simulations = static_cast<int>(scan.size());
+  if (scan.empty()) return out;
+  out.dr_min = scan.front().dr;
+  out.dr_max = scan.back().dr;
+  out.band_min = out.band_max = scan.front().actband;
+  for (const SimulatedSetting& s : scan) {
+    out.band_min = std::min(out.band_min, s.actband);
+    out.band_max = std::max(out.band_max, s.actband);
+  }
+  for (std::size_t k = 0; k + 1 < scan.size(); ++k) {
+    out.dr_step = std::max(out.dr_step, scan[k + 1].dr - scan[k].dr);
+    const double g0 = scan[k].actband - band, g1 = scan[k + 1].actband - band;
+    // A sign change; a scan point exactly on the request belongs to the interval on its right.
+    if (!(g0 * g1 < 0.0 || (g0 == 0.0 && g1 != 0.0) || (k + 2 == scan.size() && g1 == 0.0))) continue;
+    if (scan[k].status != Status::ok || scan[k + 1].status != Status::ok) continue;
+    BracketedSolution s = solve_bracket(spec, td, bbar, pbar, band, scan[k], scan[k + 1]);
+    out.simulations += s.simulations;
+    (s.jump ? out.jumps : out.solutions).push_back(s);
+  }
+  std::sort(out.solutions.begin(), out.solutions.end(),
+            [](const BracketedSolution& x, const BracketedSolution& y) { return x.at.fuel < y.at.fuel; });
+  out.best = out.solutions.size();
+  for (std::size_t i = 0; i < out.solutions.size() && out.best == out.solutions.size(); ++i)
+    if (out.solutions[i].converged) out.best = i;
+  return out;
+}
+
+SimulatedLookup lookup_by_simulation(const CatalogueSpec& spec, double td, double bbar, double pbar, double band,
+                                     const std::vector<double>& seeds, std::size_t points) {
+  return solve_scan(spec, td, bbar, pbar, band, scan_band_line(spec, td, bbar, pbar, seeds, points));
 }
 
 Refinement refine_by_simulation(const CatalogueSpec& spec, double td, double bbar, double pbar,
                                 const LookupSolution& estimate, double band) {
   Refinement out;
-  auto g = [&](double dr) {
-    ++out.simulations;
-    return simulated_band(spec, td, bbar, pbar, dr) - band;
+  auto take = [&](const BracketedSolution& s) {
+    out.bracketed = true;
+    out.converged = s.converged;
+    out.dr = s.at.dr;
+    out.eth = s.at.eth;
+    out.band_km = 2.0 * s.at.dr * spec.rb_km;
+    out.actband = s.at.actband;
+    out.rel_error = s.rel_error;
+    out.at = s.at;
   };
-  const double a = estimate.dr_lo, b = estimate.dr_hi, ga = g(a), gb = g(b);
-  if (ga * gb > 0.0) {
-    out.status = "no sign change of the simulated band over the grid interval";
-    return out;
+  const SimulatedSetting a = simulate_setting(spec, td, bbar, pbar, estimate.dr_lo);
+  const SimulatedSetting b = simulate_setting(spec, td, bbar, pbar, estimate.dr_hi);
+  out.simulations = 2;
+  if ((a.actband - band) * (b.actband - band) <= 0.0) {
+    const BracketedSolution s = solve_bracket(spec, td, bbar, pbar, band, a, b);
+    out.simulations += s.simulations;
+    take(s);
+    if (s.converged) {
+      out.status = "converged";
+      return out;
+    }
   }
-  out.bracketed = true;
-  const Solve sol = illinois_solve(g, a, ga, b, gb, estimate.dr, 1e-9 * band, 98);
-  const double x = sol.x, gx = sol.gx;
-  out.converged = std::fabs(gx) <= 1e-9 * band;
-  out.status = out.converged ? "converged" : "not converged in 100 simulations";
-  out.dr = x;
-  out.eth = -1.0 / (2.0 * (1.0 + x));
-  out.band_km = 2.0 * x * spec.rb_km;
-  out.actband = gx + band;
-  out.rel_error = gx / band;
+  // No sign change over the interpolated interval, or the band jumps over the request there:
+  // scan this grid interval and its two neighbours by simulation (16 steps per interval) and
+  // keep the solution nearest the estimate.
+  std::vector<double> grid = spec.dr;
+  std::sort(grid.begin(), grid.end());
+  const std::size_t k = static_cast<std::size_t>(std::lower_bound(grid.begin(), grid.end(), estimate.dr_lo) - grid.begin());
+  const double lo = grid[k == 0 ? 0 : k - 1], hi = grid[std::min(grid.size() - 1, k + 2)];
+  std::vector<SimulatedSetting> scan;
+  const int steps = 16 * static_cast<int>(std::min(grid.size() - 1, k + 2) - (k == 0 ? 0 : k - 1));
+  for (int i = 0; i <= steps; ++i) {
+    const double d = lo + (hi - lo) * i / steps;
+    if (d > 0.0) scan.push_back(simulate_setting(spec, td, bbar, pbar, d));
+  }
+  const SimulatedLookup found = solve_scan(spec, td, bbar, pbar, band, scan);
+  out.simulations += found.simulations;
+  const BracketedSolution* best = nullptr;
+  for (const BracketedSolution& s : found.solutions)
+    if (s.converged && (!best || std::fabs(s.at.dr - estimate.dr) < std::fabs(best->at.dr - estimate.dr))) best = &s;
+  if (best) {
+    take(*best);
+    out.status = "converged (searched the neighbouring grid intervals)";
+  } else if (out.bracketed) {
+    out.status = "not converged: the band jumps over the request in the grid interval and no neighbouring "
+                 "interval holds a solution";
+  } else {
+    out.status = "no solution by simulation in the grid interval or its neighbours";
+  }
   return out;
 }
 

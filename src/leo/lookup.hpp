@@ -6,7 +6,10 @@
 // each grid interval whose end values straddle the request holds exactly one solution and none
 // is invented between grid points. The map is not one-to-one (thesis section V.D, Figure 13):
 // every solution is returned, sorted by fuel. A configuration between grid nodes is interpolated
-// multilinearly in (log T/D, log B_bar, log p_bar) from the 8 surrounding configurations.
+// multilinearly in (log T/D, log B_bar, log p_bar) from the 8 surrounding configurations: a first
+// estimate only, because the map jumps and is multi-valued, so interpolating it between
+// configurations can miss or misplace solutions. The answer for such a spacecraft comes from
+// simulating it (lookup_by_simulation below), with the interpolated estimates as extra scan points.
 #pragma once
 
 #include <string>
@@ -14,6 +17,7 @@
 #include <vector>
 
 #include "leo/catalogue.hpp"
+#include "orbmaint/leo/result.hpp"
 
 namespace orbmaint::leo {
 
@@ -75,20 +79,78 @@ class LookupTable {
   std::vector<double> axis_td_, axis_b_, axis_p_;
 };
 
+// ---- Answers by simulation -----------------------------------------------------------------
+
+// One control setting on the ordered-band line, simulated with the catalogue's settings.
+struct SimulatedSetting {
+  double dr = 0, eth = 0, actband = 0, r_min = 0, r_max = 0, fuel = 0, fkt_fuel = 0, thrust_time = 0;
+  long burns = 0, slides = 0;
+  Status status = Status::ok;
+};
 // ACTBAND simulated with the catalogue's settings for a configuration at control dr, E_th on the
 // ordered-band line (the --verify of a lookup).
 double simulated_band(const CatalogueSpec& spec, double td, double bbar, double pbar, double dr);
 
-// The --refine of a lookup: Illinois regula falsi on simulated ACTBAND(dr) - band over the
-// solution's grid interval, from the catalogue's estimate, to 1e-9 relative (at most 100 runs).
+// The --refine of an on-grid lookup: solve_bracket on simulated ACTBAND(dr) - band over the
+// solution's grid interval, to 1e-9 relative. When that interval shows no sign change, or the
+// band jumps over the request inside it, the interval and its two neighbours are scanned by
+// simulation (16 steps per interval) and the solution nearest the estimate is taken.
 struct Refinement {
   bool bracketed = false;  // the simulated band changes sign over the interval
   bool converged = false;
   std::string status;
   double dr = 0, eth = 0, band_km = 0, actband = 0, rel_error = 0;
+  SimulatedSetting at;  // the refined setting's whole simulation
   int simulations = 0;
 };
 Refinement refine_by_simulation(const CatalogueSpec& spec, double td, double bbar, double pbar,
                                 const LookupSolution& estimate, double band);
+
+SimulatedSetting simulate_setting(const CatalogueSpec& spec, double td, double bbar, double pbar, double dr);
+
+// The simulated band minus the request has opposite signs at the ends of [lo, hi]. Illinois
+// regula falsi (the bracket is kept) until |band - request| <= 1e-9 request: a solution. The
+// map has jumps (a perigee grazing r_th turns a burn on or off), so the bracket may instead
+// shrink to a dr-width of 1e-11 dr with the band still off on both sides: the band jumps over
+// the request there and no setting gives it (jump = true). At most kMaxRefineSimulations runs.
+struct BracketedSolution {
+  SimulatedSetting at;             // the best setting found (the solution, or the jump's nearer side)
+  bool converged = false;          // |rel_error| <= 1e-9
+  bool jump = false;               // the band is discontinuous over the request at `at.dr`
+  double rel_error = 0;            // (at.actband - band) / band
+  double band_below = 0, band_above = 0;  // a jump: the band on either side of it
+  double lo = 0, hi = 0;           // the final bracket in dr
+  int simulations = 0;
+};
+inline constexpr int kMaxRefineSimulations = 100;
+inline constexpr double kRefineRelTol = 1e-9;
+BracketedSolution solve_bracket(const CatalogueSpec& spec, double td, double bbar, double pbar, double band,
+                                const SimulatedSetting& lo, const SimulatedSetting& hi);
+
+// The scan along the ordered-band line: dr = k (dr_max / points), k = 1 ... points, over the
+// catalogue's band range (dr = 0 is left out: there the exact answer is the FKT circle and the
+// band is ill-conditioned), plus the extra points `seeds` (the catalogue's estimates). The
+// default resolution is chosen from a comparison with scans 20x denser for spacecraft across
+// Table 1 (bench/bench_lookup.cpp --resolution, README).
+inline constexpr std::size_t kScanPoints = 400;
+
+struct SimulatedLookup {
+  std::vector<BracketedSolution> solutions;  // sign changes of band - request that are solutions, by fuel
+  std::vector<BracketedSolution> jumps;      // sign changes where the band jumps over the request
+  std::size_t best = 0;                      // index of the least fuel among converged solutions
+  double band_min = 0, band_max = 0;         // the reachable range seen by the scan
+  double dr_min = 0, dr_max = 0, dr_step = 0;
+  std::size_t scan_points = 0;
+  int simulations = 0;                       // scan and refinement together
+};
+SimulatedLookup lookup_by_simulation(const CatalogueSpec& spec, double td, double bbar, double pbar, double band,
+                                     const std::vector<double>& seeds, std::size_t points = kScanPoints);
+
+// The scan alone (the catalogue's band range at `points` steps, plus `seeds`), sorted by dr.
+std::vector<SimulatedSetting> scan_band_line(const CatalogueSpec& spec, double td, double bbar, double pbar,
+                                             const std::vector<double>& seeds, std::size_t points);
+// From a scan: every sign change of band - request, each solved by solve_bracket.
+SimulatedLookup solve_scan(const CatalogueSpec& spec, double td, double bbar, double pbar, double band,
+                           const std::vector<SimulatedSetting>& scan);
 
 }  // namespace orbmaint::leo
