@@ -1,8 +1,12 @@
-// tests/test_lookup.cpp: monotone interpolation and the inverse lookup on synthetic catalogues.
+// tests/test_lookup.cpp: monotone interpolation and the inverse lookup on synthetic catalogues, and
+// the off-grid answer by simulation against a dense scan of its own.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
+#include "config.hpp"
+#include "leo/cvode_sliding.hpp"
 #include "leo/lookup.hpp"
 
 using namespace orbmaint::leo;
@@ -90,4 +94,106 @@ TEST_CASE("points that are not ok are left out of the lookup", "[lookup]") {
 TEST_CASE("an unknown label is refused with its name", "[lookup]") {
   const Catalogue c = synthetic({0.001, 0.002}, {1, 2}, {1, 2});
   CHECK_THROWS_WITH(LookupTable(c).by_label("234", 1.5), "label: '234' is not a configuration of this catalogue");
+}
+
+// ---- Off the grid: the answer by simulation against an independent dense scan -------------------
+
+namespace {
+
+// The small test catalogue (configurations around 234, ordered bands 0 ... 40 km, 20 orbits,
+// tol 1e-10), computed in memory without its trust runs.
+Catalogue small_catalogue() {
+  nlohmann::json j = orbmaint::io::read_json_file(std::string(ORBMAINT_SOURCE_DIR) + "/tests/data/small-catalogue.json");
+  j["trust"] = {{"error_estimate", false}, {"conditioning", false}};
+  Catalogue c;
+  c.spec = read_catalogue_spec(j, "config");
+  for (std::size_t i = 0; i < c.spec.n_config(); ++i)
+    for (std::size_t b = 0; b < c.spec.n_band(); ++b) c.points.push_back(compute_point(c.spec, i, b));
+  return c;
+}
+
+// ACTBAND on the ordered-band line, written out here from the propagator itself.
+double band_at(const CatalogueSpec& s, double td, double bbar, double pbar, double dr) {
+  Problem p = s.base;
+  p.sc.td = td;
+  p.sc.bbar = bbar;
+  p.sc.pbar = pbar;
+  p.dr = dr;
+  p.eth = -1.0 / (2.0 * (1.0 + dr));
+  return orbmaint::leo::run_trajectory(p, s.options).actband;
+}
+
+}  // namespace
+
+TEST_CASE("off the grid, the lookup finds every setting a dense scan finds, each to 1e-6", "[lookup][offgrid]") {
+  const Catalogue c = small_catalogue();
+  const LookupTable table(c);
+  const double dr_max = *std::max_element(c.spec.dr.begin(), c.spec.dr.end());
+  // Spacecraft between the grid's configurations (T/D 75-100, B 150-300 kg/m^2, Isp 500-1000 s)
+  // and requested bands over the range their maps cover.
+  struct Case {
+    double td, b_kg_m2, isp_s, band;
+  };
+  const std::vector<Case> cases = {{80, 200, 600, 0.004}, {90, 250, 800, 0.006}, {95, 170, 900, 0.0035}};
+  const std::size_t dense = 3000;  // 7.5x the lookup's 400 points
+  long total = 0;
+  for (const Case& k : cases) {
+    const double bbar = kBbarPerB * k.b_kg_m2, pbar = kPbarTimesIsp / k.isp_s;
+    std::vector<double> seeds;
+    for (const LookupSolution& s : table.by_parameters(k.td, bbar, pbar, k.band).solutions) seeds.push_back(s.dr);
+    const SimulatedLookup got = lookup_by_simulation(c.spec, k.td, bbar, pbar, k.band, seeds);
+    // The dense scan: sign changes of band - request over the same range.
+    long crossings = 0;
+    double prev = band_at(c.spec, k.td, bbar, pbar, dr_max / dense) - k.band;
+    for (std::size_t i = 2; i <= dense; ++i) {
+      const double g = band_at(c.spec, k.td, bbar, pbar, dr_max * static_cast<double>(i) / dense) - k.band;
+      crossings += prev * g < 0.0;
+      prev = g;
+    }
+    INFO("T/D " << k.td << " B " << k.b_kg_m2 << " Isp " << k.isp_s << " band " << k.band);
+    CHECK(static_cast<long>(got.solutions.size() + got.jumps.size()) == crossings);
+    for (const BracketedSolution& s : got.solutions) {
+      CHECK(s.converged);
+      // Re-simulated here, not taken from the lookup: within 1e-6 (it was solved to 1e-9).
+      CHECK(std::fabs(band_at(c.spec, k.td, bbar, pbar, s.at.dr) / k.band - 1.0) <= 1e-6);
+      CHECK(s.at.eth == -1.0 / (2.0 * (1.0 + s.at.dr)));
+    }
+    CHECK(got.band_min <= k.band);
+    CHECK(got.band_max >= k.band);
+    total += crossings;
+  }
+  CHECK(total >= 4);  // the cases are multi-valued: the comparison is not empty
+}
+
+TEST_CASE("a request outside the reachable range gives no solution and that range", "[lookup][offgrid]") {
+  const Catalogue c = small_catalogue();
+  const double bbar = kBbarPerB * 200, pbar = kPbarTimesIsp / 600;
+  const SimulatedLookup got = lookup_by_simulation(c.spec, 80, bbar, pbar, 0.5, {}, 50);
+  CHECK(got.solutions.empty());
+  CHECK(got.jumps.empty());
+  CHECK(got.band_max < 0.5);
+  CHECK(got.band_min > 0.0);
+  CHECK(got.scan_points == 50);
+}
+
+TEST_CASE("the bracketed solve reports a jump of the band as no solution", "[lookup]") {
+  // A jump is where the bracket closes with the band off on both sides: check it on a real one,
+  // found by the scan of a spacecraft whose map has them (the bisection near burn-count changes).
+  const Catalogue c = small_catalogue();
+  const double bbar = kBbarPerB * 200, pbar = kPbarTimesIsp / 600;
+  const std::vector<SimulatedSetting> scan = scan_band_line(c.spec, 80, bbar, pbar, {}, 200);
+  bool checked = false;
+  for (std::size_t k = 0; k + 1 < scan.size() && !checked; ++k) {
+    if (scan[k].burns == scan[k + 1].burns) continue;
+    const double band = 0.5 * (scan[k].actband + scan[k + 1].actband);
+    if (std::fabs(scan[k + 1].actband - scan[k].actband) < 1e-3 * band) continue;
+    const BracketedSolution s = solve_bracket(c.spec, 80, bbar, pbar, band, scan[k], scan[k + 1]);
+    if (!s.jump) continue;  // this burn-count change was continuous in the band: try the next
+    CHECK_FALSE(s.converged);
+    CHECK(s.hi - s.lo <= 1e-11 * s.hi);
+    CHECK(s.band_below < band);
+    CHECK(s.band_above > band);
+    checked = true;
+  }
+  CHECK(checked);
 }

@@ -294,6 +294,31 @@ std::vector<SimulatedSetting> scan_band_line(const CatalogueSpec& spec, double t
   return scan;
 }
 
+std::vector<SimulatedSetting> refine_near_jumps(const CatalogueSpec& spec, double td, double bbar, double pbar,
+                                                double band, const std::vector<SimulatedSetting>& scan) {
+  std::vector<SimulatedSetting> out;
+  auto differ = [](const SimulatedSetting& a, const SimulatedSetting& b) {
+    return a.burns != b.burns || a.slides != b.slides;
+  };
+  auto near = [&](const SimulatedSetting& a) { return std::fabs(a.actband - band) <= 0.05 * band; };
+  // Appends the points strictly inside (a, b), in dr order.
+  auto split = [&](auto&& self, const SimulatedSetting& a, const SimulatedSetting& b, int depth) -> void {
+    if (depth == 0 || !differ(a, b)) return;
+    const SimulatedSetting m = simulate_setting(spec, td, bbar, pbar, 0.5 * (a.dr + b.dr));
+    self(self, a, m, depth - 1);
+    out.push_back(m);
+    self(self, m, b, depth - 1);
+  };
+  for (std::size_t k = 0; k < scan.size(); ++k) {
+    out.push_back(scan[k]);
+    if (k + 1 == scan.size()) break;
+    const SimulatedSetting &a = scan[k], &b = scan[k + 1];
+    const bool straddles = (a.actband - band) * (b.actband - band) <= 0.0;
+    if (straddles || near(a) || near(b)) split(split, a, b, 6);
+  }
+  return out;
+}
+
 SimulatedLookup solve_scan(const CatalogueSpec& spec, double td, double bbar, double pbar, double band,
                            const std::vector<SimulatedSetting>& scan) {
   SimulatedLookup out;
@@ -327,7 +352,11 @@ SimulatedLookup solve_scan(const CatalogueSpec& spec, double td, double bbar, do
 
 SimulatedLookup lookup_by_simulation(const CatalogueSpec& spec, double td, double bbar, double pbar, double band,
                                      const std::vector<double>& seeds, std::size_t points) {
-  return solve_scan(spec, td, bbar, pbar, band, scan_band_line(spec, td, bbar, pbar, seeds, points));
+  const std::vector<SimulatedSetting> scan = scan_band_line(spec, td, bbar, pbar, seeds, points);
+  const std::vector<SimulatedSetting> fine = refine_near_jumps(spec, td, bbar, pbar, band, scan);
+  SimulatedLookup out = solve_scan(spec, td, bbar, pbar, band, fine);
+  out.scan_points = scan.size();  // the regular scan; the points added near jumps count as simulations
+  return out;
 }
 
 Refinement refine_by_simulation(const CatalogueSpec& spec, double td, double bbar, double pbar,

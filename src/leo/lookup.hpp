@@ -149,6 +149,13 @@ SimulatedLookup lookup_by_simulation(const CatalogueSpec& spec, double td, doubl
 // The scan alone (the catalogue's band range at `points` steps, plus `seeds`), sorted by dr.
 std::vector<SimulatedSetting> scan_band_line(const CatalogueSpec& spec, double td, double bbar, double pbar,
                                              const std::vector<double>& seeds, std::size_t points);
+// Between two scan points whose burn or slide counts differ a perigee grazes r_th somewhere: the
+// band may jump there, and beside a jump it can cross the request and come back within one scan
+// step (a sawtooth of jumps). Such intervals with an end within 5 % of the request are bisected,
+// only where the counts still differ, down to 1/64 of the step: each jump is isolated and the
+// crossings beside it become sign changes of the scan. Returns the scan with the new points.
+std::vector<SimulatedSetting> refine_near_jumps(const CatalogueSpec& spec, double td, double bbar, double pbar,
+                                                double band, const std::vector<SimulatedSetting>& scan);
 // From a scan: every sign change of band - request, each solved by solve_bracket.
 SimulatedLookup solve_scan(const CatalogueSpec& spec, double td, double bbar, double pbar, double band,
                            const std::vector<SimulatedSetting>& scan);
