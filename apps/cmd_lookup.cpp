@@ -58,7 +58,8 @@ void add_setting(json& js, const leo::SimulatedSetting& s, const Units& u, const
 std::string doubt_of(const json& s) {
   if (s.contains("refine_status") && !s.value("refine_converged", false)) return "refinement not converged";
   if (s.contains("verified_rel_error") && std::fabs(s["verified_rel_error"].get<double>()) > 1e-3)
-    return "verified band off by more than 1e-3";
+    return s.value("refine_converged", false) ? "verified band off by more than 1e-3: use the refined dr"
+                                              : "verified band off by more than 1e-3";
   return "";
 }
 

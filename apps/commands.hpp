@@ -32,7 +32,7 @@ struct LookupRequest {
   std::string catalogue, label, spacecraft, band_units = "nondim";
   double td = 0, bbar = 0, pbar = 0, band = 0, band_km = 0;
   bool has_band = false, has_band_km = false;
-  long scan_points = 400;  // off-grid scan resolution (leo::kScanPoints)
+  long scan_points = 800;  // off-grid scan resolution (leo::kScanPoints)
   bool verify = false, refine = false, as_json = false;
 };
 

@@ -125,7 +125,7 @@ int main(int argc, char** argv) {
                                                                       "(with the catalogue's r_b)");
   o_band->excludes(o_band_km);
   look->add_option("--band-units", lq.band_units, "units of --band: nondim (r_b, default) or km");
-  look->add_option("--scan-points", lq.scan_points, "off the grid: settings scanned along the ordered-band line [400]");
+  look->add_option("--scan-points", lq.scan_points, "off the grid: settings scanned along the ordered-band line [800]");
   look->add_flag("--verify", lq.verify, "on the grid: re-simulate each solution and report the achieved band");
   look->add_flag("--refine", lq.refine, "on the grid: solve for dr by simulation until the band matches to 1e-9 "
                                         "relative (off the grid every answer is refined)");

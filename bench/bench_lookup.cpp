@@ -11,6 +11,8 @@
 //       8000) is the reference; for 60 bands over each spacecraft's range, the sign changes of
 //       band - request seen by coarser scans (subsets of the dense one, with and without the
 //       bisection near jumps) are compared with the dense scan's.
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -44,6 +46,13 @@ struct Craft {
 // Between Table 1's values (near the geometric means of neighbours), spread over its corners.
 const std::vector<Craft> kCrafts = {{60, 60, 160},   {90, 110, 700},  {160, 210, 350}, {350, 390, 1700},
                                     {60, 390, 1700}, {350, 60, 160},  {90, 390, 160},  {160, 110, 1700}};
+
+// CPU time of this thread: on a shared machine the wall time also counts other processes' turns.
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -79,26 +88,32 @@ int offgrid(const char* path, int rounds) {
   const LookupTable table(cat);
   std::printf("off-grid lookup by simulation, %zu scan points, %g orbits, band 0.0086 r_b; median of %d rounds\n",
               kScanPoints, cat.spec.base.orbits, rounds);
-  std::printf("%8s %8s %8s  %9s %9s %9s  %5s %5s %5s\n", "T/D", "B", "Isp", "median_s", "min_s", "max_s", "sims",
-              "sols", "jumps");
-  std::vector<double> medians;
+  std::printf("%8s %8s %8s  %9s %9s %9s %9s  %5s %5s %5s\n", "T/D", "B", "Isp", "cpu_med_s", "wall_med_s", "wall_min_s",
+              "wall_max_s", "sims", "sols", "jumps");
+  std::vector<double> medians, cpu_medians;
   for (const Craft& c : kCrafts) {
-    std::vector<double> t;
+    std::vector<double> t, cpu;
     SimulatedLookup last;
     for (int r = 0; r < rounds; ++r) {
       const auto t0 = std::chrono::steady_clock::now();
+      const double c0 = thread_cpu_seconds();
       std::vector<double> seeds;
       for (const LookupSolution& s : table.by_parameters(c.td, c.bbar(), c.pbar(), 0.0086).solutions) seeds.push_back(s.dr);
       last = lookup_by_simulation(cat.spec, c.td, c.bbar(), c.pbar(), 0.0086, seeds);
+      cpu.push_back(thread_cpu_seconds() - c0);
       t.push_back(seconds_since(t0));
     }
     std::sort(t.begin(), t.end());
+    std::sort(cpu.begin(), cpu.end());
     medians.push_back(t[t.size() / 2]);
-    std::printf("%8g %8g %8g  %9.3f %9.3f %9.3f  %5d %5zu %5zu\n", c.td, c.b_kg_m2, c.isp_s, t[t.size() / 2], t.front(),
-                t.back(), last.simulations, last.solutions.size(), last.jumps.size());
+    cpu_medians.push_back(cpu[cpu.size() / 2]);
+    std::printf("%8g %8g %8g  %9.3f %9.3f %9.3f %9.3f  %5d %5zu %5zu\n", c.td, c.b_kg_m2, c.isp_s, cpu[cpu.size() / 2],
+                t[t.size() / 2], t.front(), t.back(), last.simulations, last.solutions.size(), last.jumps.size());
   }
   std::sort(medians.begin(), medians.end());
-  std::printf("median over spacecraft of the per-spacecraft medians: %.3f s\n", medians[medians.size() / 2]);
+  std::sort(cpu_medians.begin(), cpu_medians.end());
+  std::printf("median over spacecraft: %.3f s CPU, %.3f s wall\n", cpu_medians[cpu_medians.size() / 2],
+              medians[medians.size() / 2]);
   return 0;
 }
 

@@ -2,8 +2,9 @@
 """tests/test_catalogue.py: orbmaint catalogue and lookup as a user runs them.
 
 Checks the HDF5 layout through xarray (h5netcdf) and h5py, bit-identical results for 1 and 2
-threads and after kill -9 + --resume, refusal of a foreign checkpoint, bad-input exits, and the
-multi-valued lookup of configuration 234 (thesis section V.D, Figure 13).
+threads and after kill -9 + --resume, refusal of a foreign checkpoint, bad-input exits, the
+multi-valued lookup of configuration 234 (thesis section V.D, Figure 13), and the off-grid lookup
+by simulation (its solutions re-run through `simulate`), no-solution answers, marks and units.
 
 Usage: test_catalogue.py ORBMAINT_BINARY SOURCE_DIR
 """
@@ -174,7 +175,86 @@ p = run("lookup", "--catalogue", out1, "--td", "85", "--bbar", "30000", "--pbar"
 check(p.returncode == 0, f"off-grid lookup: {p.stderr}")
 ans = json.loads(p.stdout)
 check(len(ans["cells"]) == 8 and abs(sum(ans["weights"]) - 1) < 1e-12, f"8 cells, weights sum to 1: {ans['cells']}")
+check(ans["method"] == "simulation" and ans["scan"]["points"] >= 800, f"off-grid answered by simulation: {ans.get('scan')}")
 p = run("lookup", "--catalogue", out1, "--td", "600", "--bbar", "30000", "--pbar", "1.2", "--band", "0.005")
 check(p.returncode == 2 and p.stderr.startswith("orbmaint: td: outside the catalogue's grid"), f"outside: {p.stderr!r}")
+
+# Off-grid solutions checked through `simulate` itself with the small catalogue's settings.
+small_cfg = json.load(open(small))
+sim_common = ["--alpha-deg", str(small_cfg["alpha_deg"]), "--beta-bar", str(small_cfg["beta_bar"]),
+              "--orbits", str(small_cfg["orbits"]), "--tol", str(small_cfg["tol"]), "--json"]
+p = run("lookup", "--catalogue", out1, "--td", "90", "--bbar", "40000", "--pbar", "1.0", "--band", "0.006",
+        "--refine", "--json")
+ans = json.loads(p.stdout)
+check(p.returncode == 0 and len(ans["solutions"]) >= 1, f"off-grid solutions: {p.stderr} {len(ans['solutions'])}")
+for s in ans["solutions"]:
+    check(s["refine_converged"] and abs(s["rel_error"]) <= 1e-9, f"refined to 1e-9: {s['refine_status']}")
+    q = run("simulate", "--td", "90", "--bbar", "40000", "--pbar", "1.0", "--dr", repr(s["dr"]), "--eth", repr(s["eth"]),
+            *sim_common)
+    got = json.loads(q.stdout)["actband"]
+    check(abs(got / 0.006 - 1) <= 1e-6, f"simulate at the lookup's dr gives the band: {got}")
+check(sum(s["most_fuel_efficient"] for s in ans["solutions"]) == 1, "one solution marked most fuel-efficient")
+
+# No solution is an answer: exit 0, empty list, the reachable range, said in text.
+p = run("lookup", "--catalogue", out1, "--td", "90", "--bbar", "40000", "--pbar", "1.0", "--band", "0.5", "--json")
+ans = json.loads(p.stdout) if p.returncode == 0 else {}
+check(p.returncode == 0 and ans.get("solutions") == [] and 0 < ans["reachable_band"][0] < ans["reachable_band"][1] < 0.5,
+      f"no solution: {p.returncode} {ans.get('reachable_band')}")
+p = run("lookup", "--catalogue", c234, "--label", "111", "--band", "0.5")
+check(p.returncode == 0 and "no control setting gives that band: reachable bands" in p.stdout, f"no solution text: {p.stdout!r}")
+
+# --band-km is the actual band too: 57.088 km is 0.0086 r_b to the digits given (0.0086 r_b = 57.08798 km).
+pa = json.loads(run("lookup", "--catalogue", c234, "--label", "111", "--band", "0.0086", "--json").stdout)
+pk = json.loads(run("lookup", "--catalogue", c234, "--label", "111", "--band-km", "57.088", "--json").stdout)
+check(len(pa["solutions"]) == len(pk["solutions"]) == 3 and abs(pk["band"] / 0.0086 - 1) < 1e-6 and
+      all(abs(x["dr"] / y["dr"] - 1) < 1e-5 for x, y in zip(pa["solutions"], pk["solutions"])),
+      "--band-km 57.088 gives the solutions of --band 0.0086")
+
+# Text output marks what must not be trusted: a verified miss above 1e-3 and a refinement that did not converge.
+p = run("lookup", "--catalogue", c234, "--label", "111", "--band", "0.009", "--verify", "--refine")
+j = json.loads(run("lookup", "--catalogue", c234, "--label", "111", "--band", "0.009", "--verify", "--refine",
+                   "--json").stdout)
+doubtful = [s for s in j["solutions"] if not s["refine_converged"] or abs(s["verified_rel_error"]) > 1e-3]
+lines = [ln for ln in p.stdout.splitlines() if " dr " in ln and "E_th" in ln]
+check(len(doubtful) >= 1 and sum("!!" in ln for ln in lines) == len(doubtful),
+      f"every doubtful solution marked in text ({len(doubtful)}): {p.stdout!r}")
+check(all(("refine: " in p.stdout) for s in j["solutions"] if not s["refine_converged"]), "refine status printed")
+
+# Bad input: one line, exit 2.
+sc_dir = os.path.join(tmp, "sc")
+os.makedirs(sc_dir, exist_ok=True)
+def sc_file(name, obj):
+    path = os.path.join(sc_dir, name)
+    json.dump(obj, open(path, "w"))
+    return path
+platform = json.load(open(os.path.join(SRC, "configs", "platform-20t.json")))
+no_mass = {k: v for k, v in platform["spacecraft"].items() if k != "mass_kg"}
+for args, what in [(["--label", "111", "--band", "0"], "band"), (["--label", "111", "--band", "-1"], "band"),
+                   (["--label", "111", "--band", "nan"], "band"), (["--label", "111", "--band", "inf"], "band"),
+                   (["--label", "111", "--band-km", "0"], "band-km"),
+                   (["--label", "111", "--band", "0.1", "--band-km", "5"], "band"),
+                   (["--label", "111"], "band"),
+                   (["--spacecraft", sc_file("empty.json", {}), "--band", "0.0086"], "spacecraft.td"),
+                   (["--spacecraft", sc_file("no-mass.json", {"spacecraft": no_mass}), "--band", "0.0086"],
+                    "spacecraft.spacecraft.mass_kg"),
+                   (["--spacecraft", sc_file("neg.json", {"spacecraft": {**platform["spacecraft"], "mass_kg": -5}}),
+                     "--band", "0.0086"], "spacecraft.spacecraft.mass_kg"),
+                   (["--spacecraft", sc_file("neg-td.json", {"td": -75, "bbar": 3e4, "pbar": 0.8}), "--band", "0.0086"],
+                    "td")]:
+    p = run("lookup", "--catalogue", out1, *args)
+    check(p.returncode == 2 and p.stderr.count("\n") == 1 and p.stdout == "", f"{args}: exit {p.returncode} {p.stderr!r}")
+    check(what in p.stderr, f"{args}: names {what}: {p.stderr!r}")
+
+# A dimensional spacecraft (the 20 t platform with T/D 80 and Isp 700 s, inside the small grid):
+# results also in km, kg and days.
+dim = sc_file("platform.json", {"spacecraft": {**platform["spacecraft"], "thrust_to_drag": 80.0, "isp_s": 700.0}})
+p = run("lookup", "--catalogue", out1, "--spacecraft", dim, "--band", "0.005", "--json")
+ans = json.loads(p.stdout) if p.returncode == 0 else {}
+check(p.returncode == 0 and ans["units"]["m_b_kg"] == 20000.0, f"dimensional lookup: {p.stderr}")
+for s in ans.get("solutions", []):
+    check(abs(s["fuel_kg"] - 20000.0 * s["fuel"]) < 1e-9 and abs(s["actband_km"] - s["actband"] * 6638.137) < 1e-9 and
+          s["thrust_time_days"] > 0 and s["r_min_km"] < s["r_max_km"], f"km/kg/days keys: {sorted(s)}")
+p = run("lookup", "--catalogue", out1, "--spacecraft", dim, "--band", "0.005")
+check(p.returncode == 0 and " kg" in p.stdout and " days" in p.stdout, f"dimensional text: {p.stdout!r}")
 
 finish()

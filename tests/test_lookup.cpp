@@ -135,7 +135,7 @@ TEST_CASE("off the grid, the lookup finds every setting a dense scan finds, each
     double td, b_kg_m2, isp_s, band;
   };
   const std::vector<Case> cases = {{80, 200, 600, 0.004}, {90, 250, 800, 0.006}, {95, 170, 900, 0.0035}};
-  const std::size_t dense = 3000;  // 7.5x the lookup's 400 points
+  const std::size_t dense = 4000;  // 5x the lookup's 800 points
   long total = 0;
   for (const Case& k : cases) {
     const double bbar = kBbarPerB * k.b_kg_m2, pbar = kPbarTimesIsp / k.isp_s;

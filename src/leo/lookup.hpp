@@ -132,7 +132,7 @@ BracketedSolution solve_bracket(const CatalogueSpec& spec, double td, double bba
 // band is ill-conditioned), plus the extra points `seeds` (the catalogue's estimates). The
 // default resolution is chosen from a comparison with scans 20x denser for spacecraft across
 // Table 1 (bench/bench_lookup.cpp --resolution, README).
-inline constexpr std::size_t kScanPoints = 400;
+inline constexpr std::size_t kScanPoints = 800;
 
 struct SimulatedLookup {
   std::vector<BracketedSolution> solutions;  // sign changes of band - request that are solutions, by fuel
