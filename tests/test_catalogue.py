@@ -257,4 +257,14 @@ for s in ans.get("solutions", []):
 p = run("lookup", "--catalogue", out1, "--spacecraft", dim, "--band", "0.005")
 check(p.returncode == 0 and " kg" in p.stdout and " days" in p.stdout, f"dimensional text: {p.stdout!r}")
 
+# simulate --label: a Table 1 configuration by its T/D, B and Isp indices (234 = T/D 75, B 150 kg/m^2, Isp 1000 s).
+p = run("simulate", "--label", "234", "--band-km", "40", "--orbits", "5", "--json")
+r = json.loads(p.stdout)["resolved"] if p.returncode == 0 else {}
+check(p.returncode == 0 and r["td"] == 75 and r["bbar"] == 2.403901513e4 and r["pbar"] == 0.7902309754,
+      f"simulate --label 234: {p.stderr} {r}")
+for args, what in [(["--label", "264"], "label"), (["--label", "23"], "label"), (["--label", "234", "--td", "80"], "label")]:
+    p = run("simulate", *args, "--orbits", "5")
+    check(p.returncode == 2 and p.stderr.startswith(f"orbmaint: {what}: ") and p.stderr.count("\n") == 1,
+          f"simulate {args}: {p.stderr!r}")
+
 finish()
