@@ -2,7 +2,10 @@
 
 #include <unistd.h>
 
+#include <cmath>
+#include <cstdio>
 #include <iostream>
+#include <numbers>
 #include <string>
 
 #include "commands.hpp"
@@ -35,13 +38,33 @@ int run_simulate(const std::string& config, const std::string& legacy, const jso
   const leo::Result r = leo::run_trajectory(spec.problem, spec.options);
   if (!series.empty()) io::write_series_csv(series, r);
   if (!arcs.empty()) io::write_arcs_csv(arcs, r);
+  // A spacecraft given dimensionally also gets its results in km, kg and days: m_b is its mass,
+  // r_b its base radius, t_b = sqrt(r_b^3/mu).
+  json physical = json::object();
+  if (merged.contains("spacecraft")) {
+    const json& sc = merged["spacecraft"];
+    const double rb = spec.resolved["rb_km"].get<double>(), mass = sc["mass_kg"].get<double>();
+    const double tb_s = std::sqrt(rb * rb * rb / sc.value("mu_km3_s2", 398600.4418));
+    physical = {{"actband_km", r.actband * rb},         {"r_min_km", r.r_min * rb},
+                {"r_max_km", r.r_max * rb},             {"fuel_kg", r.fuel * mass},
+                {"fkt_fuel_kg", r.fkt_fuel * mass},     {"thrust_time_days", r.thrust_time * tb_s / 86400.0},
+                {"thrust_time_orbits", r.thrust_time / (2.0 * std::numbers::pi)}};
+  }
   if (as_json) {
     json out = io::result_to_json(r, spec.inputs, spec.resolved);
+    for (const auto& [k, v] : physical.items()) out[k] = v;
     if (!series.empty()) out["series"] = series;
     if (!arcs.empty()) out["arcs"] = arcs;
     std::cout << out.dump(2) << "\n";
   } else {
     std::cout << io::result_to_text(r, spec.resolved);
+    if (!physical.empty())
+      std::printf("  in physical units: band %.4f km (radius %.4f ... %.4f km), fuel %.3f kg (FKT %.3f kg), thrust "
+                  "%.4f days (%.4f orbits)\n",
+                  physical["actband_km"].get<double>(), physical["r_min_km"].get<double>(),
+                  physical["r_max_km"].get<double>(), physical["fuel_kg"].get<double>(),
+                  physical["fkt_fuel_kg"].get<double>(), physical["thrust_time_days"].get<double>(),
+                  physical["thrust_time_orbits"].get<double>());
   }
   return 0;
 }

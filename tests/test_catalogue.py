@@ -267,4 +267,11 @@ for args, what in [(["--label", "264"], "label"), (["--label", "23"], "label"), 
     check(p.returncode == 2 and p.stderr.startswith(f"orbmaint: {what}: ") and p.stderr.count("\n") == 1,
           f"simulate {args}: {p.stderr!r}")
 
+# simulate with a dimensional spacecraft: results also in km, kg and days.
+p = run("simulate", "--config", os.path.join(SRC, "configs", "platform-20t.json"), "--orbits", "5", "--json")
+r = json.loads(p.stdout) if p.returncode == 0 else {}
+tb = (6638.137 ** 3 / 398600.4418) ** 0.5
+check(p.returncode == 0 and abs(r["fuel_kg"] - 20000 * r["fuel"]) < 1e-9 and abs(r["actband_km"] - 6638.137 * r["actband"]) < 1e-9
+      and abs(r["thrust_time_days"] - r["thrust_time"] * tb / 86400) < 1e-12, f"simulate physical units: {p.stderr}")
+
 finish()
