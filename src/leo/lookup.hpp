@@ -130,8 +130,9 @@ BracketedSolution solve_bracket(const CatalogueSpec& spec, double td, double bba
 // The scan along the ordered-band line: dr = k (dr_max / points), k = 1 ... points, over the
 // catalogue's band range (dr = 0 is left out: there the exact answer is the FKT circle and the
 // band is ill-conditioned), plus the extra points `seeds` (the catalogue's estimates). The
-// default resolution is chosen from a comparison with scans 20x denser for spacecraft across
-// Table 1 (bench/bench_lookup.cpp --resolution, README).
+// default resolution is chosen from a comparison with an 8000-point scan for 8 spacecraft across
+// Table 1 (bench/bench_lookup.cpp --resolution; the numbers are in the README): with the
+// bisection near jumps, 800 points miss 6 of 621 sign changes, all in close pairs.
 inline constexpr std::size_t kScanPoints = 800;
 
 struct SimulatedLookup {
