@@ -132,7 +132,7 @@ BracketedSolution solve_bracket(const CatalogueSpec& spec, double td, double bba
 // band is ill-conditioned), plus the extra points `seeds` (the catalogue's estimates). The
 // default resolution is chosen from a comparison with an 8000-point scan for 8 spacecraft across
 // Table 1 (bench/bench_lookup.cpp --resolution; the numbers are in the README): with the
-// bisection near jumps, 800 points miss 6 of 621 sign changes, all in close pairs.
+// bisection near jumps, 800 points miss 6 of 621 sign changes (close pairs, where inspected).
 inline constexpr std::size_t kScanPoints = 800;
 
 struct SimulatedLookup {
