@@ -37,7 +37,7 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C HL)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(SUNDIALS 6.4 REQUIRED)
-add_library(orbmaint_io src/config.cpp src/report.cpp src/h5file.cpp src/sweep.cpp src/json_values.cpp src/leo/catalogue.cpp
+add_library(orbmaint_io src/config.cpp src/report.cpp src/h5file.cpp src/output_file.cpp src/sweep.cpp src/json_values.cpp src/leo/catalogue.cpp
             src/leo/lookup.cpp src/leo/cvode_sliding.cpp src/geo/study.cpp)
 add_library(orbmaint::io ALIAS orbmaint_io)
 set_target_properties(orbmaint_io PROPERTIES EXPORT_NAME io)

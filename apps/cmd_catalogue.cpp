@@ -18,19 +18,20 @@ namespace orbmaint::cli {
 int run_catalogue(const std::string& config, const orbmaint::leo::BuildOptions& opt, bool as_json) {
   using namespace orbmaint;
   const leo::CatalogueSpec spec = leo::read_catalogue_spec(io::read_json_file(config), "config");
-  if (::access(directory_of(opt.out).c_str(), W_OK) != 0)
-    throw leo::InvalidInput("out", "directory of '" + opt.out + "' does not exist or is not writable");
+  leo::BuildOptions build = opt;
+  build.inputs.push_back(config);
   const double t0 = sweep::wall_seconds();
-  leo::build_catalogue(spec, opt);
+  const std::vector<leo::PointRecord> points = leo::build_catalogue(spec, build);
   const double dt = sweep::wall_seconds() - t0;
-  const leo::Catalogue cat = leo::Catalogue::load(opt.out);
   long counts[4] = {0, 0, 0, 0};
   double worst_err = 0.0;
-  for (const leo::PointRecord& q : cat.points) {
-    ++counts[leo::status_of(q)];
+  for (const leo::PointRecord& q : points) {
+    const int status = leo::status_of(q);
+    if (status < 0 || status > 3) throw std::logic_error("catalogue point with an impossible status");
+    ++counts[status];
     if (leo::status_of(q) == leo::kOk && q[leo::kErrEst] > worst_err) worst_err = q[leo::kErrEst];
   }
-  const std::size_t n = cat.points.size();
+  const std::size_t n = points.size();
   if (as_json) {
     json out = {{"out", opt.out}, {"configs", spec.n_config()}, {"bands", spec.n_band()}, {"points", n},
                 {"seconds", dt}, {"max_err_est_ok", spec.error_estimate ? json(worst_err) : json(nullptr)},

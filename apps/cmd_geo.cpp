@@ -1,7 +1,5 @@
 // apps/cmd_geo.cpp: orbmaint geo, the GEO two-burn station-acquisition map.
 
-#include <unistd.h>
-
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -9,6 +7,7 @@
 #include "commands.hpp"
 #include "config.hpp"
 #include "geo/study.hpp"
+#include "output_file.hpp"
 #include "sweep.hpp"
 
 namespace orbmaint::cli {
@@ -16,9 +15,8 @@ namespace orbmaint::cli {
 int run_geo(const std::string& config, const std::string& out, int threads, bool force, bool as_json) {
   using namespace orbmaint;
   const geo::GeoStudySpec spec = geo::read_geo_spec(io::read_json_file(config), "config");
-  if (::access(directory_of(out).c_str(), W_OK) != 0)
-    throw leo::InvalidInput("out", "directory of '" + out + "' does not exist or is not writable");
-  if (::access(out.c_str(), F_OK) == 0 && !force) throw leo::InvalidInput("out", "'" + out + "' exists: use --force to replace it");
+  io::OutputFiles outputs({{"out", out}}, {config});
+  outputs.refuse_existing(force);
   const double t0 = sweep::wall_seconds();
   const geo::GeoResults res = geo::run_geo_study(spec, threads);
   const double dt = sweep::wall_seconds() - t0;
@@ -27,12 +25,8 @@ int run_geo(const std::string& config, const std::string& out, int threads, bool
   const geo::GeoHistory best = geo::history(spec, 0, spec.separation_h[p], sel.best_ratio[p]);
   const geo::GeoHistory target =
       spec.has_target ? geo::history(spec, 0, spec.separation_h[p], sel.target_ratio[p]) : geo::GeoHistory{};
-  const std::string tmp = out + ".tmp";
-  geo::write_geo_h5(tmp, spec, res, sel, best, target);
-  if (std::rename(tmp.c_str(), out.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot rename '" + tmp + "' to '" + out + "'");
-  }
+  outputs.write(0, geo::encode_geo_h5(spec, res, sel, best, target));
+  outputs.commit();
   json summary = geo::geo_summary(spec, res, sel);
   summary["seconds"] = dt;
   summary["out"] = out;

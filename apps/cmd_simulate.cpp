@@ -1,13 +1,13 @@
 // apps/cmd_simulate.cpp: orbmaint simulate, one LEO maintenance trajectory.
 
-#include <unistd.h>
-
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "config.hpp"
 #include "leo/cvode_sliding.hpp"
+#include "output_file.hpp"
 #include "report.hpp"
 
 namespace orbmaint::cli {
@@ -23,18 +23,22 @@ int run_simulate(const std::string& config, const std::string& legacy, const jso
   io::RunSpec spec = io::resolve(merged);
   if (!series.empty()) {
     if (spec.options.print_interval <= 0.0) throw leo::InvalidInput("print-interval", "must be > 0 orbits with --series");
-    if (::access(directory_of(series).c_str(), W_OK) != 0)
-      throw leo::InvalidInput("series", "directory of '" + series + "' does not exist or is not writable");
   } else {
     spec.options.print_interval = 0.0;  // nothing asked for: do not collect a series
     spec.resolved.erase("print_interval");
     spec.inputs.erase("print_interval");
   }
-  if (!arcs.empty() && ::access(directory_of(arcs).c_str(), W_OK) != 0)
-    throw leo::InvalidInput("arcs", "directory of '" + arcs + "' does not exist or is not writable");
+  // Both outputs are checked before the run and appear together. An existing CSV is replaced
+  // (a series is cheap to recompute, unlike a catalogue).
+  std::vector<io::OutputPath> wanted;
+  if (!series.empty()) wanted.push_back({"series", series});
+  if (!arcs.empty()) wanted.push_back({"arcs", arcs});
+  io::OutputFiles outputs(wanted, {config, legacy});
   const leo::Result r = leo::run_trajectory(spec.problem, spec.options);
-  if (!series.empty()) io::write_series_csv(series, r);
-  if (!arcs.empty()) io::write_arcs_csv(arcs, r);
+  std::size_t k = 0;
+  if (!series.empty()) outputs.write(k++, io::series_csv(r));
+  if (!arcs.empty()) outputs.write(k++, io::arcs_csv(r));
+  if (k) outputs.commit();
   if (as_json) {
     json out = io::result_to_json(r, spec.inputs, spec.resolved);
     if (!series.empty()) out["series"] = series;

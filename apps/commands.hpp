@@ -13,12 +13,6 @@ namespace orbmaint::cli {
 
 using nlohmann::json;
 
-// The folder a path would be written in ("." for a bare name), to check it before any work.
-inline std::string directory_of(const std::string& path) {
-  const auto slash = path.find_last_of('/');
-  return slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
-}
-
 // simulate: layers legacy file < JSON config < flags, then one trajectory (apps/cmd_simulate.cpp).
 int run_simulate(const std::string& config, const std::string& legacy, const json& flags, const std::string& series,
                  const std::string& arcs, bool as_json);

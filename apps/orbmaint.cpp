@@ -20,6 +20,7 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
+#include "sweep.hpp"
 #include "orbmaint/leo/problem.hpp"
 #include "orbmaint/version.hpp"
 
@@ -36,6 +37,22 @@ struct NumberFlag {
   double value = 0.0;
   CLI::Option* opt = nullptr;
 };
+
+// This very command line with --resume (added if absent), quoted for a POSIX shell.
+std::string resume_command(int argc, char** argv) {
+  std::string cmd;
+  bool has_resume = false;
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    has_resume = has_resume || a == "--resume";
+    const bool plain = !a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                                         "0123456789-_./=:,+@%") == std::string::npos;
+    std::string quoted = "'";
+    for (char c : a) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    cmd += (i ? " " : "") + (plain ? a : quoted + "'");
+  }
+  return has_resume ? cmd : cmd + " --resume";
+}
 
 }  // namespace
 
@@ -92,7 +109,7 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   cat->add_option("--out", build.out, "output HDF5 file (written beside, renamed into place when complete)")->required();
   cat->add_option("--threads", build.threads, "OpenMP threads [all cores]")->check(CLI::Range(1, 1024));
-  cat->add_flag("--resume", build.resume, "continue from the checkpoint OUT.checkpoint");
+  cat->add_flag("--resume", build.resume, "continue from the checkpoint OUT.checkpoint (an existing OUT is replaced only with a checkpoint or --force)");
   cat->add_flag("--force", build.force, "replace an existing output (and discard its checkpoint)");
   cat->add_flag("--quiet", build.quiet, "no progress bar");
   cat->add_option("--checkpoint-every", build.batch, "points per checkpoint batch [1000]")->check(CLI::Range(1, 1000000));
@@ -163,6 +180,9 @@ int main(int argc, char** argv) {
   } catch (const orbmaint::leo::InvalidInput& e) {
     std::cerr << "orbmaint: " << e.what() << "\n";
     return 2;
+  } catch (const orbmaint::sweep::Interrupted& e) {
+    std::cerr << "orbmaint: " << e.what() << "; to continue, run: " << resume_command(argc, argv) << "\n";
+    return 128 + e.signal();
   } catch (const std::exception& e) {
     std::cerr << "orbmaint: error: " << e.what() << "\n";
     return 1;

@@ -11,10 +11,12 @@ namespace {
 void check(herr_t rc, const std::string& what) {
   if (rc < 0) throw std::runtime_error("HDF5: " + what + " failed");
 }
-struct Quiet {  // HDF5 prints its own error stack by default; orbmaint reports errors itself
-  Quiet() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
-};
-const Quiet quiet_once;
+// HDF5 prints its own error stack by default; orbmaint reports errors itself, in one line.
+void quiet() {
+  static const bool once = [] { return H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr) >= 0; }();
+  (void)once;
+}
+const bool quiet_from_start = (quiet(), true);
 }  // namespace
 
 Handle::Handle(hid_t id, Closer close, const std::string& what) : id_(id), close_(close) {
@@ -33,14 +35,27 @@ Handle::~Handle() {
   if (id_ >= 0 && close_) close_(id_);
 }
 
-File File::create(const std::string& path) {
-  return File(Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
-                     "creating '" + path + "'"));
+File File::create_in_memory() {
+  quiet();
+  Handle access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "file access properties");
+  check(H5Pset_fapl_core(access.get(), 1 << 20, /*backing_store=*/0), "in-memory file driver");
+  return File(Handle(H5Fcreate("orbmaint-in-memory.h5", H5F_ACC_TRUNC, H5P_DEFAULT, access.get()), H5Fclose,
+                     "creating an in-memory file"));
 }
 File File::open_read(const std::string& path) {
+  quiet();
   return File(Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "opening '" + path + "'"));
 }
 void File::flush() const { check(H5Fflush(id(), H5F_SCOPE_GLOBAL), "flush"); }
+
+std::string File::image() const {
+  flush();
+  const ssize_t n = H5Fget_file_image(id(), nullptr, 0);
+  if (n < 0) throw std::runtime_error("HDF5: file image size failed");
+  std::string bytes(static_cast<std::size_t>(n), '\0');
+  if (H5Fget_file_image(id(), bytes.data(), bytes.size()) != n) throw std::runtime_error("HDF5: file image failed");
+  return bytes;
+}
 
 Handle File::make_dataset(const std::string& name, hid_t type, const std::vector<std::string>& dims) {
   std::vector<hsize_t> extent;
@@ -157,20 +172,6 @@ std::vector<std::int32_t> File::read_ints(const std::string& name) const {
   std::vector<std::int32_t> out(n);
   Handle ds(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), H5Dclose, "opening dataset " + name);
   check(H5Dread(ds.get(), H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "reading " + name);
-  return out;
-}
-
-std::vector<std::string> File::read_strings(const std::string& name) const {
-  const std::size_t n = shape(name).at(0);
-  Handle ds(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), H5Dclose, "opening dataset " + name);
-  Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "string type");
-  check(H5Tset_size(type.get(), H5T_VARIABLE), "string size");
-  std::vector<char*> ptrs(n, nullptr);
-  check(H5Dread(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()), "reading " + name);
-  std::vector<std::string> out;
-  for (char* p : ptrs) out.emplace_back(p ? p : "");
-  Handle space(H5Dget_space(ds.get()), H5Sclose, "dataspace");
-  H5Dvlen_reclaim(type.get(), space.get(), H5P_DEFAULT, ptrs.data());
   return out;
 }
 

@@ -1,5 +1,8 @@
 // src/h5file.hpp: the few HDF5 operations orbmaint needs, with RAII handles and errors as exceptions.
 //
+// Every id is owned by a Handle, so an error anywhere closes everything opened so far; HDF5's own
+// error-stack printing is off (errors are reported once, as the exception's message).
+//
 // Layout conventions shared by every study (netCDF-4 compatible, so xarray/h5netcdf and h5py read
 // the files with named dimensions): each dimension is a 1-D integer dataset made a dimension
 // scale with its own name; every variable attaches the scales of its dimensions and carries
@@ -35,10 +38,14 @@ class Handle {
 
 class File {
  public:
-  static File create(const std::string& path);  // truncates
+  // A new file held in memory (HDF5's core driver): nothing touches the disk until image() is
+  // written out by the caller, so a full disk is an ordinary write error and never an HDF5 one.
+  static File create_in_memory();
   static File open_read(const std::string& path);
   hid_t id() const { return h_.get(); }
   void flush() const;
+  // The bytes of the complete file (flushed), as it would be on disk.
+  std::string image() const;
 
   // A dimension: a 1-D int32 dataset 0..n-1 that is a dimension scale named `name`.
   void add_dimension(const std::string& name, std::size_t n);
@@ -55,7 +62,6 @@ class File {
 
   std::vector<double> read_doubles(const std::string& name) const;
   std::vector<std::int32_t> read_ints(const std::string& name) const;
-  std::vector<std::string> read_strings(const std::string& name) const;
   std::string read_string_attribute(const std::string& object, const std::string& name) const;
   std::vector<std::size_t> shape(const std::string& name) const;
 

@@ -2,11 +2,7 @@
 #include "report.hpp"
 
 #include <cstdio>
-#include <fstream>
 #include <sstream>
-#include <stdexcept>
-
-#include <unistd.h>
 
 namespace orbmaint::io {
 
@@ -42,25 +38,7 @@ std::string result_to_text(const leo::Result& r, const nlohmann::json& in) {
   return buf;
 }
 
-void write_file_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write '" + path + "'");
-    out << text;
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw std::runtime_error("cannot write '" + path + "'");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot rename into '" + path + "'");
-  }
-}
-
-void write_series_csv(const std::string& path, const leo::Result& r) {
+std::string series_csv(const leo::Result& r) {
   std::ostringstream s;
   s << "orbit,radius,velocity,fuel,energy,sma,ecc,apogee,perigee,period,drag,gamma_deg,thrust,fkt_fuel\n";
   char line[512];
@@ -71,10 +49,10 @@ void write_series_csv(const std::string& path, const leo::Result& r) {
                   q.gamma_deg, q.thrust, q.fkt_fuel);
     s << line;
   }
-  write_file_atomically(path, s.str());
+  return s.str();
 }
 
-void write_arcs_csv(const std::string& path, const leo::Result& r) {
+std::string arcs_csv(const leo::Result& r) {
   std::ostringstream s;
   s << "orbit_begin,orbit_end,mode\n";
   char line[128];
@@ -82,7 +60,7 @@ void write_arcs_csv(const std::string& path, const leo::Result& r) {
     std::snprintf(line, sizeof line, "%.17g,%.17g,%s\n", a.t_begin / kTwoPi, a.t_end / kTwoPi, a.slide ? "slide" : "burn");
     s << line;
   }
-  write_file_atomically(path, s.str());
+  return s.str();
 }
 
 }  // namespace orbmaint::io

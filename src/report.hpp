@@ -16,14 +16,10 @@ nlohmann::json result_to_json(const leo::Result& r, const nlohmann::json& inputs
 // Human-readable summary for the terminal.
 std::string result_to_text(const leo::Result& r, const nlohmann::json& inputs);
 
-// The series as CSV (header row, full double precision), written beside `path` and renamed into
-// place only when complete, so `path` never holds a partial file.
-void write_series_csv(const std::string& path, const leo::Result& r);
+// The series as CSV: header row, full double precision (written by output_file.hpp's writer).
+std::string series_csv(const leo::Result& r);
 
-// The thrusting arcs (sliding law) as CSV: orbit_begin, orbit_end, mode (burn or slide); atomic.
-void write_arcs_csv(const std::string& path, const leo::Result& r);
-
-// Writes `text` to `path` atomically (temporary file beside it, then rename).
-void write_file_atomically(const std::string& path, const std::string& text);
+// The thrusting arcs (sliding law) as CSV: orbit_begin, orbit_end, mode (burn or slide).
+std::string arcs_csv(const leo::Result& r);
 
 }  // namespace orbmaint::io

@@ -1,85 +1,187 @@
-// src/sweep.cpp: checkpoint log and progress display (see sweep.hpp).
+// src/sweep.cpp: checkpoint log, signal stop and progress display (see sweep.hpp).
 #include "sweep.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
-#include <stdexcept>
 
 namespace orbmaint::sweep {
 
 namespace {
-constexpr char kMagic[8] = {'O', 'R', 'B', 'M', 'C', 'K', 'P', '1'};
-struct Header {
+
+constexpr char kMagic[8] = {'O', 'R', 'B', 'M', 'C', 'K', 'P', '2'};
+constexpr char kOldMagic[7] = {'O', 'R', 'B', 'M', 'C', 'K', 'P'};  // any version: "ORBMCKP" + digit
+constexpr std::size_t kHeaderBytes = 40;
+
+struct HeaderFields {
   char magic[8];
   std::uint64_t fingerprint, n_points, width;
 };
+static_assert(sizeof(HeaderFields) == 32);
+
+std::string header_bytes(std::uint64_t fp, std::uint64_t n_points, std::uint64_t width) {
+  HeaderFields h{};
+  std::memcpy(h.magic, kMagic, 8);
+  h.fingerprint = fp;
+  h.n_points = n_points;
+  h.width = width;
+  const std::uint64_t sum = fnv1a(&h, sizeof h);
+  std::string out(reinterpret_cast<const char*>(&h), sizeof h);
+  out.append(reinterpret_cast<const char*>(&sum), sizeof sum);
+  return out;
+}
+
+std::runtime_error io_error(const std::string& what, const std::string& path) {
+  return std::runtime_error("cannot " + what + " checkpoint '" + path + "': " + std::strerror(errno));
+}
+
+// write() until every byte is out (a short write is retried; EINTR is not an error).
+bool write_all(int fd, const char* p, std::size_t n) {
+  while (n > 0) {
+    const ssize_t w = ::write(fd, p, n);
+    if (w < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    p += w;
+    n -= static_cast<std::size_t>(w);
+  }
+  return true;
+}
+
+std::atomic<int> g_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free);
+
+extern "C" void record_signal(int sig) {
+  g_signal.store(sig);
+  std::signal(sig, SIG_DFL);  // a second signal ends the process the ordinary way
+}
+
 }  // namespace
 
-std::uint64_t fingerprint(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : text) {
-    h ^= c;
+std::uint64_t fnv1a(const void* data, std::size_t size, std::uint64_t h) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < size; ++i) {
+    h ^= p[i];
     h *= 1099511628211ull;
   }
   return h;
 }
 
+std::uint64_t fingerprint(const std::string& text) { return fnv1a(text.data(), text.size()); }
+
 CheckpointLog::CheckpointLog(const std::string& path, std::uint64_t fp, std::uint64_t n_points, std::uint64_t width)
     : width_(width), path_(path) {
-  std::FILE* existing = std::fopen(path.c_str(), "rb");
-  if (existing) std::fclose(existing);
-  f_ = std::fopen(path.c_str(), "ab");
-  if (!f_) throw std::runtime_error("cannot write checkpoint '" + path + "'");
-  if (!existing) {
-    Header h{};
-    std::memcpy(h.magic, kMagic, 8);
-    h.fingerprint = fp;
-    h.n_points = n_points;
-    h.width = width;
-    if (std::fwrite(&h, sizeof h, 1, f_) != 1) throw std::runtime_error("cannot write checkpoint '" + path + "'");
-    sync();
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  if (fd_ < 0) throw io_error("open", path);
+  try {
+    std::string bytes;
+    {
+      struct stat st {};
+      if (::fstat(fd_, &st) != 0) throw io_error("read", path);
+      bytes.resize(static_cast<std::size_t>(st.st_size));
+      std::size_t got = 0;
+      while (got < bytes.size()) {
+        const ssize_t r = ::pread(fd_, bytes.data() + got, bytes.size() - got, static_cast<off_t>(got));
+        if (r < 0 && errno == EINTR) continue;
+        if (r < 0) throw io_error("read", path);
+        if (r == 0) break;
+        got += static_cast<std::size_t>(r);
+      }
+      bytes.resize(got);
+    }
+    const std::string header = header_bytes(fp, n_points, width);
+    if (bytes.size() < kHeaderBytes && header.compare(0, bytes.size(), bytes) == 0) {
+      // Absent, empty, or a header torn by a kill as the log was created: start it afresh.
+      if (::ftruncate(fd_, 0) != 0 || !write_all(fd_, header.data(), header.size()) || ::fsync(fd_) != 0)
+        throw io_error("write", path);
+      size_ = header.size();
+      return;
+    }
+    if (bytes.compare(0, kHeaderBytes, header) != 0) {
+      if (bytes.size() >= 8 && std::memcmp(bytes.data(), kOldMagic, 7) == 0 && bytes[7] != kMagic[7])
+        throw std::invalid_argument("checkpoint '" + path + "' is in an older format (" + bytes.substr(0, 8) +
+                                    ") this version cannot resume: remove it or run with --force");
+      throw std::invalid_argument("checkpoint '" + path + "' belongs to a different configuration; "
+                                  "remove it or run with --force");
+    }
+    // The longest prefix of whole records with correct checksums; the rest is cut off.
+    const std::size_t rec_bytes = 8 * (width + 2);
+    std::size_t pos = kHeaderBytes;
+    std::vector<double> values(width);
+    while (pos + rec_bytes <= bytes.size()) {
+      const char* p = bytes.data() + pos;
+      std::uint64_t index = 0, sum = 0;
+      std::memcpy(&index, p, 8);
+      std::memcpy(&sum, p + rec_bytes - 8, 8);
+      if (fnv1a(p, rec_bytes - 8) != sum || index >= n_points) break;
+      std::memcpy(values.data(), p + 8, 8 * width);
+      loaded_.push_back({index, values});
+      pos += rec_bytes;
+    }
+    if (pos != bytes.size() && (::ftruncate(fd_, static_cast<off_t>(pos)) != 0 || ::fsync(fd_) != 0))
+      throw io_error("repair", path);
+    size_ = pos;
+  } catch (...) {
+    ::close(fd_);
+    throw;
   }
 }
 
 CheckpointLog::~CheckpointLog() {
-  if (f_) std::fclose(f_);
+  if (fd_ >= 0) ::close(fd_);
 }
 
-std::vector<std::pair<std::uint64_t, std::vector<double>>> CheckpointLog::load(const std::string& path,
-                                                                               std::uint64_t fp,
-                                                                               std::uint64_t n_points,
-                                                                               std::uint64_t width) {
-  std::vector<std::pair<std::uint64_t, std::vector<double>>> out;
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) return out;
-  Header h{};
-  const bool header_ok = std::fread(&h, sizeof h, 1, f) == 1 && std::memcmp(h.magic, kMagic, 8) == 0;
-  if (!header_ok || h.fingerprint != fp || h.n_points != n_points || h.width != width) {
-    std::fclose(f);
-    throw std::invalid_argument("checkpoint '" + path + "' belongs to a different configuration; "
-                                "remove it or run with --force");
+void CheckpointLog::append(const std::vector<std::size_t>& indices,
+                           const std::function<const double*(std::size_t)>& values_of) {
+  const std::size_t rec_bytes = 8 * (width_ + 2);
+  std::string batch(indices.size() * rec_bytes, '\0');
+  char* p = batch.data();
+  for (std::size_t i : indices) {
+    const std::uint64_t index = i;
+    std::memcpy(p, &index, 8);
+    std::memcpy(p + 8, values_of(i), 8 * width_);
+    const std::uint64_t sum = fnv1a(p, rec_bytes - 8);
+    std::memcpy(p + rec_bytes - 8, &sum, 8);
+    p += rec_bytes;
   }
-  std::vector<double> rec(width);
-  std::uint64_t index = 0;
-  while (std::fread(&index, sizeof index, 1, f) == 1) {
-    if (std::fread(rec.data(), sizeof(double), width, f) != width) break;  // torn last record
-    if (index < n_points) out.emplace_back(index, rec);
+  if (::lseek(fd_, static_cast<off_t>(size_), SEEK_SET) < 0 || !write_all(fd_, batch.data(), batch.size()) ||
+      ::fsync(fd_) != 0) {
+    const std::runtime_error error = io_error("write", path_);
+    // Leave no partial batch behind (the next open would cut it off anyway).
+    if (::ftruncate(fd_, static_cast<off_t>(size_)) == 0) ::fsync(fd_);
+    throw error;
   }
-  std::fclose(f);
-  return out;
+  size_ += batch.size();
 }
 
-void CheckpointLog::append(std::uint64_t index, const double* values) {
-  if (std::fwrite(&index, sizeof index, 1, f_) != 1 || std::fwrite(values, sizeof(double), width_, f_) != width_)
-    throw std::runtime_error("cannot write checkpoint '" + path_ + "'");
+StopOnSignal::StopOnSignal() {
+  g_signal.store(0);
+  struct sigaction sa {};
+  sa.sa_handler = record_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;
+  ::sigaction(SIGINT, &sa, &old_int_);
+  ::sigaction(SIGTERM, &sa, &old_term_);
 }
 
-void CheckpointLog::sync() {
-  if (std::fflush(f_) != 0) throw std::runtime_error("cannot write checkpoint '" + path_ + "'");
-  ::fsync(::fileno(f_));
+StopOnSignal::~StopOnSignal() {
+  ::sigaction(SIGINT, &old_int_, nullptr);
+  ::sigaction(SIGTERM, &old_term_, nullptr);
 }
+
+int StopOnSignal::received() { return g_signal.load(); }
+
+Interrupted::Interrupted(int signal, std::size_t done, std::size_t total, const std::string& checkpoint)
+    : std::runtime_error(std::string("interrupted by ") + (signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : "a signal") +
+                         ": " + std::to_string(done) + " of " + std::to_string(total) + " points are saved in '" +
+                         checkpoint + "'"),
+      signal_(signal) {}
 
 double wall_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();

@@ -4,7 +4,7 @@
 // number of doubles). Results land in a pre-sized array indexed by i, so the output never depends
 // on the number of threads or on the order points finish. Points run in batches over an OpenMP
 // pool with dynamic scheduling; after each batch its records are appended to the checkpoint log
-// and flushed to disk, so a crash or kill -9 loses at most the running batch, and a resumed sweep
+// and made durable, so a crash or kill -9 loses at most the running batch, and a resumed sweep
 // recomputes exactly the missing points (a point's result depends only on i). Exceptions never
 // leave the parallel region: the first is kept and rethrown after the batch.
 #pragma once
@@ -14,38 +14,79 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <csignal>
 #include <cstdint>
-#include <cstdio>
 #include <exception>
+#include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace orbmaint::sweep {
 
-// FNV-1a, 64 bit: identifies the configuration a checkpoint belongs to.
+// FNV-1a, 64 bit: identifies the configuration a checkpoint belongs to, and checksums its records.
 std::uint64_t fingerprint(const std::string& text);
+std::uint64_t fnv1a(const void* data, std::size_t size, std::uint64_t h = 1469598103934665603ull);
 
-// Append-only file of (index, values[k]) records after a header naming the configuration.
+// Append-only file of checksummed records after a header naming the configuration.
+//
+// Layout (native byte order, every field 8 bytes): header = magic "ORBMCKP2", fingerprint,
+// n_points, width, FNV-1a of those 32 bytes; then records = index, values[width], FNV-1a of the
+// index and values. A record is valid only whole and with its checksum, so the log on disk is read
+// as its longest valid prefix: whatever follows (a batch torn by a kill or a full disk, garbage) is
+// cut off with ftruncate when the log is opened, before anything is appended. Each batch is
+// appended with a single write() of bytes built in memory, then fsync'd.
 class CheckpointLog {
  public:
-  // Opens (or creates) the log for appending; existing records are returned by `load` first.
+  struct Record {
+    std::uint64_t index;
+    std::vector<double> values;
+  };
+  // Opens the log at `path` for appending, creating it if absent. An existing log is read
+  // (records()) and its invalid tail removed; std::invalid_argument if it belongs to another
+  // configuration or grid or is in another format; std::runtime_error if it cannot be read or written.
   CheckpointLog(const std::string& path, std::uint64_t fingerprint, std::uint64_t n_points, std::uint64_t width);
   ~CheckpointLog();
   CheckpointLog(const CheckpointLog&) = delete;
   CheckpointLog& operator=(const CheckpointLog&) = delete;
 
-  // Reads the complete records of an existing log (a torn last record is dropped). Throws
-  // std::invalid_argument if the log belongs to another configuration or grid.
-  static std::vector<std::pair<std::uint64_t, std::vector<double>>> load(const std::string& path,
-                                                                          std::uint64_t fingerprint,
-                                                                          std::uint64_t n_points, std::uint64_t width);
-  void append(std::uint64_t index, const double* values);
-  void sync();  // fflush + fsync: the batch is on disk
+  // The valid records that were in the log when it was opened, in file order. Their values are
+  // what was written, checksum-verified; whether they make sense is for the caller to judge.
+  const std::vector<Record>& records() const { return loaded_; }
+  // Appends one record per index, values_of(index) pointing at `width` doubles, in one write,
+  // and fsyncs. On failure the log is cut back to its last complete batch and runtime_error thrown.
+  void append(const std::vector<std::size_t>& indices, const std::function<const double*(std::size_t)>& values_of);
 
  private:
-  std::FILE* f_ = nullptr;
-  std::uint64_t width_;
+  int fd_ = -1;
+  std::uint64_t width_, size_ = 0;  // size_: bytes of header and complete records on disk
   std::string path_;
+  std::vector<Record> loaded_;
+};
+
+// While a StopOnSignal lives, SIGINT and SIGTERM do not end the process: the first is recorded
+// (and the default action put back, so a second one ends the process at once) and sweep::run
+// stops after the batch in flight, whose records are then in the checkpoint.
+class StopOnSignal {
+ public:
+  StopOnSignal();
+  ~StopOnSignal();
+  StopOnSignal(const StopOnSignal&) = delete;
+  StopOnSignal& operator=(const StopOnSignal&) = delete;
+  static int received();  // the signal number, 0 if none
+
+ private:
+  struct sigaction old_int_{}, old_term_{};
+};
+
+// A sweep stopped by a signal; what() says how much is saved where. Exit status 128 + signal.
+class Interrupted : public std::runtime_error {
+ public:
+  Interrupted(int signal, std::size_t done, std::size_t total, const std::string& checkpoint);
+  int signal() const { return signal_; }
+
+ private:
+  int signal_;
 };
 
 // Progress on stderr (bar, rate, ETA) when it is a terminal and not silenced; redrawn at most
@@ -66,15 +107,18 @@ double wall_seconds();
 
 // Runs compute(i) for every i with done[i] == 0, in ascending batches, writing results[i] and
 // calling after_batch(indices) once per batch (from the calling thread). on_point(k), with k the
-// points finished so far in this call, runs on thread 0 only (for a progress display).
+// points finished so far in this call, runs on thread 0 only (for a progress display). Returns
+// false if a StopOnSignal recorded a signal (the batch in flight is finished first), true when
+// every point is done.
 template <std::size_t K, class Compute, class AfterBatch, class OnPoint>
-void run(std::vector<std::array<double, K>>& results, std::vector<char>& done, Compute&& compute, int threads,
+bool run(std::vector<std::array<double, K>>& results, std::vector<char>& done, Compute&& compute, int threads,
          std::size_t batch_size, AfterBatch&& after_batch, OnPoint&& on_point) {
   std::vector<std::size_t> todo;
   for (std::size_t i = 0; i < done.size(); ++i)
     if (!done[i]) todo.push_back(i);
   std::atomic<std::size_t> finished_points{0};
   for (std::size_t b = 0; b < todo.size(); b += batch_size) {
+    if (StopOnSignal::received()) return false;
     const std::size_t e = std::min(todo.size(), b + batch_size);
     std::exception_ptr error;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
@@ -93,12 +137,13 @@ void run(std::vector<std::array<double, K>>& results, std::vector<char>& done, C
     for (std::size_t i : finished) done[i] = 1;
     after_batch(finished);
   }
+  return !StopOnSignal::received();
 }
 
 template <std::size_t K, class Compute, class AfterBatch>
-void run(std::vector<std::array<double, K>>& results, std::vector<char>& done, Compute&& compute, int threads,
+bool run(std::vector<std::array<double, K>>& results, std::vector<char>& done, Compute&& compute, int threads,
          std::size_t batch_size, AfterBatch&& after_batch) {
-  run<K>(results, done, compute, threads, batch_size, after_batch, [](std::size_t) {});
+  return run<K>(results, done, compute, threads, batch_size, after_batch, [](std::size_t) {});
 }
 
 }  // namespace orbmaint::sweep

@@ -246,9 +246,9 @@ std::size_t nominal_separation(const GeoStudySpec& g) {
   return nominal;
 }
 
-void write_geo_h5(const std::string& path, const GeoStudySpec& g, const GeoResults& res, const GeoSelection& sel,
-                  const GeoHistory& best, const GeoHistory& target) {
-  h5::File f = h5::File::create(path);
+std::string encode_geo_h5(const GeoStudySpec& g, const GeoResults& res, const GeoSelection& sel, const GeoHistory& best,
+                         const GeoHistory& target) {
+  h5::File f = h5::File::create_in_memory();
   f.add_dimension("start", g.start_s.size());
   f.add_dimension("separation", g.separation_h.size());
   f.add_dimension("split", g.ratio.size());
@@ -305,7 +305,7 @@ void write_geo_h5(const std::string& path, const GeoStudySpec& g, const GeoResul
   if (g.has_target) f.set_attribute("/", "target_longitude_deg", g.target_lon_deg);
   f.set_attribute("/", "orbmaint_version", kVersion);
   f.set_attribute("/", "config_json", g.resolved.dump());
-  f.flush();
+  return f.image();
 }
 
 json geo_summary(const GeoStudySpec& g, const GeoResults& res, const GeoSelection& sel) {

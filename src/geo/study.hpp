@@ -54,10 +54,10 @@ struct GeoHistory {
 };
 GeoHistory history(const GeoStudySpec& spec, std::size_t start, double separation_h, double ratio);
 
-// The HDF5 file; `best` and `target` are the histories of the first start's selections at the
-// nominal separation (target empty without a target longitude).
-void write_geo_h5(const std::string& path, const GeoStudySpec& spec, const GeoResults& res, const GeoSelection& sel,
-                  const GeoHistory& best, const GeoHistory& target);
+// The HDF5 file, as bytes; `best` and `target` are the histories of the first start's selections at
+// the nominal separation (target empty without a target longitude).
+std::string encode_geo_h5(const GeoStudySpec& spec, const GeoResults& res, const GeoSelection& sel,
+                          const GeoHistory& best, const GeoHistory& target);
 // Index of the separation closest to the nominal one.
 std::size_t nominal_separation(const GeoStudySpec& spec);
 nlohmann::json geo_summary(const GeoStudySpec& spec, const GeoResults& res, const GeoSelection& sel);

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <set>
 #include <stdexcept>
 
@@ -10,6 +11,7 @@
 #include <unistd.h>
 
 #include "h5file.hpp"
+#include "output_file.hpp"
 #include "json_values.hpp"
 #include "leo/cvode_sliding.hpp"
 #include "orbmaint/version.hpp"
@@ -229,8 +231,8 @@ PointRecord compute_point(const CatalogueSpec& spec, std::size_t config, std::si
   return rec;
 }
 
-void write_catalogue(const std::string& path, const CatalogueSpec& spec, const std::vector<PointRecord>& results) {
-  h5::File f = h5::File::create(path);
+std::string encode_catalogue(const CatalogueSpec& spec, const std::vector<PointRecord>& results) {
+  h5::File f = h5::File::create_in_memory();
   const std::size_t nc = spec.n_config(), nb = spec.n_band();
   f.add_dimension("config", nc);
   f.add_dimension("band", nb);
@@ -281,58 +283,75 @@ void write_catalogue(const std::string& path, const CatalogueSpec& spec, const s
                                                                              : 1.0 / spec.options.steps_per_orbit);
   f.set_attribute("/", "orbmaint_version", kVersion);
   f.set_attribute("/", "config_json", spec.resolved.dump());
-  f.flush();
+  return f.image();
 }
 
-void build_catalogue(const CatalogueSpec& spec, const BuildOptions& opt) {
+bool plausible_point(const PointRecord& q) {
+  const auto whole = [](double v) { return std::isfinite(v) && v >= 0.0 && v == std::floor(v) && v < 2e9; };
+  if (!whole(q[kStatus]) || q[kStatus] > static_cast<double>(kDecayed) || !whole(q[kBurns]) || !whole(q[kSlides])) return false;
+  for (PointField f : {kActband, kRmin, kRmax, kFuel, kFktFuel, kThrustTime})
+    if (!std::isfinite(q[f])) return false;
+  return !std::isinf(q[kErrEst]);  // NaN when no error estimate was asked for
+}
+
+std::vector<PointRecord> build_catalogue(const CatalogueSpec& spec, const BuildOptions& opt) {
   const std::string checkpoint = opt.out + ".checkpoint";
-  const std::string tmp = opt.out + ".tmp";
-  if (::access(opt.out.c_str(), F_OK) == 0 && !opt.force && !opt.resume)
-    throw InvalidInput("out", "'" + opt.out + "' exists: use --force to replace it");
-  if (::access(checkpoint.c_str(), F_OK) == 0 && !opt.resume && !opt.force)
+  // Checked and locked before any work; the checkpoint is ours to keep or remove only under the lock.
+  io::OutputFiles outputs({{"out", opt.out, {checkpoint}}}, opt.inputs);
+  const bool have_checkpoint = ::access(checkpoint.c_str(), F_OK) == 0;
+  if (outputs.exists(0) && !opt.force && !(opt.resume && have_checkpoint))
+    throw InvalidInput("out", "'" + opt.out + "' exists" +
+                                  (opt.resume ? " and there is no checkpoint '" + checkpoint + "' to resume" : "") +
+                                  ": use --force to replace it");
+  if (have_checkpoint && !opt.resume && !opt.force)
     throw InvalidInput("out", "a checkpoint '" + checkpoint + "' exists: use --resume to continue it or --force");
-  if (opt.force && !opt.resume) std::remove(checkpoint.c_str());
+  if (have_checkpoint && opt.force && !opt.resume) {
+    if (std::remove(checkpoint.c_str()) != 0) throw std::runtime_error("cannot remove '" + checkpoint + "'");
+  }
 
   const std::size_t n = spec.n_config() * spec.n_band();
   const std::string config_text = spec.resolved.dump();
   const std::uint64_t fp = sweep::fingerprint(config_text + "|" + kVersion);
   std::vector<PointRecord> results(n);
   std::vector<char> done(n, 0);
-  if (opt.resume) {
-    std::vector<std::pair<std::uint64_t, std::vector<double>>> prior;
-    try {
-      prior = sweep::CheckpointLog::load(checkpoint, fp, n, kPointFields);
-    } catch (const std::invalid_argument& e) {
-      throw InvalidInput("resume", e.what());
-    }
-    for (const auto& [i, v] : prior) {
-      std::copy(v.begin(), v.end(), results[i].begin());
-      done[i] = 1;
-    }
+  std::unique_ptr<sweep::CheckpointLog> log;
+  try {
+    log = std::make_unique<sweep::CheckpointLog>(checkpoint, fp, n, kPointFields);
+  } catch (const std::invalid_argument& e) {
+    throw InvalidInput("resume", e.what());
+  }
+  io::sync_directory(io::directory_of(checkpoint));
+  // A record that passed its checksum but does not hold a point's values is recomputed, never used.
+  for (const sweep::CheckpointLog::Record& r : log->records()) {
+    PointRecord q;
+    std::copy(r.values.begin(), r.values.end(), q.begin());
+    if (!plausible_point(q)) continue;
+    results[r.index] = q;
+    done[r.index] = 1;
   }
   std::size_t n_done = 0;
   for (char d : done) n_done += d;
 
-  sweep::CheckpointLog log(checkpoint, fp, n, kPointFields);
+  sweep::StopOnSignal stop_on_signal;
   sweep::Progress progress(n, n_done, !opt.quiet);
   const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
   const std::size_t nb = spec.n_band();
-  sweep::run<kPointFields>(
+  const bool complete = sweep::run<kPointFields>(
       results, done, [&](std::size_t i) { return compute_point(spec, i / nb, i % nb); }, threads, opt.batch,
       [&](const std::vector<std::size_t>& finished) {
-        for (std::size_t i : finished) log.append(i, results[i].data());
-        log.sync();
+        log->append(finished, [&](std::size_t i) { return results[i].data(); });
         n_done += finished.size();
         progress.update(n_done);
       },
       [&, start = n_done](std::size_t k) { progress.update(start + k); });
   progress.finish();
-  write_catalogue(tmp, spec, results);
-  if (std::rename(tmp.c_str(), opt.out.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot rename '" + tmp + "' to '" + opt.out + "'");
-  }
+  if (!complete) throw sweep::Interrupted(sweep::StopOnSignal::received(), n_done, n, checkpoint);
+  outputs.write(0, encode_catalogue(spec, results));
+  outputs.commit();
+  log.reset();
   std::remove(checkpoint.c_str());
+  io::sync_directory(io::directory_of(checkpoint));
+  return results;
 }
 
 Catalogue Catalogue::load(const std::string& path) {

@@ -64,16 +64,24 @@ PointRecord compute_point(const CatalogueSpec& spec, std::size_t config, std::si
 
 struct BuildOptions {
   std::string out;
+  std::vector<std::string> inputs;  // files the run reads: never to be written over
   int threads = 0;  // 0: all cores
   bool resume = false, force = false, quiet = false;
   std::size_t batch = 1000;  // points per checkpoint: each costs an fsync and a barrier (~15 ms)
 };
 
-// Computes the whole catalogue (resuming from a checkpoint if asked) and writes it atomically.
-void build_catalogue(const CatalogueSpec& spec, const BuildOptions& opt);
+// Computes the whole catalogue and writes it to opt.out (output_file.hpp: checked and locked
+// first, appearing only when complete). Progress goes to OUT.checkpoint after every batch; with
+// `resume` its valid records are used and only the rest computed. SIGINT/SIGTERM stop it after the
+// batch in flight with sweep::Interrupted, the checkpoint kept. Returns the points.
+std::vector<PointRecord> build_catalogue(const CatalogueSpec& spec, const BuildOptions& opt);
 
-// Writes a finished catalogue (results indexed config * n_band + band) to `path`.
-void write_catalogue(const std::string& path, const CatalogueSpec& spec, const std::vector<PointRecord>& results);
+// The HDF5 file of a finished catalogue (results indexed config * n_band + band), as bytes.
+std::string encode_catalogue(const CatalogueSpec& spec, const std::vector<PointRecord>& results);
+
+// Whether a record read back (from a checkpoint) can be a computed point: status one of the four,
+// counts whole and non-negative, radii, fuel and times finite. Anything else is recomputed.
+bool plausible_point(const PointRecord& q);
 
 // A catalogue read back into memory.
 struct Catalogue {
