@@ -2,7 +2,7 @@
 # Installs the Debian 12 packages orbmaint builds and tests with. Idempotent: does nothing when
 # they are all present. Needs root (or sudo) only when something is missing.
 set -euo pipefail
-packages=(build-essential cmake gfortran hyperfine libeigen3-dev libsundials-dev libhdf5-dev libcli11-dev nlohmann-json3-dev catch2
+packages=(build-essential cmake gfortran hyperfine libeigen3-dev libsundials-dev libhdf5-dev libcli11-dev nlohmann-json3-dev catch2 strace
           python3-h5py python3-xarray python3-h5netcdf python3-matplotlib)
 missing=()
 for p in "${packages[@]}"; do

@@ -1,0 +1,352 @@
+#!/usr/bin/python3
+"""tests/test_data_safety.py: what orbmaint's output files survive.
+
+- kill -9 at chosen points (strace's fault injection delivers SIGKILL at the N-th write system
+  call: before the checkpoint header, between checkpoint batches, before the output file), then
+  --resume, killed again, resumed: every dataset equals an uninterrupted run's;
+- checkpoints damaged by hand (a record torn in the middle, garbage after the last record, a
+  flipped byte, records whose checksum is right but whose values are impossible, an older format):
+  the tail is cut off before appending, impossible values are recomputed, never used;
+- a full disk (a small tmpfs) while writing the output and while appending to the checkpoint:
+  exit 1, one line, no temporary left, and the kept checkpoint resumes to the uninterrupted file;
+- SIGINT/SIGTERM during a catalogue: the batch in flight is finished and saved, one line says how
+  to continue, exit 130/143, and that command completes the file;
+- outputs checked before any work: a directory, an empty path, an input file, two outputs that are
+  one file, an output held by another process (the lock), --resume without a checkpoint over an
+  existing file: exit 2, one line, nothing created or changed.
+
+The reference values are those of the same binary run without interruption; the property tested is
+that interruptions and damage never change them.
+
+Usage: test_data_safety.py ORBMAINT_BINARY SOURCE_DIR
+"""
+import fcntl
+import json
+import os
+import shlex
+import shutil
+import signal
+import struct
+import subprocess
+import sys
+import tempfile
+import time
+
+import h5py
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import check, finish  # noqa: E402
+
+BIN, SRC = sys.argv[1], sys.argv[2]
+STRACE = shutil.which("strace")
+
+HEADER = 40          # checkpoint header: magic, fingerprint, n_points, width, checksum
+WIDTH = 10           # doubles per catalogue point
+RECORD = 8 * (WIDTH + 2)
+
+
+def run(*args, strace_inject=None, cwd=None):
+    cmd = [BIN, *args]
+    if strace_inject:
+        cmd = [STRACE, "-f", "-o", "/dev/null", "-e", "trace=write", "-e", "inject=write:" + strace_inject, *cmd]
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=300, cwd=cwd)
+
+
+def datasets(path):
+    out = {}
+    with h5py.File(path, "r") as f:
+        f.visititems(lambda k, v: out.__setitem__(k, v[()]) if isinstance(v, h5py.Dataset) else None)
+    return out
+
+
+def same_datasets(a, b):
+    da, db = datasets(a), datasets(b)
+    if da.keys() != db.keys():
+        return False
+    for k in da:
+        x, y = da[k], db[k]
+        if x.dtype != y.dtype or x.shape != y.shape:
+            return False
+        if x.dtype == np.float64:
+            x, y = x.view(np.uint64), y.view(np.uint64)  # bit for bit, NaN included
+        if not np.array_equal(x, y):
+            return False
+    return True
+
+
+def fnv1a(data, h=1469598103934665603):
+    for b in data:
+        h = ((h ^ b) * 1099511628211) & 0xFFFFFFFFFFFFFFFF
+    return h
+
+
+def record(index, values):
+    body = struct.pack("<Q", index) + struct.pack(f"<{WIDTH}d", *values)
+    return body + struct.pack("<Q", fnv1a(body))
+
+
+def leftovers(out):
+    return [p for p in (out + ".tmp", out + ".lock") if os.path.exists(p)]
+
+
+tmp = tempfile.mkdtemp()
+cfg = json.load(open(os.path.join(SRC, "tests", "data", "small-catalogue.json")))
+cfg["grid"] = {"td": [75, 100], "b_kg_m2": [150], "isp_s": [500, 1000]}  # 4 configurations x 9 bands
+cfg["orbits"] = 10.0
+few = os.path.join(tmp, "few.json")
+json.dump(cfg, open(few, "w"))
+N = 36
+ref = os.path.join(tmp, "ref.h5")
+p = run("catalogue", "--config", few, "--out", ref, "--quiet")
+check(p.returncode == 0, f"reference run: {p.stderr}")
+# A longer run (108 points, 50 orbits) for a signal sent from outside and a checkpoint filling a disk.
+slow = dict(cfg)
+slow["grid"] = {"td": [75, 100, 250], "b_kg_m2": [150, 300], "isp_s": [500, 1000]}
+slow["orbits"] = 50.0
+slow["tol"] = 1e-12
+slow_json = os.path.join(tmp, "slow.json")
+json.dump(slow, open(slow_json, "w"))
+N_SLOW = 108
+slow_ref = os.path.join(tmp, "slow-ref.h5")
+p = run("catalogue", "--config", slow_json, "--out", slow_ref, "--quiet")
+check(p.returncode == 0, f"slow reference: {p.stderr}")
+geo_json = os.path.join(tmp, "geo.json")
+shutil.copy(os.path.join(SRC, "configs", "chouw-2013-run-a.json"), geo_json)
+sim_json = os.path.join(tmp, "sim.json")
+shutil.copy(os.path.join(SRC, "configs", "sample-234.json"), sim_json)
+
+
+def catalogue(out, *extra, **kw):
+    # Batches of 5 points: write 1 is the checkpoint header, writes 2..9 the 8 batches, 10 the output.
+    return run("catalogue", "--config", few, "--out", out, "--quiet", "--threads", "2", "--checkpoint-every", "5",
+               *extra, **kw)
+
+
+def resumed_equals_reference(out, what):
+    p = catalogue(out, "--resume")
+    check(p.returncode == 0, f"{what}: final resume exit {p.returncode}: {p.stderr!r}")
+    check(os.path.exists(out) and same_datasets(ref, out), f"{what}: datasets identical to an uninterrupted run")
+    check(not os.path.exists(out + ".checkpoint") and not leftovers(out), f"{what}: only the output remains")
+
+
+# --- kill -9 at chosen writes, resumed, killed again, resumed ------------------------------------------
+if STRACE is None:
+    check(False, "strace is required (scripts/install-deps.sh installs it)")
+else:
+    # (On a resume the count restarts: write 1 is its first batch, and the output follows the last.)
+    for kills in ([3, 6], [1, 2], [10], [5, 3, 2], [4, 7], [2, 2, 2]):
+        out = os.path.join(tmp, "kill-" + "-".join(map(str, kills)) + ".h5")
+        for k, when in enumerate(kills):
+            p = catalogue(out, *(["--resume"] if k else []), strace_inject=f"signal=SIGKILL:when={when}")
+            check(p.returncode in (-9, 137), f"kill at write {when}: killed ({p.returncode})")
+            check(not os.path.exists(out), f"kill at write {when}: no output file yet")
+            size = os.path.getsize(out + ".checkpoint")
+            check(size == 0 or (size - HEADER) % RECORD == 0, f"kill at write {when}: whole records ({size} bytes)")
+        resumed_equals_reference(out, f"kills at writes {kills}")
+
+    # A complete checkpoint (killed just before the output file was written) to damage by hand.
+    full_out = os.path.join(tmp, "full.h5")
+    p = catalogue(full_out, strace_inject="signal=SIGKILL:when=10")
+    full = open(full_out + ".checkpoint", "rb").read()
+    check(len(full) == HEADER + N * RECORD, f"complete checkpoint {len(full)} bytes")
+
+    def damaged(name, data, valid_records, when=2):
+        out = os.path.join(tmp, name + ".h5")
+        open(out + ".checkpoint", "wb").write(data)
+        # Resume, killed after its first batch: the damaged tail must have been cut off before it.
+        p = catalogue(out, "--resume", strace_inject=f"signal=SIGKILL:when={when}")
+        size = os.path.getsize(out + ".checkpoint")
+        check(p.returncode in (-9, 137) and size == HEADER + (valid_records + 5) * RECORD,
+              f"{name}: tail cut off, one batch appended ({size} bytes, {p.returncode})")
+        resumed_equals_reference(out, name)
+
+    damaged("torn-mid-record", full[: HEADER + 7 * RECORD + RECORD // 2], 7)
+    damaged("torn-in-index", full[: HEADER + 3 * RECORD + 5], 3)
+    damaged("garbage-tail", full[: HEADER + 10 * RECORD] + b"\0" * 50 + bytes(range(200)), 10)
+    flipped = bytearray(full)
+    flipped[HEADER + 4 * RECORD + 30] ^= 0x01
+    damaged("flipped-byte", bytes(flipped[: HEADER + 12 * RECORD]), 4)
+    damaged("index-out-of-range", full[: HEADER + 6 * RECORD] + record(N + 3, [0.0] * WIDTH), 6)
+    damaged("torn-header", full[:21], 0, when=3)  # the header is written again first
+
+    # Checksums right, values impossible: a status 49 (which once indexed past an array), half a
+    # burn, an infinite band, a negative slide count. Each point is recomputed, not used.
+    good = [struct.unpack(f"<{WIDTH}d", full[HEADER + i * RECORD + 8: HEADER + i * RECORD + 8 + 8 * WIDTH])
+            for i in range(N)]
+    idx = [struct.unpack("<Q", full[HEADER + i * RECORD: HEADER + i * RECORD + 8])[0] for i in range(N)]
+    bad = []
+    for field, value in ((9, 49.0), (5, 2.5), (0, float("inf")), (6, -1.0), (9, float("nan"))):
+        v = list(good[len(bad)])
+        v[field] = value
+        bad.append(record(idx[len(bad)], v))
+    out = os.path.join(tmp, "implausible.h5")
+    open(out + ".checkpoint", "wb").write(full[:HEADER] + b"".join(bad))
+    p = catalogue(out, "--resume")
+    check(p.returncode == 0, f"implausible records: exit {p.returncode}: {p.stderr!r}")
+    check(os.path.exists(out) and same_datasets(ref, out), "implausible records recomputed: identical datasets")
+
+    # A checkpoint of the first format is refused with a clear line, and left as it is.
+    out = os.path.join(tmp, "old.h5")
+    old = b"ORBMCKP1" + bytes(24) + bytes(88 * 3)
+    open(out + ".checkpoint", "wb").write(old)
+    p = catalogue(out, "--resume")
+    check(p.returncode == 2 and p.stderr.count("\n") == 1 and "older format" in p.stderr and "--force" in p.stderr,
+          f"old checkpoint refused: {p.returncode} {p.stderr!r}")
+    check(open(out + ".checkpoint", "rb").read() == old and not os.path.exists(out) and not leftovers(out),
+          "old checkpoint untouched, nothing written")
+    p = catalogue(out, "--force")
+    check(p.returncode == 0 and same_datasets(ref, out), "--force replaces an old checkpoint")
+
+# --- a full disk --------------------------------------------------------------------------------------
+mnt = os.path.join(tmp, "mnt")
+os.mkdir(mnt)
+mounted = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=300k", "tmpfs", mnt], capture_output=True).returncode == 0
+if not mounted:
+    print("SKIP: full-disk cases need `mount -t tmpfs` (root); not permitted here")
+else:
+    try:
+        filler = os.path.join(mnt, "filler")
+
+        def fill(leave_bytes):
+            """Fills the tmpfs, then frees `leave_bytes` (whole pages)."""
+            fd = os.open(filler, os.O_WRONLY | os.O_CREAT | os.O_TRUNC)
+            try:
+                while os.write(fd, b"\0" * 4096) > 0:
+                    pass
+            except OSError:
+                pass
+            os.close(fd)
+            size = os.path.getsize(filler)
+            os.truncate(filler, max(0, size - leave_bytes))
+
+        # (a) space for the checkpoint (one 4 KiB page) but not for the output (six).
+        out = os.path.join(mnt, "cat.h5")
+        fill(3 * 4096)
+        p = catalogue(out)
+        check(p.returncode == 1 and p.stderr.count("\n") == 1 and "No space left" in p.stderr,
+              f"full disk at the output: exit 1, one line: {p.returncode} {p.stderr!r}")
+        check(not os.path.exists(out) and not leftovers(out), "full disk at the output: no output, no .tmp, no .lock")
+        check(os.path.getsize(out + ".checkpoint") == HEADER + N * RECORD, "full disk at the output: checkpoint complete")
+        elsewhere = os.path.join(tmp, "elsewhere.h5")
+        shutil.copy(out + ".checkpoint", elsewhere + ".checkpoint")
+        resumed_equals_reference(elsewhere, "full disk at the output, resumed elsewhere")
+        os.remove(filler)
+        resumed_equals_reference(out, "full disk at the output, resumed with space")
+        os.remove(out)
+
+        # (b) the checkpoint itself fills the disk: one page holds the header and 42 records, so the
+        # ninth batch of 5 of the 108-point run does not fit.
+        out = os.path.join(mnt, "slow.h5")
+        fill(4096)
+        p = run("catalogue", "--config", slow_json, "--out", out, "--quiet", "--checkpoint-every", "5")
+        size = os.path.getsize(out + ".checkpoint") if os.path.exists(out + ".checkpoint") else -1
+        check(p.returncode == 1 and p.stderr.count("\n") == 1 and "checkpoint" in p.stderr and "No space" in p.stderr,
+              f"full disk at the checkpoint: exit 1, one line: {p.returncode} {p.stderr!r}")
+        check(size >= HEADER and (size - HEADER) % (5 * RECORD) == 0, f"full disk at the checkpoint: whole batches ({size})")
+        check(not os.path.exists(out) and not leftovers(out), "full disk at the checkpoint: nothing else left")
+        os.remove(filler)
+        p = run("catalogue", "--config", slow_json, "--out", out, "--quiet", "--resume")
+        check(p.returncode == 0 and same_datasets(slow_ref, out) and not os.path.exists(out + ".checkpoint"),
+              f"full disk at the checkpoint, resumed with space: identical datasets {p.stderr!r}")
+        os.remove(out)
+
+        # (c) geo on a full disk.
+        geo_out = os.path.join(mnt, "geo.h5")
+        fill(0)
+        p = run("geo", "--config", geo_json, "--out", geo_out)
+        check(p.returncode == 1 and p.stderr.count("\n") == 1 and "No space left" in p.stderr,
+              f"geo on a full disk: exit 1, one line: {p.returncode} {p.stderr!r}")
+        check(not os.path.exists(geo_out) and not leftovers(geo_out), "geo on a full disk: no output, no .tmp, no .lock")
+        os.remove(filler)
+    finally:
+        subprocess.run(["umount", mnt])
+
+# --- SIGINT / SIGTERM ------------------------------------------------------------------------------------
+# Deterministic: the signal arrives as the 4th write (the third batch) starts.
+for sig, status in (("SIGINT", 130), ("SIGTERM", 143)):
+    out = os.path.join(tmp, f"{sig}.h5")
+    if STRACE is None:
+        break
+    p = catalogue(out, strace_inject=f"signal={sig}:when=4")
+    check(p.returncode == status, f"{sig}: exit {p.returncode}, expected {status}")
+    check(p.stderr.count("\n") == 1 and f"interrupted by {sig}: 15 of 36 points are saved" in p.stderr,
+          f"{sig}: one line saying what is saved: {p.stderr!r}")
+    check(os.path.getsize(out + ".checkpoint") == HEADER + 15 * RECORD, f"{sig}: the batch in flight is saved")
+    check(not os.path.exists(out) and not leftovers(out), f"{sig}: no output, no .tmp, no .lock")
+    hint = p.stderr.split("to continue, run: ", 1)[-1].strip()
+    check(hint.endswith("--resume"), f"{sig}: the hint reruns with --resume: {hint!r}")
+    q = subprocess.run(shlex.split(hint), capture_output=True, text=True, timeout=300)
+    check(q.returncode == 0 and same_datasets(ref, out), f"{sig}: the printed command completes the file")
+
+# A real SIGINT, sent by another process to a running catalogue, and a second orbmaint on the same
+# --out refused while the first runs.
+out = os.path.join(tmp, "sigint.h5")
+args = ["catalogue", "--config", slow_json, "--out", out, "--quiet", "--threads", "1", "--checkpoint-every", "1"]
+proc = subprocess.Popen([BIN, *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+deadline = time.time() + 120
+while time.time() < deadline and proc.poll() is None and (
+        not os.path.exists(out + ".checkpoint") or os.path.getsize(out + ".checkpoint") < HEADER + 2 * RECORD):
+    time.sleep(0.005)
+proc.send_signal(signal.SIGSTOP)  # held mid-run (and holding its lock) while the second one tries
+second = run(*args)
+check(second.returncode == 2 and second.stderr.count("\n") == 1 and "another orbmaint process" in second.stderr,
+      f"a second orbmaint on the same --out is refused: {second.returncode} {second.stderr!r}")
+proc.send_signal(signal.SIGINT)
+proc.send_signal(signal.SIGCONT)
+_, err = proc.communicate(timeout=120)
+check(proc.returncode == 130 and err.count("\n") == 1 and "to continue, run: " in err,
+      f"SIGINT: exit {proc.returncode}, {err!r}")
+size = os.path.getsize(out + ".checkpoint")
+check((size - HEADER) % RECORD == 0 and size < HEADER + N_SLOW * RECORD, f"SIGINT: checkpoint of whole records ({size})")
+check(not os.path.exists(out) and not leftovers(out), "SIGINT: no output, no .tmp, no .lock")
+p = run(*args, "--resume")
+check(p.returncode == 0 and same_datasets(slow_ref, out), "SIGINT, then --resume: identical to an uninterrupted run")
+
+# --- outputs checked before any work ---------------------------------------------------------------------
+def refused(args, what, expect):
+    before = sorted(os.listdir(tmp))
+    stamps = {f: os.path.getmtime(os.path.join(tmp, f)) for f in before}
+    p = run(*args)
+    check(p.returncode == 2 and p.stderr.count("\n") == 1 and expect in p.stderr,
+          f"{what}: exit {p.returncode}, {p.stderr!r}")
+    after = sorted(os.listdir(tmp))
+    check(after == before and all(os.path.getmtime(os.path.join(tmp, f)) == stamps[f] for f in after),
+          f"{what}: nothing created or changed")
+
+
+adir = os.path.join(tmp, "adir")
+os.mkdir(adir)
+ok_csv = os.path.join(tmp, "ok.csv")
+refused(["catalogue", "--config", few, "--out", adir], "catalogue --out a directory", "is a directory")
+refused(["catalogue", "--config", few, "--out", ""], "catalogue --out ''", "must name a file")
+refused(["catalogue", "--config", few, "--out", few, "--force"], "catalogue --out its own config", "is an input")
+refused(["catalogue", "--config", few, "--out", os.path.join(tmp, "nodir", "x.h5")], "catalogue --out in no directory",
+        "does not exist or is not writable")
+refused(["catalogue", "--config", few, "--out", ref, "--resume"], "--resume without a checkpoint over an existing file",
+        "no checkpoint")
+refused(["geo", "--config", geo_json, "--out", adir], "geo --out a directory", "is a directory")
+refused(["geo", "--config", geo_json, "--out", geo_json, "--force"], "geo --out its own config", "is an input")
+refused(["simulate", "--orbits", "1", "--series", ok_csv, "--arcs", adir], "simulate --arcs a directory",
+        "is a directory")
+refused(["simulate", "--orbits", "1", "--series", ok_csv, "--arcs", ok_csv], "simulate --series and --arcs one file",
+        "another output")
+refused(["simulate", "--config", sim_json, "--series", sim_json], "simulate --series its own --config", "is an input")
+lock = open(ref + ".lock", "w")
+fcntl.flock(lock, fcntl.LOCK_EX)
+before = os.path.getmtime(ref)
+p = run("catalogue", "--config", few, "--out", ref, "--force", "--quiet")
+check(p.returncode == 2 and p.stderr.count("\n") == 1 and "another orbmaint process" in p.stderr,
+      f"a held lock refuses: {p.returncode} {p.stderr!r}")
+check(os.path.getmtime(ref) == before and not os.path.exists(ref + ".checkpoint"), "a held lock: nothing written")
+fcntl.flock(lock, fcntl.LOCK_UN)
+lock.close()
+os.remove(ref + ".lock")
+
+# simulate's two outputs appear together, fsync'd and renamed, nothing left beside them.
+arcs_csv = os.path.join(tmp, "arcs.csv")
+p = run("simulate", "--orbits", "2", "--series", ok_csv, "--arcs", arcs_csv)
+check(p.returncode == 0 and os.path.exists(ok_csv) and os.path.exists(arcs_csv), f"series and arcs written: {p.stderr}")
+check(not leftovers(ok_csv) and not leftovers(arcs_csv), "no .tmp or .lock beside the CSV files")
+
+finish()
