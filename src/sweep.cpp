@@ -106,9 +106,9 @@ CheckpointLog::CheckpointLog(const std::string& path, std::uint64_t fp, std::uin
     if (bytes.compare(0, kHeaderBytes, header) != 0) {
       if (bytes.size() >= 8 && std::memcmp(bytes.data(), kOldMagic, 7) == 0 && bytes[7] != kMagic[7])
         throw std::invalid_argument("checkpoint '" + path + "' is in an older format (" + bytes.substr(0, 8) +
-                                    ") this version cannot resume: remove it or run with --force");
+                                    ") this version cannot resume: remove it, or run with --force instead of --resume");
       throw std::invalid_argument("checkpoint '" + path + "' belongs to a different configuration; "
-                                  "remove it or run with --force");
+                                  "remove it, or run with --force instead of --resume");
     }
     // The longest prefix of whole records with correct checksums; the rest is cut off.
     const std::size_t rec_bytes = 8 * (width + 2);
@@ -173,6 +173,7 @@ StopOnSignal::StopOnSignal() {
 StopOnSignal::~StopOnSignal() {
   ::sigaction(SIGINT, &old_int_, nullptr);
   ::sigaction(SIGTERM, &old_term_, nullptr);
+  g_signal.store(0);  // no later sweep may see this one's signal
 }
 
 int StopOnSignal::received() { return g_signal.load(); }
