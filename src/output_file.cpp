@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <climits>
 #include <cstdlib>
 #include <cstring>
@@ -36,6 +37,27 @@ std::string canonical(const std::string& path) {
 }
 
 bool same_inode(const struct stat& a, const struct stat& b) { return a.st_dev == b.st_dev && a.st_ino == b.st_ino; }
+
+// What a SIGINT or SIGTERM that ends the process removes first (only async-signal-safe calls in
+// the handler: unlink, sigaction, raise): the temporaries written so far and the locks.
+constexpr int kMaxCleanup = 8;
+struct Cleanup {
+  const char* tmp;
+  const char* lock;
+  volatile std::sig_atomic_t tmp_written;
+};
+Cleanup g_cleanup[kMaxCleanup];
+volatile std::sig_atomic_t g_cleanup_count = 0;
+struct sigaction g_before_int {}, g_before_term {};
+
+extern "C" void remove_outputs_and_die(int sig) {
+  for (int i = 0; i < g_cleanup_count; ++i) {
+    if (g_cleanup[i].tmp_written) ::unlink(g_cleanup[i].tmp);
+    ::unlink(g_cleanup[i].lock);
+  }
+  ::sigaction(sig, sig == SIGINT ? &g_before_int : &g_before_term, nullptr);
+  ::raise(sig);  // delivered as the handler returns: the process ends as the signal says
+}
 
 }  // namespace
 
@@ -135,11 +157,30 @@ OutputFiles::OutputFiles(const std::vector<OutputPath>& outputs, const std::vect
     release();
     throw;
   }
+  if (g_cleanup_count == 0 && entries_.size() <= static_cast<std::size_t>(kMaxCleanup)) {
+    for (std::size_t k = 0; k < entries_.size(); ++k) g_cleanup[k] = {entries_[k].tmp.c_str(), entries_[k].lock.c_str(), 0};
+    g_cleanup_count = static_cast<int>(entries_.size());
+    registered_ = true;
+    struct sigaction sa {};
+    sa.sa_handler = remove_outputs_and_die;
+    sigemptyset(&sa.sa_mask);
+    sigaddset(&sa.sa_mask, SIGINT);
+    sigaddset(&sa.sa_mask, SIGTERM);
+    sa.sa_flags = SA_RESTART;
+    ::sigaction(SIGINT, &sa, &g_before_int);
+    ::sigaction(SIGTERM, &sa, &g_before_term);
+  }
 }
 
 OutputFiles::~OutputFiles() { release(); }
 
 void OutputFiles::release() noexcept {
+  if (registered_) {
+    ::sigaction(SIGINT, &g_before_int, nullptr);
+    ::sigaction(SIGTERM, &g_before_term, nullptr);
+    g_cleanup_count = 0;
+    registered_ = false;
+  }
   for (Entry& e : entries_) {
     if (e.written) ::unlink(e.tmp.c_str());
     e.written = false;
@@ -166,6 +207,7 @@ void OutputFiles::refuse_existing(bool force) const {
 void OutputFiles::write(std::size_t k, const std::string& bytes) {
   Entry& e = entries_.at(k);
   e.written = true;  // from here a failure must remove it
+  if (registered_) g_cleanup[k].tmp_written = 1;
   write_file_synced(e.tmp, bytes);
 }
 
@@ -177,6 +219,7 @@ void OutputFiles::commit() {
     if (::rename(e.tmp.c_str(), e.out.path.c_str()) != 0)
       throw std::runtime_error("cannot rename '" + e.tmp + "' to '" + e.out.path + "': " + reason());
     e.written = false;
+    if (registered_) g_cleanup[&e - entries_.data()].tmp_written = 0;
     dirs.insert(directory_of(e.out.path));
   }
   for (const std::string& d : dirs) sync_directory(d);

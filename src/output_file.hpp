@@ -7,7 +7,8 @@
 // interleave. The contents, built in memory, go to PATH.tmp beside the output and are fsync'd;
 // only when every temporary is complete are they renamed into place and their directories
 // fsync'd, so the outputs of one command appear together or not at all, never partially written.
-// Whatever fails, the temporaries are removed.
+// Whatever fails, the temporaries are removed, and a SIGINT or SIGTERM that ends the process
+// removes them and the locks before it does (a catalogue's sweep stops more gently: sweep.hpp).
 #pragma once
 
 #include <string>
@@ -56,6 +57,7 @@ class OutputFiles {
     bool written = false;
   };
   std::vector<Entry> entries_;
+  bool registered_ = false;  // its files are removed by a SIGINT/SIGTERM that ends the process
   void release() noexcept;
 };
 

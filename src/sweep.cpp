@@ -56,10 +56,14 @@ bool write_all(int fd, const char* p, std::size_t n) {
 
 std::atomic<int> g_signal{0};
 static_assert(std::atomic<int>::is_always_lock_free);
+struct sigaction g_before_int {}, g_before_term {};
 
 extern "C" void record_signal(int sig) {
   g_signal.store(sig);
-  std::signal(sig, SIG_DFL);  // a second signal ends the process the ordinary way
+  // A second signal, of either kind, gets the handling from before the sweep (which ends the process).
+  (void)sig;
+  ::sigaction(SIGINT, &g_before_int, nullptr);
+  ::sigaction(SIGTERM, &g_before_term, nullptr);
 }
 
 }  // namespace
@@ -164,15 +168,17 @@ StopOnSignal::StopOnSignal() {
   g_signal.store(0);
   struct sigaction sa {};
   sa.sa_handler = record_signal;
-  sigemptyset(&sa.sa_mask);
+  sigemptyset(&sa.sa_mask);  // the other signal waits until the handlers from before are back
+  sigaddset(&sa.sa_mask, SIGINT);
+  sigaddset(&sa.sa_mask, SIGTERM);
   sa.sa_flags = SA_RESTART;
-  ::sigaction(SIGINT, &sa, &old_int_);
-  ::sigaction(SIGTERM, &sa, &old_term_);
+  ::sigaction(SIGINT, &sa, &g_before_int);
+  ::sigaction(SIGTERM, &sa, &g_before_term);
 }
 
 StopOnSignal::~StopOnSignal() {
-  ::sigaction(SIGINT, &old_int_, nullptr);
-  ::sigaction(SIGTERM, &old_term_, nullptr);
+  ::sigaction(SIGINT, &g_before_int, nullptr);
+  ::sigaction(SIGTERM, &g_before_term, nullptr);
   g_signal.store(0);  // no later sweep may see this one's signal
 }
 

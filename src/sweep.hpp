@@ -65,7 +65,7 @@ class CheckpointLog {
 };
 
 // While a StopOnSignal lives, SIGINT and SIGTERM do not end the process: the first is recorded
-// (and the default action put back, so a second one ends the process at once) and sweep::run
+// (and the handling from before put back, so a second one ends the process at once) and sweep::run
 // stops after the batch in flight, whose records are then in the checkpoint.
 class StopOnSignal {
  public:
@@ -73,10 +73,7 @@ class StopOnSignal {
   ~StopOnSignal();
   StopOnSignal(const StopOnSignal&) = delete;
   StopOnSignal& operator=(const StopOnSignal&) = delete;
-  static int received();  // the signal number, 0 if none
-
- private:
-  struct sigaction old_int_{}, old_term_{};
+  static int received();  // the signal number, 0 if none (one guard at a time)
 };
 
 // A sweep stopped by a signal; what() says how much is saved where. Exit status 128 + signal.

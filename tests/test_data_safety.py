@@ -303,6 +303,55 @@ check(not os.path.exists(out) and not leftovers(out), "SIGINT: no output, no .tm
 p = run(*args, "--resume")
 check(p.returncode == 0 and same_datasets(slow_ref, out), "SIGINT, then --resume: identical to an uninterrupted run")
 
+# A second signal while the batch in flight finishes ends the run at once; the lock goes with it and
+# the checkpoint still resumes.
+out = os.path.join(tmp, "twice.h5")
+proc = subprocess.Popen([BIN, *args[:4], out, *args[5:]], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+while time.time() < deadline + 120 and proc.poll() is None and (
+        not os.path.exists(out + ".checkpoint") or os.path.getsize(out + ".checkpoint") < HEADER + 2 * RECORD):
+    time.sleep(0.005)
+proc.send_signal(signal.SIGSTOP)
+proc.send_signal(signal.SIGINT)
+proc.send_signal(signal.SIGTERM)
+proc.send_signal(signal.SIGCONT)
+proc.communicate(timeout=120)
+size = os.path.getsize(out + ".checkpoint")
+check(proc.returncode in (-signal.SIGINT, -signal.SIGTERM), f"a second signal ends the run: {proc.returncode}")
+check(not os.path.exists(out) and not leftovers(out) and (size - HEADER) % RECORD == 0,
+      f"a second signal: no output, no .tmp, no .lock, whole records ({size})")
+p = run(*args[:4], out, *args[5:], "--resume")
+check(p.returncode == 0 and same_datasets(slow_ref, out), "a second signal, then --resume: identical")
+
+# simulate has no checkpoint: SIGINT ends it as usual, and takes its lock files (and any temporary).
+series_csv = os.path.join(tmp, "long.csv")
+proc = subprocess.Popen([BIN, "simulate", "--orbits", "20000", "--print-interval", "100", "--series", series_csv,
+                         "--arcs", series_csv + ".arcs"], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+
+
+def catches_sigint(pid):
+    # Linux lists the caught signals in /proc: SIGINT is caught once the outputs are locked.
+    try:
+        for line in open(f"/proc/{pid}/status"):
+            if line.startswith("SigCgt:"):
+                return int(line.split()[1], 16) & (1 << (signal.SIGINT - 1)) != 0
+    except OSError:
+        pass
+    return False
+
+
+while proc.poll() is None and not catches_sigint(proc.pid):
+    time.sleep(0.002)
+check(os.path.exists(series_csv + ".lock") and os.path.exists(series_csv + ".arcs.lock"), "simulate locks its outputs")
+proc.send_signal(signal.SIGINT)
+try:
+    proc.communicate(timeout=60)
+except subprocess.TimeoutExpired:
+    proc.kill()
+    proc.communicate()
+check(proc.returncode == -signal.SIGINT, f"simulate ends on SIGINT: {proc.returncode}")
+check(not any(os.path.exists(f) for f in [series_csv, *leftovers(series_csv), series_csv + ".arcs",
+                                          *leftovers(series_csv + ".arcs")]), "simulate on SIGINT: nothing left")
+
 # --- outputs checked before any work ---------------------------------------------------------------------
 def refused(args, what, expect):
     before = sorted(os.listdir(tmp))
