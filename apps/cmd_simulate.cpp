@@ -1,16 +1,16 @@
 // apps/cmd_simulate.cpp: orbmaint simulate, one LEO maintenance trajectory.
 
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "config.hpp"
 #include "leo/cvode_sliding.hpp"
+#include "output_file.hpp"
 #include "report.hpp"
 
 namespace orbmaint::cli {
@@ -26,18 +26,22 @@ int run_simulate(const std::string& config, const std::string& legacy, const jso
   io::RunSpec spec = io::resolve(merged);
   if (!series.empty()) {
     if (spec.options.print_interval <= 0.0) throw leo::InvalidInput("print-interval", "must be > 0 orbits with --series");
-    if (::access(directory_of(series).c_str(), W_OK) != 0)
-      throw leo::InvalidInput("series", "directory of '" + series + "' does not exist or is not writable");
   } else {
     spec.options.print_interval = 0.0;  // nothing asked for: do not collect a series
     spec.resolved.erase("print_interval");
     spec.inputs.erase("print_interval");
   }
-  if (!arcs.empty() && ::access(directory_of(arcs).c_str(), W_OK) != 0)
-    throw leo::InvalidInput("arcs", "directory of '" + arcs + "' does not exist or is not writable");
+  // Both outputs are checked before the run and appear together. An existing CSV is replaced
+  // (a series is cheap to recompute, unlike a catalogue).
+  std::vector<io::OutputPath> wanted;
+  if (!series.empty()) wanted.push_back({"series", series});
+  if (!arcs.empty()) wanted.push_back({"arcs", arcs});
+  io::OutputFiles outputs(wanted, {config, legacy});
   const leo::Result r = leo::run_trajectory(spec.problem, spec.options);
-  if (!series.empty()) io::write_series_csv(series, r);
-  if (!arcs.empty()) io::write_arcs_csv(arcs, r);
+  std::size_t n_out = 0;
+  if (!series.empty()) outputs.write(n_out++, io::series_csv(r));
+  if (!arcs.empty()) outputs.write(n_out++, io::arcs_csv(r));
+  if (n_out) outputs.commit();
   // A spacecraft given dimensionally also gets its results in km, kg and days: m_b is its mass,
   // r_b its base radius, t_b = sqrt(r_b^3/mu).
   json physical = json::object();
