@@ -32,7 +32,7 @@ TEST_CASE("elements -> state -> elements round trips", "[geo]") {
   CHECK(out.nu == Approx(in.nu).epsilon(1e-9));
   // A circular equatorial orbit at A has the geostationary speed.
   const StateRV geo = elements_to_state({geo_radius(), 0.0, 0.0, 0.0, 0.0, 0.0});
-  CHECK(norm(geo.v) == Approx(std::sqrt(kMuEarth / geo_radius())).epsilon(1e-15));
+  CHECK(geo.v.norm() == Approx(std::sqrt(kMuEarth / geo_radius())).epsilon(1e-15));
   CHECK(geo_radius() == Approx(42164.17).margin(0.01));  // the document's A = 42164 km
 }
 
@@ -69,14 +69,14 @@ TEST_CASE("longitude: a geostationary satellite stays put, wrapped to (-180, 180
 TEST_CASE("Kepler propagation conserves energy and angular momentum to round-off", "[geo][kepler]") {
   const StateRV s0 = run_a_state();
   const double e0 = specific_energy(s0);
-  const Vec3 h0 = cross(s0.r, s0.v);
+  const Eigen::Vector3d h0 = s0.r.cross(s0.v);
   StateRV s = s0;
   for (int k = 0; k < 100; ++k) s = kepler_propagate(s, 8640.0);  // 10 days in 100 hops
   CHECK(std::fabs(specific_energy(s) - e0) <= 200 * kEps * std::fabs(e0));
-  CHECK(norm(cross(s.r, s.v) - h0) <= 200 * kEps * norm(h0));
+  CHECK((s.r.cross(s.v) - h0).norm() <= 200 * kEps * h0.norm());
   // After exactly one period it is back where it started.
   const StateRV back = kepler_propagate(s0, period(semi_major_axis(s0)));
-  CHECK(norm(back.r - s0.r) <= 1e-7);  // km: 1e-12 relative
+  CHECK((back.r - s0.r).norm() <= 1e-7);  // km: 1e-12 relative
 }
 
 TEST_CASE("the document's RK4 agrees with Kepler to its truncation error (16x per halving)", "[geo][rk4]") {
@@ -84,10 +84,10 @@ TEST_CASE("the document's RK4 agrees with Kepler to its truncation error (16x pe
   const double t = 2.0 * 86400.0;
   const StateRV exact = kepler_propagate(s0, t);
   // Steps of 160, 80, 40 s show the order; at 10 s the error (5e-9 km) is near round-off.
-  const double e160 = norm(rk4_propagate(s0, 0.0, t, 160.0).r - exact.r);
-  const double e80 = norm(rk4_propagate(s0, 0.0, t, 80.0).r - exact.r);
-  const double e40 = norm(rk4_propagate(s0, 0.0, t, 40.0).r - exact.r);
-  const double e10 = norm(rk4_propagate(s0, 0.0, t, 10.0).r - exact.r);
+  const double e160 = (rk4_propagate(s0, 0.0, t, 160.0).r - exact.r).norm();
+  const double e80 = (rk4_propagate(s0, 0.0, t, 80.0).r - exact.r).norm();
+  const double e40 = (rk4_propagate(s0, 0.0, t, 40.0).r - exact.r).norm();
+  const double e10 = (rk4_propagate(s0, 0.0, t, 10.0).r - exact.r).norm();
   INFO("RK4 position errors after 2 days: h=160 s " << e160 << " km, 80 s " << e80 << ", 40 s " << e40 << ", 10 s " << e10);
   CHECK(e160 / e80 == Approx(16.0).epsilon(0.1));
   CHECK(e80 / e40 == Approx(16.0).epsilon(0.1));
@@ -96,7 +96,7 @@ TEST_CASE("the document's RK4 agrees with Kepler to its truncation error (16x pe
   TwoBurnSettings cfg;
   cfg.propagator = Propagator::rk4;
   const StateRV a = propagate(s0, 0.0, 42389.0, cfg);
-  CHECK(norm(a.r - kepler_propagate(s0, 42389.0).r) < 1e-6);
+  CHECK((a.r - kepler_propagate(s0, 42389.0).r).norm() < 1e-6);
 }
 
 TEST_CASE("one burn of the whole delta-V nulls the drift to first order", "[geo][physics]") {
@@ -121,7 +121,7 @@ TEST_CASE("two equal burns half an orbit apart cancel the eccentricity they add"
   const TwoBurnOutcome single = run_two_burn(cfg.s0, 0.0, half, 1.0, dv, cfg);
   const TwoBurnOutcome split = run_two_burn(cfg.s0, 0.0, half, 0.5, dv, cfg);
   // One burn leaves e = 2 dV/V; two halves half an orbit apart leave only second-order terms.
-  CHECK(single.ecc == Approx(2.0 * dv / norm(cfg.s0.v)).epsilon(2e-3));
+  CHECK(single.ecc == Approx(2.0 * dv / cfg.s0.v.norm()).epsilon(2e-3));
   CHECK(split.ecc < 0.01 * single.ecc);
   CHECK(std::fabs(split.drift_deg_day) < 0.01);
 }

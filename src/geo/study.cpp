@@ -352,7 +352,7 @@ GeoHistory history(const GeoStudySpec& g, std::size_t start, double separation_h
     h.t_h.push_back((t - t1) / 3600.0);
     h.lon_deg.push_back(longitude_deg(x.r, cfg.jd0 + t / 86400.0));
     h.drift_deg_day.push_back(drift_deg_per_day(drift_rate(semi_major_axis(x, cfg.mu), cfg.mu)));
-    h.ecc.push_back(norm(eccentricity_vector(x, cfg.mu)));
+    h.ecc.push_back(eccentricity_vector(x, cfg.mu).norm());
   };
   // Exact Kepler hops of history_step_s between the events, whatever the sweep's propagator.
   TwoBurnSettings kep = cfg;

@@ -10,10 +10,12 @@
 //     deps =   9.20 cos Om + 0.57 cos 2L + 0.10 cos 2L' - 0.09 cos 2 Om
 //     L = 280.4665 + 36000.7698 T, L' = 218.3165 + 481267.8813 T, Om = 125.04452 - 1934.136261 T (deg)
 //   eps = 23 deg 26' 21.448" - 46.815" T - 0.00059" T^2 + 0.001813" T^3 + deps
-//   GAST = GMST + dpsi cos eps;   r_ecef = R3(GAST) r_eci;   longitude = atan2(y_ecef, x_ecef)
+//   GAST = GMST + dpsi cos eps;   r_ecef = R3(GAST) r_eci (the inertial vector turned by -GAST about
+//   the pole);   longitude = atan2(y_ecef, x_ecef)
 // UTC is used for UT1 and TT alike, as in the document.
 #pragma once
 
+#include <Eigen/Geometry>
 #include <cmath>
 
 #include "orbmaint/geo/elements.hpp"
@@ -59,14 +61,22 @@ inline double gast_deg(double jd) {
   return deg < 0.0 ? deg + 360.0 : deg;
 }
 
-// East longitude of an ECI position at Julian date jd, degrees in (-180, 180].
-inline double longitude_deg(const Vec3& r_eci, double jd) {
-  const double th = gast_deg(jd) * kDeg;
-  const double x = std::cos(th) * r_eci[0] + std::sin(th) * r_eci[1];
-  const double y = -std::sin(th) * r_eci[0] + std::cos(th) * r_eci[1];
-  double lon = std::atan2(y, x) / kDeg;
+// The rotation from the inertial frame to the Earth-fixed one for a sidereal angle theta (radians):
+// R3(theta), a turn of the vector by -theta about the pole.
+inline Eigen::Matrix3d earth_fixed_rotation(double theta) {
+  return Eigen::AngleAxisd(-theta, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
+// East longitude of an Earth-fixed position, degrees in (-180, 180].
+inline double longitude_of_earth_fixed(const Eigen::Vector3d& r_ecef) {
+  double lon = std::atan2(r_ecef.y(), r_ecef.x()) / kDeg;
   if (lon <= -180.0) lon += 360.0;
   return lon;
+}
+
+// East longitude of an inertial position at Julian date jd with the document's sidereal time.
+inline double longitude_deg(const Eigen::Vector3d& r_eci, double jd) {
+  return longitude_of_earth_fixed(earth_fixed_rotation(gast_deg(jd) * kDeg) * r_eci);
 }
 
 }  // namespace orbmaint::geo

@@ -18,11 +18,11 @@ namespace orbmaint::geo {
 
 inline StateRV kepler_propagate(const StateRV& s0, double dt, double mu = kMuEarth) {
   if (dt == 0.0) return s0;
-  const double r0 = norm(s0.r);
+  const double r0 = s0.r.norm();
   const double a = semi_major_axis(s0, mu);
   if (!(a > 0.0)) throw std::invalid_argument("kepler_propagate: orbit is not elliptic");
   const double sqrt_a = std::sqrt(a), sqrt_mu = std::sqrt(mu);
-  const double sigma0 = dot(s0.r, s0.v) / sqrt_mu;
+  const double sigma0 = s0.r.dot(s0.v) / sqrt_mu;
   const double n = sqrt_mu / (a * sqrt_a);
   const double c1 = sigma0 / sqrt_a, c2 = 1.0 - r0 / a;
   const double M = n * dt;

@@ -11,7 +11,7 @@
 namespace orbmaint::geo {
 
 inline StateRV twobody_rhs(const StateRV& s, double mu = kMuEarth) {
-  const double r = norm(s.r);
+  const double r = s.r.norm();
   return {s.v, (-mu / (r * r * r)) * s.r};
 }
 

@@ -1,5 +1,5 @@
 // orbmaint/geo/two_burn.hpp: the last station-acquisition delta-V split into two tangential burns
-// (Chouw 2013, decoded in ../shared/seeds/chouw-2013-decoded.md).
+// (Chouw 2013; the readings of its ambiguous inputs are listed in the run file's "decoding" entry).
 //
 //   A = (mu/omega_E^2)^(1/3) (42164.17 km), drift D = -1.5 (a - A)/A (radians of longitude per radian
 //   of Earth rotation, reported in deg/day as D * omega_E * 86400 s: the sidereal day, 360.9856 deg),
@@ -68,25 +68,25 @@ inline StateRV propagate(const StateRV& s, double t_from, double t_to, const Two
 
 // An impulse dv (km/s) along the velocity.
 inline StateRV tangential_burn(const StateRV& s, double dv) {
-  const double v = norm(s.v);
+  const double v = s.v.norm();
   return {s.r, s.v + (dv / v) * s.v};
 }
 
 // The single-impulse delta-V (km/s) that nulls the drift of the orbit through state s.
 inline double drift_nulling_dv(const StateRV& s, const TwoBurnSettings& cfg) {
   const double d0 = drift_rate(semi_major_axis(s, cfg.mu), cfg.mu);
-  const double v = cfg.dv_reference == DvReference::v_burn ? norm(s.v) : std::sqrt(cfg.mu / geo_radius(cfg.mu));
+  const double v = cfg.dv_reference == DvReference::v_burn ? s.v.norm() : std::sqrt(cfg.mu / geo_radius(cfg.mu));
   return d0 * v / 3.0;
 }
 
 struct TwoBurnOutcome {
-  double ecc, drift_deg_day, lon_deg, dv1_m_s, dv2_m_s, sma_km;
+  double ecc, drift_deg_day, lon_deg, dv1_m_s, dv2_m_s;
 };
 
 inline TwoBurnOutcome outcome_of(const StateRV& s, double t, double dv1, double dv2, const TwoBurnSettings& cfg) {
   const double a = semi_major_axis(s, cfg.mu);
-  return {norm(eccentricity_vector(s, cfg.mu)), drift_deg_per_day(drift_rate(a, cfg.mu)),
-          longitude_deg(s.r, cfg.jd0 + t / 86400.0), dv1 * 1e3, dv2 * 1e3, a};
+  return {eccentricity_vector(s, cfg.mu).norm(), drift_deg_per_day(drift_rate(a, cfg.mu)),
+          longitude_deg(s.r, cfg.jd0 + t / 86400.0), dv1 * 1e3, dv2 * 1e3};
 }
 
 // One case: from the state at the first burn epoch t1, burns of x*dv and (1-x)*dv `sep` apart,
