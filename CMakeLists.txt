@@ -38,6 +38,7 @@ find_package(HDF5 REQUIRED COMPONENTS C HL)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(SUNDIALS 6.4 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # the GEO study's vectors and rotations
+find_library(ERFA_LIBRARY erfa REQUIRED)      # the GEO study's erfa time model (IAU SOFA routines)
 add_library(orbmaint_io src/config.cpp src/report.cpp src/h5file.cpp src/sweep.cpp src/json_values.cpp src/leo/catalogue.cpp
             src/leo/lookup.cpp src/leo/cvode_sliding.cpp src/geo/study.cpp)
 add_library(orbmaint::io ALIAS orbmaint_io)
@@ -46,6 +47,7 @@ target_include_directories(orbmaint_io PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/orbmaint/io>)
 target_link_libraries(orbmaint_io PUBLIC orbmaint::core nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX Eigen3::Eigen
+                             ${ERFA_LIBRARY}
                       PRIVATE HDF5::HDF5 ${HDF5_HL_LIBRARIES} SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
                               SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared
                               SUNDIALS::sunnonlinsolfixedpoint_shared)

@@ -2,8 +2,8 @@
 # Installs the Debian 12 packages orbmaint builds and tests with. Idempotent: does nothing when
 # they are all present. Needs root (or sudo) only when something is missing.
 set -euo pipefail
-packages=(build-essential cmake gfortran hyperfine libeigen3-dev libsundials-dev libhdf5-dev libcli11-dev nlohmann-json3-dev catch2
-          python3-h5py python3-xarray python3-h5netcdf python3-matplotlib)
+packages=(build-essential cmake gfortran hyperfine libeigen3-dev liberfa-dev libsundials-dev libhdf5-dev libcli11-dev nlohmann-json3-dev catch2
+          python3-h5py python3-xarray python3-h5netcdf python3-matplotlib python3-erfa)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "orbmaint/geo/time_model.hpp"
 #include "orbmaint/geo/two_burn.hpp"
 
 using namespace orbmaint::geo;
@@ -124,4 +125,93 @@ TEST_CASE("two equal burns half an orbit apart cancel the eccentricity they add"
   CHECK(single.ecc == Approx(2.0 * dv / cfg.s0.v.norm()).epsilon(2e-3));
   CHECK(split.ecc < 0.01 * single.ecc);
   CHECK(std::fabs(split.drift_deg_day) < 0.01);
+}
+
+namespace {
+
+// A UTC date as the study's Julian date, and its TT and UT1 built here from ERFA's leap-second table
+// (eraDat) and the definitions TT = TAI + 32.184 s, UT1 = UTC + dut1: not through time_model.hpp's route.
+struct Epoch {
+  int y, mo, d, h, mi;
+  double s, dut1;
+};
+
+double tt_minus_utc_s(const Epoch& e) {
+  double dat = 0.0;
+  REQUIRE(eraDat(e.y, e.mo, e.d, 0.0, &dat) == 0);
+  return dat + 32.184;
+}
+
+const Epoch kEpochs[] = {{2012, 3, 29, 0, 0, 0.0, -0.5051893},  // Run A's first day; IERS Bulletin B 291
+                         {2012, 3, 30, 17, 45, 12.5, -0.5062},
+                         {2000, 1, 1, 12, 0, 0.0, 0.3554},
+                         {2019, 11, 5, 3, 17, 41.0, -0.16}};
+
+}  // namespace
+
+TEST_CASE("erfa time model: TT, UT1 and the rotations agree with ERFA taken another way", "[geo][time][erfa]") {
+  for (const Epoch& e : kEpochs) {
+    const double jd = julian_date(e.y, e.mo, e.d, e.h, e.mi, e.s);
+    INFO("epoch " << e.y << "-" << e.mo << "-" << e.d << " " << e.h << ":" << e.mi << ":" << e.s);
+    const TimeScales t = time_scales(jd, e.dut1);
+    const double utc_b = jd - 2400000.5;
+    CHECK((t.tt_a - 2400000.5 + t.tt_b - utc_b) * 86400.0 == Approx(tt_minus_utc_s(e)).margin(1e-5));
+    CHECK((t.ut1_a - 2400000.5 + t.ut1_b - utc_b) * 86400.0 == Approx(e.dut1).margin(1e-5));
+    const double tt_b = utc_b + tt_minus_utc_s(e) / 86400.0, ut1_b = utc_b + e.dut1 / 86400.0;
+
+    // True of date: R3(GAST) with GAST = GMST(IAU 2006) + equation of the equinoxes (IAU 2006/2000A).
+    const double gast = eraGmst06(2400000.5, ut1_b, 2400000.5, tt_b) + eraEe06a(2400000.5, tt_b);
+    const Eigen::Matrix3d tod = inertial_to_earth_fixed({TimeModel::erfa, Frame::tod, e.dut1}, jd);
+    double rz[3][3];
+    eraIr(rz);
+    eraRz(gast, rz);
+    // GCRS: the equinox-based route, R3(GAST) times the bias-precession-nutation matrix, against
+    // the implementation's CIO-based celestial-to-terrestrial matrix (they agree to micro-arcseconds).
+    double npb[3][3], c2t[3][3];
+    eraPnm06a(2400000.5, tt_b, npb);
+    eraRxr(rz, npb, c2t);
+    const Eigen::Matrix3d gcrs = inertial_to_earth_fixed({TimeModel::erfa, Frame::gcrs, e.dut1}, jd);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        CHECK(tod(i, j) == Approx(rz[i][j]).margin(1e-11));    // 2 micro-arcseconds
+        CHECK(gcrs(i, j) == Approx(c2t[i][j]).margin(1e-10));  // 20 micro-arcseconds
+      }
+  }
+  // Outside the leap-second table: refused, not extrapolated silently.
+  CHECK_THROWS_AS(time_scales(julian_date(1950, 1, 1, 0, 0, 0.0), 0.0), std::domain_error);
+}
+
+TEST_CASE("erfa time model: longitudes differ from the document's by UT1 - UTC and nutation only", "[geo][time][erfa]") {
+  // Over Run A's three days: lon_document - lon_erfa = dut1 x (sidereal/solar rate) x 15"/s, plus the
+  // difference of the equations of the equinoxes (IAU 2000A against the document's four terms), plus
+  // the precession term by which IAU 2006 GMST differs from the 1982 expression (-0.019" in 2012,
+  // ERFA's eraGmst06 - eraGmst82 at the same instant). What is left is round-off and the document's
+  // own GMST against ERFA's 1982 one: below 1e-4".
+  const double dut1 = -0.5051893;
+  const EarthOrientation erfa{TimeModel::erfa, Frame::tod, dut1};
+  const EarthOrientation doc{};
+  const Eigen::Vector3d r = run_a_state().r;
+  const double jd0 = julian_date(2012, 3, 29, 0, 0, 0.0);
+  double worst = 0.0;
+  for (int k = 0; k <= 72; ++k) {
+    const double jd = jd0 + k / 24.0;
+    const double lon_doc = longitude_of_earth_fixed(inertial_to_earth_fixed(doc, jd) * r);
+    const double lon_erfa = longitude_of_earth_fixed(inertial_to_earth_fixed(erfa, jd) * r);
+    CHECK(lon_doc == longitude_deg(r, jd));  // the document model is the study's chain itself
+    const double tt_b = jd - 2400000.5 + 66.184 / 86400.0;  // TAI - UTC = 34 s in March 2012
+    const Nutation n = nutation(jd);
+    const double ee_doc_arcsec = n.dpsi_arcsec * std::cos(n.eps_deg * kDeg);
+    const double ee_erfa_arcsec = eraEe06a(2400000.5, tt_b) / kDeg * 3600.0;
+    const double ut1_arcsec = dut1 * 1.00273781191135448 * 15.0;
+    const double utc_b = jd - 2400000.5;
+    const double precession_arcsec =
+        (eraGmst06(2400000.5, utc_b, 2400000.5, tt_b) - eraGmst82(2400000.5, utc_b)) / kDeg * 3600.0;
+    CHECK(std::fabs(precession_arcsec) < 0.02);
+    const double expected = ut1_arcsec + (ee_erfa_arcsec - ee_doc_arcsec) + precession_arcsec;
+    const double residual = (lon_doc - lon_erfa) * 3600.0 - expected;
+    worst = std::fmax(worst, std::fabs(residual));
+    CHECK(std::fabs((lon_doc - lon_erfa) * 3600.0) > 7.0);  // the UT1 term (7.6") dominates
+  }
+  INFO("largest residual " << worst << " arcsec");
+  CHECK(worst < 1e-4);
 }

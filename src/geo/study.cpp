@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <memory>
 #include <set>
 
 #include "h5file.hpp"
@@ -63,13 +65,45 @@ double angle(const json& el, const std::string& name, const std::string& where) 
            : number(el[name + "_rad"], where + "." + name + "_rad");
 }
 
+// time_model, frame and dut1_s (time_model.hpp), checked against the epoch when ERFA is used.
+EarthOrientation read_earth_orientation(const json& j, const std::string& where, double jd0, json& resolved) {
+  EarthOrientation m;
+  const json tm = j.value("time_model", json("document")), fr = j.value("frame", json("tod"));
+  if (tm == "document") m.time_model = TimeModel::document;
+  else if (tm == "erfa") m.time_model = TimeModel::erfa;
+  else throw InvalidInput(where + ".time_model", "must be document or erfa");
+  if (fr == "tod") m.frame = Frame::tod;
+  else if (fr == "gcrs") m.frame = Frame::gcrs;
+  else throw InvalidInput(where + ".frame", "must be tod or gcrs");
+  resolved["time_model"] = name_of(m.time_model);
+  resolved["frame"] = name_of(m.frame);
+  if (m.time_model == TimeModel::document) {
+    if (m.frame != Frame::tod) throw InvalidInput(where + ".frame", "gcrs needs time_model erfa (the document's chain is true-of-date)");
+    if (j.contains("dut1_s")) throw InvalidInput(where + ".dut1_s", "only with time_model erfa (the document's chain takes UT1 = UTC)");
+    return m;
+  }
+  const std::string dw = where + ".dut1_s";
+  if (!j.contains("dut1_s")) throw InvalidInput(dw, "is required with time_model erfa (UT1 - UTC in seconds, |dut1_s| <= 0.9)");
+  const json& d = j["dut1_s"];
+  if (!d.is_number() || !std::isfinite(d.get<double>()) || !(std::fabs(d.get<double>()) <= 0.9))
+    throw InvalidInput(dw, "must be a finite number of seconds with |dut1_s| <= 0.9 (UT1 - UTC)");
+  m.dut1_s = d.get<double>();
+  resolved["dut1_s"] = m.dut1_s;
+  try {
+    time_scales(jd0, m.dut1_s);
+  } catch (const std::domain_error& e) {
+    throw InvalidInput(where + ".epoch", std::string("time_model erfa: ") + e.what());
+  }
+  return m;
+}
+
 }  // namespace
 
 GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
   static const std::set<std::string> allowed = {
       "name",  "description", "decoding", "elements", "epoch", "first_burn", "separation_h", "ratio",
       "propagate_after_h", "target_longitude_deg", "propagator", "rk4_step_s", "dv_reference",
-      "nominal_separation_h", "history_step_s"};
+      "nominal_separation_h", "history_step_s", "time_model", "frame", "dut1_s"};
   if (!j.is_object()) throw InvalidInput(where, "must be a JSON object");
   for (const auto& [k, v] : j.items())
     if (!allowed.count(k)) throw InvalidInput(where + "." + k, "unknown key");
@@ -105,6 +139,9 @@ GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
   g.epoch_iso = j["epoch"].get<std::string>();
   r["epoch"] = g.epoch_iso;
   g.settings.s0 = elements_to_state(g.elements);
+  g.earth = read_earth_orientation(j, where, g.settings.jd0, r);
+  if (g.earth.time_model != TimeModel::document)
+    g.settings.to_earth_fixed = [m = g.earth](double jd) { return inertial_to_earth_fixed(m, jd); };
 
   if (!j.contains("first_burn")) throw InvalidInput(where + ".first_burn", "is required");
   const json& fb = j["first_burn"];
@@ -187,13 +224,27 @@ GeoResults run_geo_study(const GeoStudySpec& g, int threads) {
     dv[s] = drift_nulling_dv(at_t1[s], g.settings);
     res.dv_total_m_s.push_back(dv[s] * 1e3);
   }
+  // ERFA's rotation costs ~100 us: evaluate it once per final epoch (start x separation), not per split.
+  TwoBurnSettings cfg = g.settings;
+  if (g.earth.time_model != TimeModel::document) {
+    auto table = std::make_shared<std::map<double, Eigen::Matrix3d>>();
+    for (std::size_t s = 0; s < ns; ++s)
+      for (std::size_t p = 0; p < np; ++p) {
+        const double jd = cfg.jd0 + (g.start_s[s] + g.separation_h[p] * 3600.0 + cfg.t_after) / 86400.0;
+        table->emplace(jd, g.settings.to_earth_fixed(jd));
+      }
+    cfg.to_earth_fixed = [table, all = g.settings.to_earth_fixed](double jd) {
+      const auto it = table->find(jd);
+      return it != table->end() ? it->second : all(jd);
+    };
+  }
   std::vector<std::array<double, 5>> out(n);
   std::vector<char> done(n, 0);
   sweep::run<5>(
       out, done,
       [&](std::size_t i) {
         const std::size_t s = i / (np * nr), p = (i / nr) % np, k = i % nr;
-        const TwoBurnOutcome o = run_two_burn(at_t1[s], g.start_s[s], g.separation_h[p] * 3600.0, g.ratio[k], dv[s], g.settings);
+        const TwoBurnOutcome o = run_two_burn(at_t1[s], g.start_s[s], g.separation_h[p] * 3600.0, g.ratio[k], dv[s], cfg);
         return std::array<double, 5>{o.ecc, o.drift_deg_day, o.lon_deg, o.dv1_m_s, o.dv2_m_s};
       },
       threads > 0 ? threads : omp_get_max_threads(), std::max<std::size_t>(n, 1), [](const std::vector<std::size_t>&) {});
@@ -298,6 +349,9 @@ void write_geo_h5(const std::string& path, const GeoStudySpec& g, const GeoResul
     for (const char* v : {"longitude", "drift", "ecc"}) f.set_attribute(pre + v, "coordinates", pre + "t_h");
   }
   f.set_attribute("/", "epoch_utc", g.epoch_iso);
+  f.set_attribute("/", "time_model", name_of(g.earth.time_model));
+  f.set_attribute("/", "frame", name_of(g.earth.frame));
+  if (g.earth.time_model == TimeModel::erfa) f.set_attribute("/", "dut1_s", g.earth.dut1_s);
   f.set_attribute("/", "propagator", g.settings.propagator == Propagator::kepler ? "kepler" : "rk4");
   f.set_attribute("/", "mu_km3_s2", g.settings.mu);
   f.set_attribute("/", "geo_radius_km", geo_radius(g.settings.mu));
@@ -333,13 +387,17 @@ json geo_summary(const GeoStudySpec& g, const GeoResults& res, const GeoSelectio
                               {"ratio_min", rmin}, {"ratio_max", rmax}};
     starts.push_back(js);
   }
-  return {{"epoch_utc", g.epoch_iso},
+  json summary = {{"epoch_utc", g.epoch_iso},
+          {"time_model", name_of(g.earth.time_model)},
+          {"frame", name_of(g.earth.frame)},
           {"initial_drift_deg_day", drift_deg_per_day(drift_rate(g.elements.a, g.settings.mu))},
           {"geo_radius_km", geo_radius(g.settings.mu)},
           {"points", res.ecc.size()},
           {"selection", g.has_target ? "target longitude" : "minimum eccentricity"},
           {"starts", starts},
           {"inputs", g.resolved}};
+  if (g.earth.time_model == TimeModel::erfa) summary["dut1_s"] = g.earth.dut1_s;
+  return summary;
 }
 
 GeoHistory history(const GeoStudySpec& g, std::size_t start, double separation_h, double ratio) {
@@ -350,7 +408,7 @@ GeoHistory history(const GeoStudySpec& g, std::size_t start, double separation_h
   const double dv = drift_nulling_dv(s, cfg);
   auto sample = [&](double t, const StateRV& x) {
     h.t_h.push_back((t - t1) / 3600.0);
-    h.lon_deg.push_back(longitude_deg(x.r, cfg.jd0 + t / 86400.0));
+    h.lon_deg.push_back(longitude_at(x.r, t, cfg));
     h.drift_deg_day.push_back(drift_deg_per_day(drift_rate(semi_major_axis(x, cfg.mu), cfg.mu)));
     h.ecc.push_back(eccentricity_vector(x, cfg.mu).norm());
   };

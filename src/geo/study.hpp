@@ -7,12 +7,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "orbmaint/geo/time_model.hpp"
 #include "orbmaint/geo/two_burn.hpp"
 
 namespace orbmaint::geo {
 
 struct GeoStudySpec {
-  TwoBurnSettings settings;
+  TwoBurnSettings settings;               // its to_earth_fixed follows `earth`
+  EarthOrientation earth;                 // time model and inertial frame of the longitudes
   Elements elements;                      // as resolved, radians
   std::string epoch_iso;
   std::vector<double> start_s;            // first-burn epochs, s after the epoch

@@ -11,7 +11,9 @@
 // anchored at the epoch, whose step is split at a burn epoch (rk4_twobody.hpp).
 #pragma once
 
+#include <Eigen/Core>
 #include <cmath>
+#include <functional>
 #include <vector>
 
 #include "orbmaint/geo/earth_rotation.hpp"
@@ -39,7 +41,17 @@ struct TwoBurnSettings {
   double rk4_step = 10.0;    // s
   DvReference dv_reference = DvReference::v_burn;
   double mu = kMuEarth;
+  // Inertial -> Earth-fixed rotation at a UTC Julian date: the document's sidereal time unless the
+  // study chooses another time model (time_model.hpp).
+  std::function<Eigen::Matrix3d(double jd_utc)> to_earth_fixed = [](double jd) {
+    return earth_fixed_rotation(gast_deg(jd) * kDeg);
+  };
 };
+
+// East longitude (degrees, (-180, 180]) of an inertial position t seconds after the epoch.
+inline double longitude_at(const Eigen::Vector3d& r, double t, const TwoBurnSettings& cfg) {
+  return longitude_of_earth_fixed(cfg.to_earth_fixed(cfg.jd0 + t / 86400.0) * r);
+}
 
 // Propagates from t_from to t_to (seconds since the epoch); on_step(t, state) after each RK4 step.
 template <class OnStep>
@@ -86,7 +98,7 @@ struct TwoBurnOutcome {
 inline TwoBurnOutcome outcome_of(const StateRV& s, double t, double dv1, double dv2, const TwoBurnSettings& cfg) {
   const double a = semi_major_axis(s, cfg.mu);
   return {eccentricity_vector(s, cfg.mu).norm(), drift_deg_per_day(drift_rate(a, cfg.mu)),
-          longitude_deg(s.r, cfg.jd0 + t / 86400.0), dv1 * 1e3, dv2 * 1e3};
+          longitude_at(s.r, t, cfg), dv1 * 1e3, dv2 * 1e3};
 }
 
 // One case: from the state at the first burn epoch t1, burns of x*dv and (1-x)*dv `sep` apart,
