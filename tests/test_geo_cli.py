@@ -78,6 +78,87 @@ for prop in ("kepler", "rk4"):
 check(results["kepler"]["min_ecc"]["ratio"] == results["rk4"]["min_ecc"]["ratio"], "same min-e split, kepler vs rk4")
 check(abs(results["kepler"]["min_ecc"]["ecc"] - results["rk4"]["min_ecc"]["ecc"]) < 1e-9, "same eccentricity")
 
+# Time models. The default is the document's chain, and the file and the summary say so.
+def text(v):
+    return v.decode() if isinstance(v, bytes) else str(v)
+
+
+with h5py.File(out1) as h:
+    check(text(h.attrs["time_model"]) == "document" and text(h.attrs["frame"]) == "tod" and "dut1_s" not in h.attrs,
+          "document time model recorded")
+
+check(summary["time_model"] == "document" and summary["frame"] == "tod", "summary names the time model")
+
+# erfa: the final states are the same, only the inertial-to-Earth-fixed rotation changes. Expected
+# longitude shifts computed here with python3-erfa, and the document's chain written out again.
+import erfa  # noqa: E402
+
+DUT1 = -0.5051893  # UT1 - UTC on 2012-03-29 0h UTC (IERS Bulletin B 291)
+small = json.load(open(run_a))
+small["separation_h"] = [11.0, 12.0]
+small["ratio"] = {"start": 0.45, "stop": 0.55, "step": 0.05}
+lon = {}
+for model, frame in (("document", "tod"), ("erfa", "tod"), ("erfa", "gcrs")):
+    c = dict(small)
+    if model == "erfa":
+        c.update(time_model=model, frame=frame, dut1_s=DUT1)
+    path = os.path.join(tmp, f"{model}-{frame}.json")
+    json.dump(c, open(path, "w"))
+    h5 = os.path.join(tmp, f"{model}-{frame}.h5")
+    p = run("geo", "--config", path, "--out", h5, "--json")
+    check(p.returncode == 0, f"{model}/{frame}: {p.stderr}")
+    js = json.loads(p.stdout)
+    with h5py.File(h5) as h:
+        lon[frame if model == "erfa" else model] = h["final_longitude"][()]
+        start_h, sep_h, after_h = h["start_h"][()], h["separation_h"][()], json.loads(h.attrs["config_json"])["propagate_after_h"]
+        check(text(h.attrs["time_model"]) == model and text(h.attrs["frame"]) == frame, f"{model}/{frame} in the attributes")
+        if model == "erfa":
+            check(h.attrs["dut1_s"] == DUT1 and js["dut1_s"] == DUT1, "dut1_s recorded")
+    check(js["time_model"] == model and js["frame"] == frame, f"{model}/{frame} in the summary")
+
+
+def doc_jd(y, mo, d, hh, mi, s):
+    return (367 * y - (7 * (y + (mo + 9) // 12)) // 4 + (275 * mo) // 9 + d + 1721013.5
+            + ((s / 60 + mi) / 60 + hh) / 24)
+
+
+def doc_eqeq_arcsec(jd):
+    t = (jd - 2451545.0) / 36525.0
+    L, Lp, Om = (np.radians(280.4665 + 36000.7698 * t), np.radians(218.3165 + 481267.8813 * t),
+                 np.radians(125.04452 - 1934.136261 * t))
+    dpsi = -17.20 * np.sin(Om) - 1.32 * np.sin(2 * L) - 0.23 * np.sin(2 * Lp) + 0.21 * np.sin(2 * Om)
+    deps = 9.20 * np.cos(Om) + 0.57 * np.cos(2 * L) + 0.10 * np.cos(2 * Lp) - 0.09 * np.cos(2 * Om)
+    eps = 23 + 26 / 60 + 21.448 / 3600 + (-46.815 * t - 0.00059 * t * t + 0.001813 * t ** 3) / 3600 + deps / 3600
+    return dpsi * np.cos(np.radians(eps))
+
+
+jd0 = doc_jd(2012, 3, 28, 12, 13, 31.0)
+worst_tod = worst_gcrs = 0.0
+for i, t1 in enumerate(start_h):
+    for j, sep in enumerate(sep_h):
+        jd = jd0 + (t1 + sep + after_h) / 24.0
+        utc2 = jd - 2400000.5
+        tt2 = utc2 + (erfa.dat(2012, 3, 30, 0.0) + 32.184) / 86400
+        ut12 = utc2 + DUT1 / 86400
+        gast_erfa = erfa.gst06a(2400000.5, ut12, 2400000.5, tt2)
+        t = (jd - 2451545) / 36525
+        gmst_s = 67310.54841 + (876600 * 3600 + 8640184.812866) * t + 0.093104 * t * t - 6.2e-6 * t ** 3
+        gast_doc = np.radians((gmst_s / 240 + doc_eqeq_arcsec(jd) / 3600) % 360)
+        # tod: the same inertial vector turned by another sidereal angle.
+        d = (lon["document"][i, j] - lon["tod"][i, j]) * 3600 - np.degrees(erfa.anpm(gast_erfa - gast_doc)) * 3600
+        worst_tod = max(worst_tod, float(np.max(np.abs(d))))
+        # gcrs: the equatorial direction of the tod reading, moved by ERFA's bias-precession-nutation
+        # matrix (the satellite is 0.11 deg from the equator: a 1e-4 deg effect at most).
+        for k in range(lon["tod"].shape[2]):
+            ra = np.radians(lon["tod"][i, j, k]) + gast_erfa
+            u = erfa.pnm06a(2400000.5, tt2) @ np.array([np.cos(ra), np.sin(ra), 0.0])
+            expect = np.degrees(np.arctan2(u[1], u[0]) - gast_erfa)
+            worst_gcrs = max(worst_gcrs, abs((lon["gcrs"][i, j, k] - expect + 180) % 360 - 180))
+check(worst_tod < 1e-3, f"erfa/tod longitudes = document's minus ERFA's GAST change: worst {worst_tod:.2g} arcsec")
+check(worst_gcrs < 1e-3, f"erfa/gcrs longitudes follow ERFA's precession-nutation: worst {worst_gcrs:.2g} deg")
+shift = float(np.mean(lon["gcrs"] - lon["tod"]))
+check(0.16 < shift < 0.17, f"reading the elements in the GCRS moves Run A's longitudes by {shift:.4f} deg")
+
 # Bad input: status 2, one line naming the key, nothing written.
 def bad(change, expected):
     c = json.load(open(run_a))
@@ -99,6 +180,17 @@ bad(lambda c: c.__setitem__("ratio", {"start": 0.0, "stop": 1.5, "step": 0.5}),
 bad(lambda c: c["elements"].pop("i_deg"), "orbmaint: config.elements.i_deg: give exactly one of i_deg and i_rad")
 bad(lambda c: c.__setitem__("epoch", "yesterday"), "orbmaint: config.epoch: 'yesterday' is not a date-time YYYY-MM-DDTHH:MM:SS")
 bad(lambda c: c.__setitem__("propagatr", "rk4"), "orbmaint: config.propagatr: unknown key")
+bad(lambda c: c.__setitem__("time_model", "iers"), "orbmaint: config.time_model: must be document or erfa")
+bad(lambda c: c.update(time_model="erfa", frame="j2000", dut1_s=0.0), "orbmaint: config.frame: must be tod or gcrs")
+bad(lambda c: c.__setitem__("frame", "gcrs"),
+    "orbmaint: config.frame: gcrs needs time_model erfa (the document's chain is true-of-date)")
+bad(lambda c: c.__setitem__("dut1_s", 0.3),
+    "orbmaint: config.dut1_s: only with time_model erfa (the document's chain takes UT1 = UTC)")
+bad(lambda c: c.__setitem__("time_model", "erfa"),
+    "orbmaint: config.dut1_s: is required with time_model erfa (UT1 - UTC in seconds, |dut1_s| <= 0.9)")
+for value in (0.95, -1.2, "0.5", None):
+    bad(lambda c: c.update(time_model="erfa", dut1_s=value),
+        "orbmaint: config.dut1_s: must be a finite number of seconds with |dut1_s| <= 0.9 (UT1 - UTC)")
 p = run("geo", "--config", run_a, "--out", out1)
 check(p.returncode == 2 and "exists: use --force" in p.stderr, f"existing output refused: {p.stderr!r}")
 
