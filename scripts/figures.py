@@ -9,30 +9,28 @@ varying Isp, B or T/D with the other two fixed) and the map of one configuration
 requested band's solutions marked (Figure 13). From `orbmaint simulate --series PREFIX.csv --arcs
 PREFIX.arcs.csv` runs: radius per trajectory and combined, eccentricity, fuel against the FKT and
 specific energy over 50 orbits (Figures 14-20) and over 100 orbits (21-24), with burn and slide
-arcs shaded. Every figure's plotted data are written beside it as JSON (figNN.json), and
-index.md lists the figures with captions. Uses matplotlib and h5py from Debian.
+arcs shaded. A run PREFIX also needs PREFIX.json (`simulate --json`) for its ordered band, r_th and
+spacecraft. Every figure's plotted data are written beside it as JSON (figNN.json), and index.md
+says for each figure which thesis figure it reproduces, what it shows and the numbers to read on it.
+Uses matplotlib and h5py from Debian.
 """
-import argparse
 import csv
 import json
 import os
+import subprocess
 import sys
 
 import h5py
 import numpy as np
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import figlib  # noqa: E402
+from figlib import plt  # noqa: E402
+import matplotlib.patches  # noqa: E402
 import matplotlib.ticker  # noqa: E402
 
-plt.rcParams.update({"font.size": 10, "axes.titlesize": 11, "legend.fontsize": 8})
-
-
-def fail(msg):
-    print(f"figures.py: {msg}", file=sys.stderr)
-    sys.exit(2)
+S = figlib.Script("figures.py")
+fail = S.fail
 
 
 def load_catalogue(path):
@@ -47,11 +45,32 @@ def load_catalogue(path):
         c["config_json"] = json.loads(f.attrs["config_json"])
     grid = c["config_json"]["grid"]
     c["n"] = (len(grid["td"]), len(grid["bbar"]), len(grid["pbar"]))
+    # Physical values of each configuration, with the catalogue's own conversions.
+    c["bbar_per_b"] = c["config_json"].get("bbar_per_b_kg_m2", 2.403901513e4 / 150.0)
+    c["pbar_isp"] = c["config_json"].get("pbar_times_isp_s", 790.2309754)
+    c["b_kg_m2"] = c["bbar"] / c["bbar_per_b"]
+    c["isp_s"] = c["pbar_isp"] / c["pbar"]
     return c
 
 
 def index_of(c, i, j, k):
     return (i * c["n"][1] + j) * c["n"][2] + k
+
+
+def values_text(td=None, b=None, isp=None):
+    parts = []
+    if td is not None:
+        parts.append(f"T/D {td:g}")
+    if b is not None:
+        parts.append(f"B {b:.0f} kg/m$^2$")
+    if isp is not None:
+        parts.append(f"Isp {isp:.0f} s")
+    return ", ".join(parts)
+
+
+def config_text(c, k, skip=None):
+    v = {"T/D": c["td"][k], "B": c["b_kg_m2"][k], "Isp": c["isp_s"][k]}
+    return values_text(*(None if name == skip else v[name] for name in ("T/D", "B", "Isp")))
 
 
 def curve(c, config):
@@ -62,53 +81,69 @@ def curve(c, config):
             "actband": c["actband"][config, order][ok].tolist()}
 
 
-def secondary_km(ax, r_b_km):
-    sec = ax.secondary_yaxis("right", functions=(lambda y: y * r_b_km, lambda k: k / r_b_km))
+def km_axes(ax, c, dr_axis):
+    """km on the right (actual band) and, on a dr axis, the ordered band b = 2 dr r_b in km on top."""
+    rb = c["r_b_km"]
+    sec = ax.secondary_yaxis("right", functions=(lambda y: y * rb, lambda k: k / rb))
     sec.set_ylabel("actual band (km)")
+    if dr_axis:
+        top = ax.secondary_xaxis("top", functions=(lambda d: 2 * d * rb, lambda b: b / (2 * rb)))
+        top.set_xlabel("ordered band b = 2 dr r_b (km)")
 
 
-def save(fig, out, name, data, caption, index):
-    png = os.path.join(out, name + ".png")
-    fig.savefig(png)
-    plt.close(fig)
-    with open(os.path.join(out, name + ".json"), "w") as fh:
-        json.dump(data, fh)
-    index.append((name, caption))
+def dr0_note(c, configs):
+    """The dr = 0 column (ordered band 0 km) is the FKT circle: ill-conditioned, so not a map value."""
+    zero = np.where(c["dr"] == 0.0)[0]
+    if len(zero) == 0:
+        return ""
+    bad = sum(int(c["status"][k, zero[0]] != 0) for k in configs)
+    if bad == len(configs):
+        return "dr = 0 (ordered band 0 km) not drawn: ill-conditioned there (the FKT circle)"
+    return f"dr = 0 drawn where well-conditioned ({len(configs) - bad} of {len(configs)} curves)"
 
 
-def map_pair(c, configs, title, out, name, caption, index, marks=None, band=None):
-    fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4.5), dpi=100)
+def map_pair(c, configs, title, label_of, name, source, shows, see, marks=None, band=None):
+    fig, (a, b) = plt.subplots(1, 2, figsize=(11, 5.0))
     data = {"figure": name, "curves": []}
     for config in configs:
         cv = curve(c, config)
-        lab = c["label"][config]
+        lab = label_of(config)
         a.plot(cv["dr"], cv["actband"], "o-", ms=3, label=lab)
         b.plot(cv["eth"], cv["actband"], "o-", ms=3, label=lab)
-        data["curves"].append({"label": lab, "config": int(config), **cv})
+        data["curves"].append({"label": c["label"][config], "legend": lab, "config": int(config), **cv})
     if band is not None:
         for ax in (a, b):
-            ax.axhline(band, color="grey", ls=":", lw=1, label=f"requested {band:g}")
+            ax.axhline(band, color="grey", ls=":", lw=1.2,
+                       label=f"requested {band:g} r_b = {band * c['r_b_km']:.2f} km")
     if marks:
-        a.plot([m["dr"] for m in marks], [m["actband"] for m in marks], "r*", ms=11, label="solutions")
-        b.plot([m["eth"] for m in marks], [m["actband"] for m in marks], "r*", ms=11)
-        best = [m for m in marks if m.get("most_fuel_efficient")]
-        for m in best:
-            a.annotate("least fuel", (m["dr"], m["actband"]), textcoords="offset points", xytext=(6, -12), fontsize=8)
+        for m, color in zip(marks, ("tab:red", "tab:purple", "tab:brown", "k", "tab:olive")):
+            lab = (f"dr {m['dr']:.6f}: ordered band {2 * m['dr'] * c['r_b_km']:.1f} km, fuel {m['fuel']:.5f} m_b"
+                   + (" (least fuel)" if m.get("most_fuel_efficient") else ""))
+            a.plot([m["dr"]], [m["actband"]], "*", color=color, ms=13, mec="k", mew=0.5, label=lab, zorder=5)
+            b.plot([m["eth"]], [m["actband"]], "*", color=color, ms=13, mec="k", mew=0.5, zorder=5)
         data["solutions"] = marks
     a.set_xlabel("orbital decay dr (r_b)")
     b.set_xlabel("thrust cut-off energy E_th (mu/r_b)")
-    b.xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(5))  # E_th labels are long
+    for ax in (a, b):  # long tick labels
+        ax.xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(5))
     for ax, tag in ((a, "a"), (b, "b")):
         ax.set_ylabel("actual band ACTBAND (r_b)")
-        ax.set_title(f"{title} ({tag})")
+        ax.set_title(f"({tag})", loc="left")
         ax.grid(True, alpha=0.3)
-        secondary_km(ax, c["r_b_km"])
-    a.legend(title="configuration")
-    fig.tight_layout()
-    save(fig, out, name, data, caption, index)
+        km_axes(ax, c, ax is a)
+    note = dr0_note(c, configs)
+    fig.suptitle(f"{source}: {title}" + (f"\n{note}" if note else ""), fontsize=11)
+    if marks:
+        fig.legend(*a.get_legend_handles_labels(), loc="lower center", ncol=2, fontsize=8, frameon=False)
+        fig.tight_layout(rect=(0, 0.14, 1, 1))
+    else:
+        a.legend(loc="upper left")
+        fig.tight_layout()
+    data["dr0_note"] = note
+    S.save(fig, name, data, source, shows + (f" {note}." if note else ""), see)
 
 
-def families(c, out, index):
+def families(c):
     """Figures 1-12: vary one of Isp, B, T/D; the other two fixed at up to four index pairs."""
     nt, nb, npb = c["n"]
 
@@ -120,25 +155,26 @@ def families(c, out, index):
                 seen.append(p)
         return seen[:4]
 
-    fig_no = 1
-    specs = [("Isp", lambda p, v: index_of(c, p[0], p[1], v), pairs(nt, nb), npb, "T/D index %d, B index %d"),
-             ("B", lambda p, v: index_of(c, p[0], v, p[1]), pairs(nt, npb), nb, "T/D index %d, Isp index %d"),
-             ("T/D", lambda p, v: index_of(c, v, p[0], p[1]), pairs(nb, npb), nt, "B index %d, Isp index %d")]
-    first = {"Isp": 1, "B": 5, "T/D": 9}
-    for varied, idx, fixed_pairs, n_var, fixed_text in specs:
-        fig_no = first[varied]
+    specs = [("Isp", lambda p, v: index_of(c, p[0], p[1], v), pairs(nt, nb), npb, 1),
+             ("B", lambda p, v: index_of(c, p[0], v, p[1]), pairs(nt, npb), nb, 5),
+             ("T/D", lambda p, v: index_of(c, v, p[0], p[1]), pairs(nb, npb), nt, 9)]
+    for varied, idx, fixed_pairs, n_var, fig_no in specs:
         for p in fixed_pairs:
             configs = [idx(p, v) for v in range(n_var)]
-            fixed = fixed_text % (p[0] + 1, p[1] + 1)
-            name = f"fig{fig_no:02d}"
-            map_pair(c, configs, f"Varying {varied}, {fixed}", out, name,
-                     f"Thesis Figure {fig_no}a/b: ACTBAND versus dr (a) and E_th (b), {varied} varied, {fixed} "
-                     f"(configurations {', '.join(c['label'][k] for k in configs)}).", index)
+            fixed = config_text(c, configs[0], skip=varied)
+            label_of = (lambda k, varied=varied: f"{config_text(c, k).split(', ')[('T/D', 'B', 'Isp').index(varied)]}"
+                        f" ({c['label'][k]})")
+            largest = max((max(curve(c, k)["actband"], default=0.0), k) for k in configs)
+            map_pair(c, configs, f"{varied} varied; {fixed}", label_of, f"fig{fig_no:02d}",
+                     f"Thesis Figure {fig_no}a/b",
+                     f"ACTBAND against dr (a) and E_th (b) for {varied} varied at {fixed} (configurations "
+                     f"{', '.join(c['label'][k] for k in configs)}).",
+                     f"one curve per {varied} value, ACTBAND rising with dr; the widest band on the figure is "
+                     f"{largest[0]:.5f} r_b ({largest[0] * c['r_b_km']:.1f} km, {label_of(largest[1])}).")
             fig_no += 1
 
 
 def lookup_marks(binary, catalogue, label, band):
-    import subprocess
     p = subprocess.run([binary, "lookup", "--catalogue", catalogue, "--label", label, "--band", repr(band), "--json"],
                        capture_output=True, text=True)
     if p.returncode != 0:
@@ -146,66 +182,120 @@ def lookup_marks(binary, catalogue, label, band):
     return json.loads(p.stdout)["solutions"]
 
 
-def read_run(prefix):
+def read_run(name, prefix):
+    for ext in (".csv", ".json"):
+        if not os.path.exists(prefix + ext):
+            fail(f"run: '{prefix}{ext}' does not exist (a run needs --series PREFIX.csv and --json > PREFIX.json)")
     series = list(csv.DictReader(open(prefix + ".csv")))
     arcs = list(csv.DictReader(open(prefix + ".arcs.csv"))) if os.path.exists(prefix + ".arcs.csv") else []
     col = {k: [float(r[k]) for r in series] for k in series[0]}
-    return col, arcs
+    return {"name": name, "col": col, "arcs": arcs, "run": json.load(open(prefix + ".json"))}
+
+
+BURN, SLIDE = "tab:red", "tab:orange"
 
 
 def shade(ax, arcs):
+    """Burn and slide arcs as spans, each also as a solid strip along the bottom so short slides show."""
     for a in arcs:
-        ax.axvspan(float(a["orbit_begin"]), float(a["orbit_end"]),
-                   color="tab:red" if a["mode"] == "burn" else "tab:orange", alpha=0.15, lw=0)
+        color = BURN if a["mode"] == "burn" else SLIDE
+        x0, x1 = float(a["orbit_begin"]), float(a["orbit_end"])
+        ax.axvspan(x0, x1, color=color, alpha=0.18 if a["mode"] == "burn" else 0.35, lw=0)
+        ax.axvspan(x0, x1, ymin=0.0, ymax=0.035, color=color, alpha=0.9, lw=0)
 
 
-def trajectory_figures(runs, first_fig, out, index, orbits_text):
-    """Radius per run and combined, eccentricity, fuel vs FKT, energy (50 orbits: Figures 14-20)."""
-    loaded = [(name, *read_run(prefix)) for name, prefix in runs]
+def shading_handles(arcs):
+    modes = sorted({a["mode"] for a in arcs})
+    return [matplotlib.patches.Patch(color=BURN if m == "burn" else SLIDE, alpha=0.5, label=f"{m} arcs") for m in modes]
+
+
+def run_text(c, r):
+    inp, res = r["run"]["inputs"], r["run"]["resolved"]
+    b = inp["bbar"] / c["bbar_per_b"]
+    isp = c["pbar_isp"] / inp["pbar"]
+    band_km = 2 * res["dr"] * res["rb_km"]
+    act_km = r["run"]["actband"] * res["rb_km"]
+    return (f"{r['name']}: ordered band {band_km:.1f} km (dr {res['dr']:.6f}), ACTBAND {act_km:.1f} km; "
+            f"{values_text(inp['td'], b, isp)}")
+
+
+def radius_panel(ax, c, r, legend=True):
+    res = r["run"]["resolved"]
+    rb = res["rb_km"]
+    shade(ax, r["arcs"])
+    ax.plot(r["col"]["orbit"], r["col"]["radius"], lw=0.8, color="tab:blue", label="radius")
+    r0 = res.get("r0", 1.0)
+    ax.axhline(res["r_th"], color="tab:red", ls="--", lw=1, label=f"r_th = r_0 - dr = {res['r_th']:.6f} r_b")
+    ax.axhline(r0 + res["dr"], color="grey", ls=":", lw=1.2, label="ordered band limits r_0 -/+ dr")
+    ax.axhline(r0 - res["dr"], color="grey", ls=":", lw=1.2)
+    ax.set_ylabel("radius (r_b)")
+    sec = ax.secondary_yaxis("right", functions=(lambda y: (y - 1.0) * rb, lambda k: 1.0 + k / rb))
+    sec.set_ylabel("r - r_b (km)")
+    ax.grid(True, alpha=0.3)
+    if legend:
+        handles, labels = ax.get_legend_handles_labels()
+        handles += shading_handles(r["arcs"])
+        ax.legend(handles, labels + [h.get_label() for h in shading_handles(r["arcs"])], loc="lower left", ncol=3,
+                  fontsize=7.5, framealpha=0.9)
+
+
+def trajectory_figures(c, runs, first_fig, orbits_text):
+    """Radius per run and per panel, eccentricity, fuel vs FKT, energy (50 orbits: Figures 14-20)."""
     n = first_fig
-    if first_fig == 14:  # one radius figure per trajectory, then combined
-        for name, col, arcs in loaded:
-            fig, ax = plt.subplots(figsize=(8, 4.5), dpi=100)
-            shade(ax, arcs)
-            ax.plot(col["orbit"], col["radius"], lw=0.8, label=name)
-            ax.set(xlabel="orbit", ylabel="radius (r_b)", title=f"{name}: radius ({orbits_text}; burns red, slides orange)")
-            ax.grid(True, alpha=0.3)
+    if first_fig == 14:  # one radius figure per trajectory, then all of them
+        for r in runs:
+            fig, ax = plt.subplots(figsize=(8, 4.8))
+            radius_panel(ax, c, r)
+            ax.set(xlabel="orbit", title=f"Thesis Figure {n}: {run_text(c, r)}\nradius over {orbits_text}")
             fig.tight_layout()
-            save(fig, out, f"fig{n:02d}", {"figure": f"fig{n:02d}", "curves": [
-                {"label": name, "x": col["orbit"], "y": col["radius"]}], "arcs": arcs},
-                f"Thesis Figure {n}: orbit radius of {name} over {orbits_text}, thrusting arcs shaded.", index)
+            res = r["run"]["resolved"]
+            S.save(fig, f"fig{n:02d}", {"figure": f"fig{n:02d}", "curves": [
+                {"label": r["name"], "x": r["col"]["orbit"], "y": r["col"]["radius"]}], "arcs": r["arcs"],
+                "r_th": res["r_th"], "dr": res["dr"]},
+                f"Thesis Figure {n}", f"Orbit radius of {r['name']} over {orbits_text} with r_th, the ordered band "
+                "limits and the burn and slide arcs shaded.",
+                f"{run_text(c, r)}; {r['run']['burns']} burns, {r['run']['slides']} slides; the radius stays between "
+                f"{r['run']['r_min']:.6f} and {r['run']['r_max']:.6f} r_b.")
             n += 1
     plots = [("radius", "radius (r_b)", "orbit radius"), ("ecc", "eccentricity", "eccentricity"),
              ("fuel", "fuel burned (m_b)", "fuel burned, with the forced Keplerian trajectory"),
              ("energy", "specific energy (mu/r_b)", "specific energy")]
     if first_fig == 21:
         plots = [plots[0], plots[3], plots[1], plots[2]]  # the thesis's order for the 100-orbit set
+    names = ", ".join(r["name"] for r in runs)
     for key, ylabel, what in plots:
-        fig, ax = plt.subplots(figsize=(8, 4.5), dpi=100)
-        curves = []
-        for name, col, arcs in loaded:
-            ax.plot(col["orbit"], col[key], lw=0.8, label=name)
-            curves.append({"label": name, "x": col["orbit"], "y": col[key]})
-        if key == "fuel":
-            name, col, _ = loaded[0]
-            ax.plot(col["orbit"], col["fkt_fuel"], "k--", lw=1, label="FKT")
-            curves.append({"label": "FKT", "x": col["orbit"], "y": col["fkt_fuel"]})
-        ax.set(xlabel="orbit", ylabel=ylabel, title=f"{what} ({orbits_text})")
-        ax.grid(True, alpha=0.3)
-        ax.legend()
+        curves = [{"label": r["name"], "x": r["col"]["orbit"], "y": r["col"][key]} for r in runs]
+        if key == "radius":  # overlaid radii are unreadable: one panel per trajectory
+            fig, axes = plt.subplots(len(runs), 1, figsize=(8, 2.4 * len(runs) + 0.8), sharex=True, squeeze=False)
+            for ax, r in zip(axes[:, 0], runs):
+                radius_panel(ax, c, r, legend=ax is axes[0, 0])
+                ax.set_title(run_text(c, r), fontsize=8.5)
+            axes[-1, 0].set_xlabel("orbit")
+            fig.suptitle(f"Thesis Figure {n}: orbit radius of {names} over {orbits_text}", fontsize=11)
+            see = "; ".join(f"{r['name']} between {r['run']['r_min']:.5f} and {r['run']['r_max']:.5f} r_b" for r in runs)
+        else:
+            fig, ax = plt.subplots(figsize=(8, 4.5))
+            for cv in curves:
+                ax.plot(cv["x"], cv["y"], lw=0.9, label=f"{cv['label']} ({run_text(c, next(r for r in runs if r['name'] == cv['label'])).split(': ')[1].split(';')[0]})")
+            if key == "fuel":
+                col = runs[0]["col"]
+                ax.plot(col["orbit"], col["fkt_fuel"], "k--", lw=1, label="FKT (forced Keplerian trajectory)")
+                curves.append({"label": "FKT", "x": col["orbit"], "y": col["fkt_fuel"]})
+                see = "; ".join(f"{r['name']} {r['run']['fuel']:.5f} m_b ({r['run']['fuel_over_fkt']:.2f} x FKT)"
+                                for r in runs) + f" after {orbits_text}"
+            else:
+                see = "; ".join(f"{r['name']} ends at {r['col'][key][-1]:.6g}" for r in runs)
+            ax.set(xlabel="orbit", ylabel=ylabel, title=f"Thesis Figure {n}: {what} over {orbits_text}")
+            ax.grid(True, alpha=0.3)
+            ax.legend(fontsize=7.5)
         fig.tight_layout()
-        save(fig, out, f"fig{n:02d}", {"figure": f"fig{n:02d}", "curves": curves},
-             f"Thesis Figure {n}: {what} of {', '.join(r[0] for r in runs)} over {orbits_text}.", index)
+        S.save(fig, f"fig{n:02d}", {"figure": f"fig{n:02d}", "curves": curves}, f"Thesis Figure {n}",
+               f"{what[0].upper() + what[1:]} of {names} over {orbits_text}.", see + ".")
         n += 1
 
 
-class OneLineParser(argparse.ArgumentParser):
-    def error(self, message):  # one line and status 2, like orbmaint itself
-        fail(message)
-
-
 def main():
-    ap = OneLineParser(description=__doc__.split("\n\n")[0])
+    ap = S.parser(__doc__.split("\n\n")[0])
     ap.add_argument("--catalogue", required=True, help="catalogue HDF5 from orbmaint catalogue")
     ap.add_argument("--out", required=True, help="directory for the PNG, JSON and index.md files")
     ap.add_argument("--label", default="234", help="configuration of the Figure 13 map [234]")
@@ -214,32 +304,36 @@ def main():
     ap.add_argument("--run50", action="append", default=[], help="NAME=PREFIX of a 50-orbit simulate series")
     ap.add_argument("--run100", action="append", default=[], help="NAME=PREFIX of a 100-orbit simulate series")
     a = ap.parse_args()
-    if not os.path.isdir(a.out):
-        fail(f"out: '{a.out}' is not a directory")
+    S.set_out(a.out)
     c = load_catalogue(a.catalogue)
     if a.label not in c["label"]:
         fail(f"label: '{a.label}' is not a configuration of the catalogue")
-    index = []
-    families(c, a.out, index)
+    families(c)
     marks = lookup_marks(a.orbmaint, a.catalogue, a.label, a.band)
-    map_pair(c, [c["label"].index(a.label)], f"Configuration {a.label}", a.out, "fig13",
-             f"Thesis Figure 13a/b: the multi-valued map of configuration {a.label}; the requested band "
-             f"{a.band:g} r_b and its {len(marks)} solutions (red stars) are marked.", index, marks=marks, band=a.band)
+    k = c["label"].index(a.label)
+    least = [m for m in marks if m.get("most_fuel_efficient")]
+    map_pair(c, [k], f"the map of configuration {a.label} ({config_text(c, k)}) and the request "
+             f"{a.band:g} r_b = {a.band * c['r_b_km']:.2f} km", lambda j: f"configuration {c['label'][j]}", "fig13",
+             "Thesis Figure 13a/b",
+             f"The multi-valued map of configuration {a.label} with the requested band {a.band:g} r_b "
+             f"({a.band * c['r_b_km']:.2f} km) and its {len(marks)} solutions (stars, each with its ordered band and fuel).",
+             "; ".join(f"dr {m['dr']:.6f} (ordered band {2 * m['dr'] * c['r_b_km']:.1f} km), fuel {m['fuel']:.5f} m_b"
+                       for m in marks)
+             + (f"; the least fuel at ordered band {2 * least[0]['dr'] * c['r_b_km']:.1f} km" if least else ""),
+             marks=marks, band=a.band)
     for opt, first, text in ((a.run50, 14, "50 orbits"), (a.run100, 21, "100 orbits")):
         runs = []
         for item in opt:
             if "=" not in item:
                 fail(f"run: '{item}' must be NAME=PREFIX")
-            runs.append(tuple(item.split("=", 1)))
+            runs.append(read_run(*item.split("=", 1)))
         if runs:
-            trajectory_figures(runs, first, a.out, index, text)
-    with open(os.path.join(a.out, "index.md"), "w") as fh:
-        fh.write(f"# orbmaint figures\n\nFrom `{a.catalogue}`. Each PNG has its plotted data beside it as JSON. "
-                 "The thesis does not print which fixed T/D, B or Isp its Figures 1-12 use; orbmaint draws the "
-                 "centre of the grid and three corners for each family.\n\n")
-        for name, caption in index:
-            fh.write(f"- [{name}.png]({name}.png): {caption}\n")
-    print(f"figures.py: wrote {len(index)} figures and index.md to {a.out}")
+            trajectory_figures(c, runs, first, text)
+    S.write_index("orbmaint figures",
+                  f"From `{a.catalogue}` and the simulate runs. Each PNG has its plotted data beside it as JSON. "
+                  "The thesis does not print which fixed T/D, B or Isp its Figures 1-12 use; orbmaint draws the "
+                  "centre of the grid and three corners for each family. Every figure names the thesis figure it "
+                  "reproduces in its title.")
 
 
 if __name__ == "__main__":
