@@ -209,17 +209,17 @@ def shading_handles(arcs):
     return [matplotlib.patches.Patch(color=BURN if m == "burn" else SLIDE, alpha=0.5, label=f"{m} arcs") for m in modes]
 
 
-def run_text(c, r):
+def run_text(c, r, sep=" "):
     inp, res = r["run"]["inputs"], r["run"]["resolved"]
     b = inp["bbar"] / c["bbar_per_b"]
     isp = c["pbar_isp"] / inp["pbar"]
     band_km = 2 * res["dr"] * res["rb_km"]
     act_km = r["run"]["actband"] * res["rb_km"]
-    return (f"{r['name']}: ordered band {band_km:.1f} km (dr {res['dr']:.6f}), ACTBAND {act_km:.1f} km; "
-            f"{values_text(inp['td'], b, isp)}")
+    return (f"{r['name']}: ordered band {band_km:.1f} km (dr {res['dr']:.6f}), ACTBAND {act_km:.1f} km;"
+            f"{sep}{values_text(inp['td'], b, isp)}")
 
 
-def radius_panel(ax, c, r, legend=True):
+def radius_panel(ax, c, r):
     res = r["run"]["resolved"]
     rb = res["rb_km"]
     shade(ax, r["arcs"])
@@ -232,11 +232,15 @@ def radius_panel(ax, c, r, legend=True):
     sec = ax.secondary_yaxis("right", functions=(lambda y: (y - 1.0) * rb, lambda k: 1.0 + k / rb))
     sec.set_ylabel("r - r_b (km)")
     ax.grid(True, alpha=0.3)
-    if legend:
-        handles, labels = ax.get_legend_handles_labels()
-        handles += shading_handles(r["arcs"])
-        ax.legend(handles, labels + [h.get_label() for h in shading_handles(r["arcs"])], loc="lower left", ncol=3,
-                  fontsize=7.5, framealpha=0.9)
+    handles, labels = ax.get_legend_handles_labels()
+    handles += shading_handles(r["arcs"])
+    return handles, labels + [h.get_label() for h in shading_handles(r["arcs"])]
+
+
+def bottom_legend(fig, handles, labels, rect_top=1.0):
+    """The key below the plot, where it hides no part of the trajectory."""
+    fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0, 0.09, 1, rect_top))
 
 
 def trajectory_figures(c, runs, first_fig, orbits_text):
@@ -244,10 +248,10 @@ def trajectory_figures(c, runs, first_fig, orbits_text):
     n = first_fig
     if first_fig == 14:  # one radius figure per trajectory, then all of them
         for r in runs:
-            fig, ax = plt.subplots(figsize=(8, 4.8))
-            radius_panel(ax, c, r)
-            ax.set(xlabel="orbit", title=f"Thesis Figure {n}: {run_text(c, r)}\nradius over {orbits_text}")
-            fig.tight_layout()
+            fig, ax = plt.subplots(figsize=(8, 5.2))
+            handles, labels = radius_panel(ax, c, r)
+            ax.set(xlabel="orbit", title=f"Thesis Figure {n}: radius over {orbits_text}, " + run_text(c, r, "\n"))
+            bottom_legend(fig, handles, labels)
             res = r["run"]["resolved"]
             S.save(fig, f"fig{n:02d}", {"figure": f"fig{n:02d}", "curves": [
                 {"label": r["name"], "x": r["col"]["orbit"], "y": r["col"]["radius"]}], "arcs": r["arcs"],
@@ -266,17 +270,21 @@ def trajectory_figures(c, runs, first_fig, orbits_text):
     for key, ylabel, what in plots:
         curves = [{"label": r["name"], "x": r["col"]["orbit"], "y": r["col"][key]} for r in runs]
         if key == "radius":  # overlaid radii are unreadable: one panel per trajectory
-            fig, axes = plt.subplots(len(runs), 1, figsize=(8, 2.4 * len(runs) + 0.8), sharex=True, squeeze=False)
+            fig, axes = plt.subplots(len(runs), 1, figsize=(8, 2.4 * len(runs) + 1.2), sharex=True, squeeze=False)
+            handles, labels = [], []
             for ax, r in zip(axes[:, 0], runs):
-                radius_panel(ax, c, r, legend=ax is axes[0, 0])
+                h, lab = radius_panel(ax, c, r)
+                handles, labels = (handles, labels) if len(handles) >= len(h) else (h, lab)
                 ax.set_title(run_text(c, r), fontsize=8.5)
             axes[-1, 0].set_xlabel("orbit")
-            fig.suptitle(f"Thesis Figure {n}: orbit radius of {names} over {orbits_text}", fontsize=11)
+            fig.suptitle(f"Thesis Figure {n}: orbit radius of {names} over {orbits_text}, one panel each", fontsize=11)
+            labels = [x.split(" = 0.")[0] if x.startswith("r_th") else x for x in labels]  # r_th differs per panel
             see = "; ".join(f"{r['name']} between {r['run']['r_min']:.5f} and {r['run']['r_max']:.5f} r_b" for r in runs)
         else:
             fig, ax = plt.subplots(figsize=(8, 4.5))
-            for cv in curves:
-                ax.plot(cv["x"], cv["y"], lw=0.9, label=f"{cv['label']} ({run_text(c, next(r for r in runs if r['name'] == cv['label'])).split(': ')[1].split(';')[0]})")
+            for cv, r in zip(curves, runs):
+                res = r["run"]["resolved"]
+                ax.plot(cv["x"], cv["y"], lw=0.9, label=f"{r['name']} (ordered band {2 * res['dr'] * res['rb_km']:.1f} km)")
             if key == "fuel":
                 col = runs[0]["col"]
                 ax.plot(col["orbit"], col["fkt_fuel"], "k--", lw=1, label="FKT (forced Keplerian trajectory)")
@@ -288,7 +296,10 @@ def trajectory_figures(c, runs, first_fig, orbits_text):
             ax.set(xlabel="orbit", ylabel=ylabel, title=f"Thesis Figure {n}: {what} over {orbits_text}")
             ax.grid(True, alpha=0.3)
             ax.legend(fontsize=7.5)
-        fig.tight_layout()
+        if key == "radius":
+            bottom_legend(fig, handles, labels, rect_top=0.97)
+        else:
+            fig.tight_layout()
         S.save(fig, f"fig{n:02d}", {"figure": f"fig{n:02d}", "curves": curves}, f"Thesis Figure {n}",
                f"{what[0].upper() + what[1:]} of {names} over {orbits_text}.", see + ".")
         n += 1
