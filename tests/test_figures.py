@@ -43,8 +43,9 @@ runs = []
 for name, band in (("Traj. A", "30"), ("Traj. B", "20")):
     prefix = os.path.join(tmp, name.replace(". ", ""))
     p = subprocess.run([BIN, "simulate", "--td", "75", "--band-km", band, "--orbits", "6", "--series", prefix + ".csv",
-                        "--print-interval", "0.1", "--arcs", prefix + ".arcs.csv"], capture_output=True, text=True)
+                        "--print-interval", "0.1", "--arcs", prefix + ".arcs.csv", "--json"], capture_output=True, text=True)
     check(p.returncode == 0, f"simulate: {p.stderr}")
+    open(prefix + ".json", "w").write(p.stdout)
     runs.append((name, prefix))
 out = os.path.join(tmp, "fig")
 os.mkdir(out)
@@ -63,9 +64,10 @@ expected = [f"fig{n:02d}.png" for n in [1, 2, 3, 5, 6, 7, 9, 10, 11, 13, 14, 15,
 check(pngs == expected, f"figures {pngs}")
 for f in pngs:
     size = png_size(os.path.join(out, f))
-    want = (1100, 450) if int(f[3:5]) <= 13 else (800, 450)
-    check(size == want, f"{f}: PNG size {size}, expected {want}")
-    check(f"({f})" in index and "Thesis Figure" in index.split(f"({f})")[1].split("\n")[0], f"{f} captioned in index.md")
+    check(size is not None and size[0] >= 1200, f"{f}: a PNG at least 1200 px wide, got {size}")
+    line = index.split(f"({f})")[1].split("\n")[0] if f"({f})" in index else ""
+    check(f"Thesis Figure {int(f[3:5])}" in line and "Reader should see:" in line,
+          f"{f}: index.md names its thesis figure and the numbers to read")
 
 # The plotted map data are the catalogue's.
 with h5py.File(cat) as h:
@@ -80,7 +82,12 @@ for f in [x for x in pngs if int(x[3:5]) <= 13]:
         check(labels[k] == cv["label"], f"{f}: label")
         check(cv["actband"] == actband[k, order][ok].tolist(), f"{f}: ACTBAND of {cv['label']} equals the catalogue")
         check(cv["dr"] == dr[order][ok].tolist() and cv["eth"] == eth[order][ok].tolist(), f"{f}: dr/eth")
+# Legends give values, not labels: fig01 varies Isp at fixed T/D and B (in the title).
+fig01 = json.load(open(os.path.join(out, "fig01.json")))
+check([c["legend"].split(" (")[0] for c in fig01["curves"]] == ["Isp 500 s", "Isp 1000 s"], "fig01 legend in Isp (s)")
+check("dr = 0" in fig01["dr0_note"], "fig01 says what happened to the dr = 0 column")
 fig13 = json.load(open(os.path.join(out, "fig13.json")))
+check("0.006 r_b (39.83 km)" in index, "Figure 13's request in r_b and km")
 check(len(fig13["solutions"]) >= 1 and all(abs(s["actband"] - 0.006) < 1e-12 for s in fig13["solutions"]),
       f"fig13 marks the solutions: {len(fig13['solutions'])}")
 

@@ -202,13 +202,14 @@ p = subprocess.run(["/usr/bin/python3", os.path.join(SRC, "scripts/geo_figures.p
 check(p.returncode == 0, f"geo_figures: {p.stderr}")
 index = open(os.path.join(figdir, "index.md")).read()
 pngs = sorted(f for f in os.listdir(figdir) if f.endswith(".png"))
-check(pngs == ["geo01.png", "geo02.png", "geo03.png", "geo04.png", "geo05.png", "geo06.png", "geo07.png", "geo11.png",
-               "geo12.png"], f"figures {pngs}")
+check(pngs == [f"geo{n:02d}.png" for n in range(1, 13)], f"every figure the README lists (geo01-geo12): {pngs}")
 for f in pngs:
     with open(os.path.join(figdir, f), "rb") as fh:
         head = fh.read(24)
-    check(head[:8] == b"\x89PNG\r\n\x1a\n" and struct.unpack(">II", head[16:24]) == (800, 450), f"{f} is an 800x450 PNG")
-    check(f"({f})" in index and "Document Figure" in index.split(f"({f})")[1].split("\n")[0], f"{f} captioned")
+    width, height = struct.unpack(">II", head[16:24])
+    check(head[:8] == b"\x89PNG\r\n\x1a\n" and width >= 1200, f"{f} is a PNG at least 1200 px wide ({width}x{height})")
+    line = index.split(f"({f})")[1].split("\n")[0]
+    check(f"Document Figure {int(f[3:5])}." in line and "Reader should see:" in line, f"{f}: index names its figure and numbers")
 with h5py.File(out1) as h:
     g1 = json.load(open(os.path.join(figdir, "geo01.json")))
     check(g1["y"] == h["final_ecc"][0, 12, :].tolist(), "geo01 plots final_ecc of start 0 at 12 h")
