@@ -64,6 +64,7 @@ def main():
     where = f"burn 1 at {starts[0]} UTC, burn 2 {sep[p]:g} h later"
     sel = "target" if has_target else "best"
     sel_what = f"split closest to {target:g} deg E" if has_target else "minimum-eccentricity split"
+    sel_short = f"split targeting {target:g} deg E" if has_target else "minimum-e split"  # for titles
 
     # Figures 1-2: final eccentricity and drift against the split, both selections marked.
     i_best, i_tgt = int(np.argmin(d["final_ecc"][0, p, :])), None
@@ -147,17 +148,22 @@ def main():
                + (f" (target {target:g})" if has_target else "")
                + (f"; drift from {drift[0]:+.4f} to {drift[-1]:+.4f} deg/day" if with_drift else "") + ".")
 
-    # Figures 9-10: against the second burn's time (first burn fixed at the first start).
+    # Figures 9-10: against the second burn's time, for the first-burn start whose selected split at the
+    # nominal separation is nearest an even split (where the curves say most).
     sel_ratio = d["target_ratio" if has_target else "best_ratio"]
     sel_ecc = d["target_ecc" if has_target else "best_ecc"]
-    t2 = [t1 + dt.timedelta(hours=float(s)) for s in sep]
-    for name, doc, y, ylabel in (("geo09", 9, sel_ecc[0, :].tolist(), "final eccentricity"),
-                                 ("geo10", 10, (100 * sel_ratio[0, :]).tolist(), "selected burn 1 share (%)")):
+    s9 = int(np.argmin(np.abs(sel_ratio[:, p] - 0.5)))
+    t2 = [start_t[s9] + dt.timedelta(hours=float(s)) for s in sep]
+    for name, doc, y, ylabel in (("geo09", 9, sel_ecc[s9, :].tolist(), "final eccentricity"),
+                                 ("geo10", 10, (100 * sel_ratio[s9, :]).tolist(), "selected burn 1 share (%)")):
         fig, ax = plt.subplots(figsize=(8, 4.5))
         ax.plot(t2, y, "o-", ms=3, label=f"{sel_what}")
-        ax.axvline(t1 + dt.timedelta(hours=float(sep[p])), color="grey", ls="--", lw=0.8,
+        ax.axvline(start_t[s9] + dt.timedelta(hours=float(sep[p])), color="grey", ls="--", lw=0.8,
                    label=f"nominal {sep[p]:g} h separation")
-        ax.set(ylabel=ylabel, title=f"Document Figure {doc}, {case}: {ylabel} vs burn 2 time\nburn 1 at {starts[0]} UTC")
+        if doc == 10:
+            ax.set_ylim(-3, 103)
+        ax.set(ylabel=ylabel, title=f"Document Figure {doc}, {case}: {sel_short} vs burn 2 time\n"
+                                    f"burn 1 at {starts[s9]} UTC")
         utc_axis(ax, "burn 2 time (UTC)")
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
@@ -165,16 +171,16 @@ def main():
         k = int(np.argmin(y)) if doc == 9 else None
         see = (f"lowest e {y[k]:.3g} with burn 2 {sep[k]:g} h after burn 1" if doc == 9 else
                f"split from {y[0]:.0f} % ({sep[0]:g} h) to {y[-1]:.0f} % ({sep[-1]:g} h)")
-        S.save(fig, name, {"separation_h": sep.tolist(), "y": y, "start": starts[0]}, f"Document Figure {doc}",
+        S.save(fig, name, {"separation_h": sep.tolist(), "y": y, "start": starts[s9]}, f"Document Figure {doc}",
                f"{ylabel[0].upper() + ylabel[1:]} of the {sel_what} against the second burn's time, burn 1 at "
-               f"{starts[0]} UTC.", see + ".")
+               f"{starts[s9]} UTC (the start whose split at {sep[p]:g} h is nearest 50 %).", see + ".")
 
     # Figures 11-12: against the first burn's start time.
     def against_start(name, doc, curves, prefix, ylabel, see):
         fig, ax = plt.subplots(figsize=(8, 4.5))
         for k, v in curves.items():
             ax.plot(start_t, v, "o-", ms=3, label=f"{prefix} {k}")
-        ax.set(ylabel=ylabel, title=f"Document Figure {doc}, {case}: {ylabel} of the {sel_what} vs burn 1 start\n"
+        ax.set(ylabel=ylabel, title=f"Document Figure {doc}, {case}: {sel_short} vs burn 1 start\n"
                                     f"min/max over separations {sep[0]:g}-{sep[-1]:g} h; {model}")
         utc_axis(ax, "burn 1 start (UTC)")
         ax.grid(True, alpha=0.3)

@@ -149,7 +149,7 @@ const Epoch kEpochs[] = {{2012, 3, 29, 0, 0, 0.0, -0.5051893},  // Run A's first
 
 }  // namespace
 
-TEST_CASE("erfa time model: TT, UT1 and the rotations agree with ERFA taken another way", "[geo][time][erfa]") {
+TEST_CASE("erfa time model: TT and UT1 and the rotations agree with ERFA taken another way", "[geo][time][erfa]") {
   for (const Epoch& e : kEpochs) {
     const double jd = julian_date(e.y, e.mo, e.d, e.h, e.mi, e.s);
     INFO("epoch " << e.y << "-" << e.mo << "-" << e.d << " " << e.h << ":" << e.mi << ":" << e.s);
