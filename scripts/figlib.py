@@ -49,7 +49,8 @@ class Script:
         plt.close(fig)
         with open(os.path.join(self.out, name + ".json"), "w") as fh:
             json.dump(data, fh)
-        self.entries.append((name, source, shows, see))
+        plain = [t.replace("$^2$", "^2") for t in (shows, see)]  # matplotlib's superscript, as plain text
+        self.entries.append((name, source, *plain))
 
     def write_index(self, title, intro):
         with open(os.path.join(self.out, "index.md"), "w") as fh:
