@@ -11,7 +11,9 @@
 // anchored at the epoch, whose step is split at a burn epoch (rk4_twobody.hpp).
 #pragma once
 
+#include <Eigen/Core>
 #include <cmath>
+#include <functional>
 #include <vector>
 
 #include "orbmaint/geo/earth_rotation.hpp"
@@ -39,7 +41,17 @@ struct TwoBurnSettings {
   double rk4_step = 10.0;    // s
   DvReference dv_reference = DvReference::v_burn;
   double mu = kMuEarth;
+  // Inertial -> Earth-fixed rotation at a UTC Julian date: the document's sidereal time unless the
+  // study chooses another time model (time_model.hpp).
+  std::function<Eigen::Matrix3d(double jd_utc)> to_earth_fixed = [](double jd) {
+    return earth_fixed_rotation(gast_deg(jd) * kDeg);
+  };
 };
+
+// East longitude (degrees, (-180, 180]) of an inertial position t seconds after the epoch.
+inline double longitude_at(const Eigen::Vector3d& r, double t, const TwoBurnSettings& cfg) {
+  return longitude_of_earth_fixed(cfg.to_earth_fixed(cfg.jd0 + t / 86400.0) * r);
+}
 
 // Propagates from t_from to t_to (seconds since the epoch); on_step(t, state) after each RK4 step.
 template <class OnStep>
@@ -68,25 +80,25 @@ inline StateRV propagate(const StateRV& s, double t_from, double t_to, const Two
 
 // An impulse dv (km/s) along the velocity.
 inline StateRV tangential_burn(const StateRV& s, double dv) {
-  const double v = norm(s.v);
+  const double v = s.v.norm();
   return {s.r, s.v + (dv / v) * s.v};
 }
 
 // The single-impulse delta-V (km/s) that nulls the drift of the orbit through state s.
 inline double drift_nulling_dv(const StateRV& s, const TwoBurnSettings& cfg) {
   const double d0 = drift_rate(semi_major_axis(s, cfg.mu), cfg.mu);
-  const double v = cfg.dv_reference == DvReference::v_burn ? norm(s.v) : std::sqrt(cfg.mu / geo_radius(cfg.mu));
+  const double v = cfg.dv_reference == DvReference::v_burn ? s.v.norm() : std::sqrt(cfg.mu / geo_radius(cfg.mu));
   return d0 * v / 3.0;
 }
 
 struct TwoBurnOutcome {
-  double ecc, drift_deg_day, lon_deg, dv1_m_s, dv2_m_s, sma_km;
+  double ecc, drift_deg_day, lon_deg, dv1_m_s, dv2_m_s;
 };
 
 inline TwoBurnOutcome outcome_of(const StateRV& s, double t, double dv1, double dv2, const TwoBurnSettings& cfg) {
   const double a = semi_major_axis(s, cfg.mu);
-  return {norm(eccentricity_vector(s, cfg.mu)), drift_deg_per_day(drift_rate(a, cfg.mu)),
-          longitude_deg(s.r, cfg.jd0 + t / 86400.0), dv1 * 1e3, dv2 * 1e3, a};
+  return {eccentricity_vector(s, cfg.mu).norm(), drift_deg_per_day(drift_rate(a, cfg.mu)),
+          longitude_at(s.r, t, cfg), dv1 * 1e3, dv2 * 1e3};
 }
 
 // One case: from the state at the first burn epoch t1, burns of x*dv and (1-x)*dv `sep` apart,
