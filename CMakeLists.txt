@@ -60,6 +60,8 @@ if(ORBMAINT_BUILD_APPS)
   target_compile_options(orbmaint PRIVATE ${ORBMAINT_WARNINGS})
 endif()
 
+add_subdirectory(python)  # the Python module (option ORBMAINT_BUILD_PYTHON)
+
 if(ORBMAINT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

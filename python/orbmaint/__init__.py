@@ -1,0 +1,233 @@
+"""orbmaint from Python: LEO orbit-maintenance trajectories, band-map catalogues, lookups, the GEO study.
+
+The functions call the same C++ entry points as the ``orbmaint`` command line, so every number is
+the one ``orbmaint ... --json`` prints, to the last bit.
+
+Units are the thesis's nondimensional ones (Gardner 1994, Appendix B) unless a name says otherwise:
+length r_b (the base radius), mass m_b (the initial mass), time t_b = sqrt(r_b^3/mu) so that one
+orbit is 2*pi, energy mu/r_b, force m_b r_b/t_b^2. Names ending in ``_km``, ``_deg``, ``_s``,
+``_m_s`` carry those units.
+
+Errors: bad input raises ``ValueError`` with the command line's one-line message (the parameter
+and what it may be), and nothing is written; other failures raise ``RuntimeError``.
+
+Example::
+
+    import orbmaint
+    run = orbmaint.simulate(td=75, bbar=24039.01513, pbar=0.7902309754, band_km=13.75, orbits=50)
+    print(run.actband, run.fuel_over_fkt, run.status)
+    table = orbmaint.Lookup("out/thesis-1994.h5")
+    print(table.solve(label="234", band=0.0086)["solutions"][0]["dr"])
+"""
+
+import os
+
+import numpy as np
+
+from . import _orbmaint
+
+__version__ = _orbmaint.__version__
+
+__all__ = ["simulate", "SimulationResult", "catalogue", "open_catalogue", "Lookup", "geo"]
+
+# The series columns (as ``orbmaint simulate --series`` writes them) and their units.
+SERIES_UNITS = {
+    "orbit": "orbits (t / 2 pi)",
+    "radius": "r_b",
+    "velocity": "sqrt(mu/r_b)",
+    "fuel": "m_b (fuel used so far)",
+    "energy": "mu/r_b (specific energy)",
+    "sma": "r_b (semi-major axis)",
+    "ecc": "1 (eccentricity)",
+    "apogee": "r_b",
+    "perigee": "r_b",
+    "period": "t_b",
+    "drag": "m_b r_b/t_b^2",
+    "gamma_deg": "deg (flight-path angle)",
+    "thrust": "m_b r_b/t_b^2",
+    "fkt_fuel": "m_b (forced-Keplerian fuel so far)",
+}
+
+
+def _path_or_dict(config):
+    """A run file as a path (str or os.PathLike) or as a dict, for the C++ side."""
+    if isinstance(config, dict):
+        return config
+    return os.fspath(config)
+
+
+class SimulationResult:
+    """One trajectory: the fields of ``orbmaint simulate --json`` as attributes.
+
+    Attributes (units as in the module docstring):
+      actband      actual band max r - min r over the run, r_b
+      r_min, r_max smallest and largest radius, r_b
+      fuel         fuel used (m0 - m at the end), m_b
+      fkt_fuel     fuel of the forced-Keplerian trajectory over the same time, m_b
+      fuel_over_fkt  fuel / fkt_fuel (0 when fkt_fuel is 0)
+      burns, slides  entries into BURN and into SLIDE (legacy law: thrust-on switches, 0)
+      thrust_time, slide_time  time with thrust on, and in SLIDE, t_b
+      t_end        time reached, t_b;  orbits_done  t_end / 2 pi
+      steps, rhs_evals, events  integrator work and located events
+      status       "ok", "budget_exhausted" or "decayed"
+      inputs       the settings as given plus the defaults that applied (a run file: pass it back
+                   as ``simulate(**result.inputs)`` to reproduce the run)
+      resolved     every nondimensional number the run used
+      series       with series=True: dict column -> NumPy array (SERIES_UNITS lists the columns),
+                   one row every print_interval orbits; else None
+      arcs         with series=True: the thrusting arcs, dict with "orbit_begin", "orbit_end"
+                   (orbits), "mode" ("burn" or "slide") -> NumPy arrays; else None
+    """
+
+    def __init__(self, fields, series=None, arcs=None, integration_interval=None):
+        self._fields = fields
+        for key, value in fields.items():
+            setattr(self, key, value)
+        self.series = series
+        self.arcs = arcs
+        # time.monotonic() seconds at which the integration started and ended (the GIL is free in between).
+        self._integration_interval = integration_interval
+
+    def to_dict(self):
+        """The JSON object ``orbmaint simulate --json`` prints for this run (without series)."""
+        return dict(self._fields)
+
+    def __repr__(self):
+        return (f"SimulationResult(actband={self.actband!r}, fuel={self.fuel!r}, fkt_fuel={self.fkt_fuel!r}, "
+                f"burns={self.burns!r}, slides={self.slides!r}, status={self.status!r})")
+
+
+def simulate(*, series=False, config=None, legacy_input=None, **settings):
+    """Propagate one LEO maintenance trajectory, as ``orbmaint simulate --json``.
+
+    settings: the keys of a simulate run file, with the same defaults (README "orbmaint simulate",
+      ``orbmaint simulate --help``): td (T/D, >= 0) [75], bbar (B/(rho_b r_b)) [24039.01513],
+      pbar (V_b/(g0 Isp)) [0.7902309754], beta_bar (r_b / scale height) [140.728674],
+      alpha_deg (thrust elevation, deg) [70], r0 (r_b) [1], m0 (m_b) [1], dr (r_b) [0.001035681],
+      eth (mu/r_b) [-0.499492695] or band_km (km: dr = (band/2)/r_b, E_th = -1/(2(1+dr))),
+      rb_km (km) [6638.137], orbits [50], law ("sliding" or "legacy"), integrator ("taylor",
+      "dopri5", "rk4", "cvode", "cvode-bdf"), tol [1e-12], steps_per_orbit [5000],
+      print_interval (orbits) [0.1 with series], decay_floor (r_b) [0.985], max_steps [1e8],
+      max_events [1e6]; or instead of td/bbar/pbar/beta_bar/rb_km a dimensional
+      spacecraft={"mass_kg", "area_m2", "cd", "thrust_n" or "thrust_to_drag", "isp_s",
+      "rb_km" or "altitude_km", "rho_b_kg_m3", "scale_height_km", optional "mu_km3_s2", "g0_m_s2"}.
+    series: also return the series (every print_interval orbits) and the thrusting arcs as NumPy
+      arrays, the numbers ``--series`` and ``--arcs`` write.
+    config: a run file (path) under the settings, as ``--config``; legacy_input: the 1994
+      nine-line input file (path) under both, as ``--legacy-input``.
+
+    Returns a SimulationResult. The GIL is released while the trajectory is integrated, so
+    threads run simulations in parallel.
+    """
+    out = _orbmaint.simulate(settings, "" if config is None else os.fspath(config),
+                             "" if legacy_input is None else os.fspath(legacy_input), bool(series))
+    s = a = None
+    if series:
+        s = out["series"]
+        arcs = out["arcs"]
+        a = {"orbit_begin": arcs["orbit_begin"], "orbit_end": arcs["orbit_end"],
+             "mode": np.where(arcs["slide"], "slide", "burn").astype("<U5")}
+    return SimulationResult(out["json"], s, a, out["integration_interval"])
+
+
+def catalogue(config, out, threads=None, resume=False, force=False, progress=True, checkpoint_every=1000):
+    """Compute a band-map catalogue into an HDF5 file, as ``orbmaint catalogue --config CONFIG --out OUT``.
+
+    config: the catalogue run file, a path or a dict (README "orbmaint catalogue"); out: the HDF5
+      file, written beside and renamed into place when complete; threads: OpenMP threads (1-1024,
+      default all cores; the file does not depend on it); resume: continue from OUT.checkpoint;
+      force: replace an existing OUT; progress: a progress bar on a terminal's stderr;
+      checkpoint_every: points per checkpoint batch.
+
+    Returns the summary of ``--json`` as a dict: out, configs, bands, points, seconds (wall time
+    of the build), max_err_est_ok (relative ACTBAND), status (counts of ok, ill_conditioned,
+    budget_exhausted, decayed). Open the file with open_catalogue() or Lookup().
+    """
+    return _orbmaint.catalogue(_path_or_dict(config), os.fspath(out), threads, bool(resume), bool(force),
+                               bool(progress), int(checkpoint_every))
+
+
+def open_catalogue(path):
+    """A catalogue file as an ``xarray.Dataset`` (engine h5netcdf), read into memory.
+
+    Dimensions config and band; coordinates td, bbar, pbar, label (config) and band_km (km),
+    dr (r_b), eth (mu/r_b) (band); variables actband, r_min, r_max (r_b), fuel, fkt_fuel (m_b),
+    burns, slides, thrust_time (t_b), err_est (relative), status (0 ok, 1 ill_conditioned,
+    2 budget_exhausted, 3 decayed); every variable has units and long_name attributes.
+    """
+    import xarray as xr
+
+    with xr.open_dataset(os.fspath(path), engine="h5netcdf") as ds:
+        return ds.load()
+
+
+class Lookup:
+    """A catalogue held in memory to answer ``orbmaint lookup`` queries.
+
+    ``Lookup(path)`` reads the HDF5 file once (as ``orbmaint::leo::Catalogue::load``) and builds
+    the interpolants (``LookupTable``); each query then costs microseconds.
+    """
+
+    def __init__(self, path):
+        self.path = os.fspath(path)
+        self._table = _orbmaint.Lookup(self.path)
+
+    @property
+    def labels(self):
+        """The configuration labels, in the catalogue's order."""
+        return self._table.labels
+
+    @property
+    def rb_km(self):
+        """The base radius r_b of the catalogue, km."""
+        return self._table.rb_km
+
+    def solve(self, *, band, label=None, td=None, bbar=None, pbar=None, spacecraft=None, band_units="nondim",
+              verify=False, refine=False):
+        """The control settings (dr, E_th) whose ACTBAND is ``band``, as ``orbmaint lookup --json``.
+
+        Give exactly one of label (e.g. "234" or 234), td/bbar/pbar (nondimensional, interpolated
+        between grid configurations), spacecraft (a simulate run file: path or dict).
+        band: the requested actual band, in band_units ("nondim": r_b, or "km").
+        verify: re-simulate each solution (verified_actband, verified_rel_error);
+        refine: solve for dr by simulation to 1e-9 relative (refined_* keys).
+
+        Returns the CLI's JSON object as a dict: catalogue, band (r_b), band_km, td, bbar, pbar,
+        cells and weights (the configurations used), skipped_intervals, solutions (sorted by fuel,
+        each with dr (r_b), eth (mu/r_b), band_km (ordered band, km), actband (r_b), fuel and
+        fkt_fuel (m_b), grid_dr, most_fuel_efficient), and warning when the CLI gives one.
+        """
+        return self._table.solve(float(band), label, td, bbar, pbar, _spacecraft(spacecraft), band_units,
+                                 bool(verify), bool(refine))
+
+    def solve_many(self, bands, *, label=None, td=None, bbar=None, pbar=None, spacecraft=None, band_units="nondim"):
+        """Every solution for each band of a NumPy array, for one configuration (as in solve()).
+
+        Returns a dict of NumPy arrays, one row per solution: index (the position in ``bands`` of
+        the band it answers), dr, eth, band_km, actband, fuel, fkt_fuel, grid_dr (shape (n, 2)),
+        most_fuel_efficient; and n_solutions (one per band). Row k is solution j of
+        ``solve(band=bands[index[k]], ...)["solutions"]`` with the same numbers, in the same order.
+        """
+        return self._table.solve_many(np.ravel(np.asarray(bands, dtype=float)), label, td, bbar, pbar,
+                                      _spacecraft(spacecraft), band_units)
+
+    def __repr__(self):
+        return f"Lookup({self.path!r}: {len(self.labels)} configurations)"
+
+
+def _spacecraft(spacecraft):
+    return None if spacecraft is None else _path_or_dict(spacecraft)
+
+
+def geo(config, out, threads=None, force=False):
+    """The GEO two-burn station-acquisition study (Chouw 2013), as ``orbmaint geo --config CONFIG --out OUT``.
+
+    config: the study's run file, a path or a dict (README "orbmaint geo"); out: the HDF5 file
+    (written beside, then renamed); threads: OpenMP threads (1-1024, default all cores);
+    force: replace an existing OUT.
+
+    Returns the summary of ``orbmaint geo --json`` as a dict (drift in deg/day, delta-V in m/s,
+    eccentricity, longitude in deg east, times in UTC and hours), with seconds (wall time of the
+    sweep) and out.
+    """
+    return _orbmaint.geo(_path_or_dict(config), os.fspath(out), threads, bool(force))
