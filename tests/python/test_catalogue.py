@@ -1,0 +1,103 @@
+"""orbmaint.catalogue writes the file `orbmaint catalogue` writes; open_catalogue reads it with xarray."""
+import json
+import os
+
+import h5py
+import numpy as np
+import xarray as xr
+
+import orbmaint
+from conftest import CONFIGS, DATA, cli, cli_json
+
+# Attributes of HDF5 dimension scales hold object references, which differ between two files.
+REFERENCE_ATTRIBUTES = {"DIMENSION_LIST", "REFERENCE_LIST"}
+
+
+def contents(path):
+    """Every dataset's values, dtype and shape and every attribute, by name."""
+    out = {}
+    with h5py.File(path, "r") as f:
+        out["/"] = {k: v for k, v in f.attrs.items()}
+
+        def visit(name, obj):
+            if isinstance(obj, h5py.Dataset):
+                out[name] = {"data": obj[()], "dtype": obj.dtype, "shape": obj.shape,
+                             "dims": [[d.label] + [s.name for s in d.values()] for d in obj.dims],
+                             "attrs": {k: v for k, v in obj.attrs.items() if k not in REFERENCE_ATTRIBUTES}}
+            else:
+                out[name] = {"attrs": dict(obj.attrs)}
+
+        f.visititems(visit)
+    return out
+
+
+def equal(a, b):
+    if isinstance(a, dict):
+        return a.keys() == b.keys() and all(equal(a[k], b[k]) for k in a)
+    if isinstance(a, list):
+        return len(a) == len(b) and all(equal(x, y) for x, y in zip(a, b))
+    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+        a, b = np.asarray(a), np.asarray(b)
+        # Bit for bit: compare the bytes (NaN and -0.0 included).
+        if a.dtype != b.dtype or a.shape != b.shape:
+            return False
+        return a.tolist() == b.tolist() if a.dtype.kind == "O" else a.tobytes() == b.tobytes()
+    return type(a) is type(b) and a == b
+
+
+def assert_same_file(a, b):
+    ca, cb = contents(a), contents(b)
+    assert ca.keys() == cb.keys()
+    for name in ca:
+        assert equal(ca[name], cb[name]), f"{name} differs"
+
+
+def test_small_catalogue_identical_to_cli(small_catalogue, tmp_path):
+    out = tmp_path / "py.h5"
+    summary = orbmaint.catalogue(os.path.join(DATA, "small-catalogue.json"), out, threads=1, progress=False)
+    assert_same_file(small_catalogue, out)
+    assert sorted(os.listdir(tmp_path)) == ["py.h5"]  # no checkpoint or temporary file left
+    expected = cli_json("catalogue", "--config", os.path.join(DATA, "small-catalogue.json"), "--out",
+                        tmp_path / "cli.h5", "--quiet")
+    for s in (summary, expected):
+        assert s.pop("seconds") > 0
+        s.pop("out")
+    assert summary == expected
+    assert summary["points"] == 72
+
+
+def test_config_as_dict_and_force(small_catalogue, tmp_path):
+    out = tmp_path / "dict.h5"
+    with open(os.path.join(DATA, "small-catalogue.json")) as f:
+        config = json.load(f)
+    orbmaint.catalogue(config, out, progress=False)
+    assert_same_file(small_catalogue, out)
+    orbmaint.catalogue(config, str(out), force=True, progress=False)  # replaces it
+    assert_same_file(small_catalogue, out)
+
+
+def test_thesis_catalogue_identical_to_cli(thesis_catalogue, tmp_path):
+    path, summary = thesis_catalogue
+    ref = tmp_path / "cli.h5"
+    rc, _, err = cli("catalogue", "--config", os.path.join(CONFIGS, "thesis-1994.json"), "--out", ref, "--quiet")
+    assert rc == 0, err
+    assert_same_file(ref, path)
+    assert summary["status"] == {"ok": 2500, "ill_conditioned": 125, "budget_exhausted": 0, "decayed": 0}
+
+
+def test_open_catalogue(small_catalogue):
+    ds = orbmaint.open_catalogue(small_catalogue)
+    assert isinstance(ds, xr.Dataset)
+    assert dict(ds.sizes) == {"config": 8, "band": 9}
+    for name in ["td", "bbar", "pbar", "label"]:
+        assert ds[name].dims == ("config",)
+    for name in ["band_km", "dr", "eth"]:
+        assert ds[name].dims == ("band",)
+    with h5py.File(small_catalogue, "r") as f:
+        for name in ["actband", "r_min", "r_max", "fuel", "fkt_fuel", "burns", "slides", "thrust_time", "err_est",
+                     "status"]:
+            assert ds[name].dims == ("config", "band")
+            assert ds[name].attrs["units"] == f[name].attrs["units"].decode() if isinstance(
+                f[name].attrs["units"], bytes) else f[name].attrs["units"]
+            np.testing.assert_array_equal(ds[name].values, f[name][()])
+    assert json.loads(ds.attrs["config_json"])["orbits"] == 20.0
