@@ -51,9 +51,9 @@ SERIES_UNITS = {
 
 def _path_or_dict(config):
     """A run file as a path (str or os.PathLike) or as a dict, for the C++ side."""
-    if isinstance(config, dict):
-        return config
-    return os.fspath(config)
+    if isinstance(config, (str, bytes, os.PathLike)):
+        return os.fsdecode(config)
+    return config  # a dict, or anything else for the C++ side to refuse
 
 
 class SimulationResult:
@@ -119,8 +119,8 @@ def simulate(*, series=False, config=None, legacy_input=None, **settings):
     Returns a SimulationResult. The GIL is released while the trajectory is integrated, so
     threads run simulations in parallel.
     """
-    out = _orbmaint.simulate(settings, "" if config is None else os.fspath(config),
-                             "" if legacy_input is None else os.fspath(legacy_input), bool(series))
+    out = _orbmaint.simulate(settings, "" if config is None else os.fsdecode(config),
+                             "" if legacy_input is None else os.fsdecode(legacy_input), bool(series))
     s = a = None
     if series:
         s = out["series"]
@@ -143,7 +143,7 @@ def catalogue(config, out, threads=None, resume=False, force=False, progress=Tru
     of the build), max_err_est_ok (relative ACTBAND), status (counts of ok, ill_conditioned,
     budget_exhausted, decayed). Open the file with open_catalogue() or Lookup().
     """
-    return _orbmaint.catalogue(_path_or_dict(config), os.fspath(out), threads, bool(resume), bool(force),
+    return _orbmaint.catalogue(_path_or_dict(config), os.fsdecode(out), threads, bool(resume), bool(force),
                                bool(progress), int(checkpoint_every))
 
 
@@ -157,7 +157,7 @@ def open_catalogue(path):
     """
     import xarray as xr
 
-    with xr.open_dataset(os.fspath(path), engine="h5netcdf") as ds:
+    with xr.open_dataset(os.fsdecode(path), engine="h5netcdf") as ds:
         return ds.load()
 
 
@@ -169,7 +169,7 @@ class Lookup:
     """
 
     def __init__(self, path):
-        self.path = os.fspath(path)
+        self.path = os.fsdecode(path)
         self._table = _orbmaint.Lookup(self.path)
 
     @property
@@ -230,4 +230,4 @@ def geo(config, out, threads=None, force=False):
     eccentricity, longitude in deg east, times in UTC and hours), with seconds (wall time of the
     sweep) and out.
     """
-    return _orbmaint.geo(_path_or_dict(config), os.fspath(out), threads, bool(force))
+    return _orbmaint.geo(_path_or_dict(config), os.fsdecode(out), threads, bool(force))

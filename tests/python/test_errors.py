@@ -1,0 +1,168 @@
+"""Bad input raises ValueError with the command line's one-line message and writes nothing;
+runtime failures raise RuntimeError with the CLI's message."""
+import json
+import os
+
+import numpy as np
+import pytest
+
+import orbmaint
+from conftest import CONFIGS, DATA, cli, cli_bad_input
+
+
+def message(excinfo):
+    return str(excinfo.value)
+
+
+# Settings the resolver refuses: the same message as a run file holding them.
+BAD_SETTINGS = [
+    {"orbitz": 5},
+    {"td": -1.0},
+    {"orbits": "many"},
+    {"td": [1, 2]},
+    {"alpha_deg": 95.0},
+    {"law": "fast"},
+    {"integrator": "euler"},
+    {"band_km": 10.0, "dr": 0.001},
+    {"max_steps": 2.5},
+    {"spacecraft": {"mass_kg": 1.0}},
+    {"spacecraft": {"mass_kg": 100.0, "area_m2": 1.0, "cd": 2.2, "thrust_n": 0.1, "isp_s": 1000.0,
+                    "altitude_km": 300.0, "rho_b_kg_m3": 1e-11, "scale_height_km": 50.0}, "td": 75.0},
+]
+
+
+@pytest.mark.parametrize("settings", BAD_SETTINGS, ids=lambda s: json.dumps(s)[:40])
+def test_simulate_bad_settings(settings, tmp_path):
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(settings))
+    expected = cli_bad_input("simulate", "--config", path)
+    with pytest.raises(ValueError) as e:
+        orbmaint.simulate(**settings)
+    assert message(e) == expected
+    with pytest.raises(ValueError) as e:
+        orbmaint.simulate(config=path)
+    assert message(e) == expected
+
+
+def test_simulate_malformed_and_legacy_files():
+    malformed = os.path.join(DATA, "malformed.json")
+    with pytest.raises(ValueError) as e:
+        orbmaint.simulate(config=malformed)
+    assert message(e) == cli_bad_input("simulate", "--config", malformed)
+    short = os.path.join(DATA, "short.input")
+    with pytest.raises(ValueError) as e:
+        orbmaint.simulate(legacy_input=short)
+    assert message(e) == cli_bad_input("simulate", "--legacy-input", short)
+
+
+def test_simulate_python_only_checks():
+    with pytest.raises(ValueError, match=r"^print_interval: must be > 0 orbits with series=True$"):
+        orbmaint.simulate(series=True, print_interval=0.0)
+    with pytest.raises(ValueError, match=r"^config\.td: must be a number, string, bool, list or dict, not a Python object$"):
+        orbmaint.simulate(td=object())
+    with pytest.raises(ValueError, match=r"^config\.spacecraft: keys must be strings$"):
+        orbmaint.simulate(spacecraft={1: 2})
+
+
+def test_catalogue_bad_input_writes_nothing(tmp_path):
+    with open(os.path.join(DATA, "small-catalogue.json")) as f:
+        base = json.load(f)
+    out = tmp_path / "out" / "c.h5"
+    out.parent.mkdir()
+    for config in [dict(base, orbitz=5), dict(base, grid=dict(base["grid"], td=[])), dict(base, alpha_deg=95),
+                   dict(base, bands={"band_km": {"start": 40, "stop": 0, "step": 3}})]:
+        path = tmp_path / "bad.json"
+        path.write_text(json.dumps(config))
+        expected = cli_bad_input("catalogue", "--config", path, "--out", out, "--quiet")
+        for given in (config, path):
+            with pytest.raises(ValueError) as e:
+                orbmaint.catalogue(given, out, progress=False)
+            assert message(e) == expected
+        assert os.listdir(out.parent) == []
+    small = os.path.join(DATA, "small-catalogue.json")
+    nowhere = "/nonexistent-dir/c.h5"
+    with pytest.raises(ValueError) as e:
+        orbmaint.catalogue(small, nowhere)
+    assert message(e) == cli_bad_input("catalogue", "--config", small, "--out", nowhere, "--quiet")
+    with pytest.raises(ValueError, match=r"^threads: must be an integer from 1 to 1024$"):
+        orbmaint.catalogue(small, out, threads=0)
+    with pytest.raises(ValueError, match=r"^config: must be a path or a dict$"):
+        orbmaint.catalogue(["grid"], out)
+    assert os.listdir(out.parent) == []
+
+
+def test_catalogue_existing_output(small_catalogue, tmp_path):
+    small = os.path.join(DATA, "small-catalogue.json")
+    before = os.path.getmtime(small_catalogue)
+    with pytest.raises(ValueError) as e:
+        orbmaint.catalogue(small, small_catalogue)
+    assert message(e) == cli_bad_input("catalogue", "--config", small, "--out", small_catalogue, "--quiet")
+    assert os.path.getmtime(small_catalogue) == before
+
+
+def test_catalogue_runtime_failure(tmp_path):
+    """An output that is a directory: the rename fails after the work (exit 1 on the command line)."""
+    small = os.path.join(DATA, "small-catalogue.json")
+    target = tmp_path / "a-directory"
+    target.mkdir()
+    rc, out, err = cli("catalogue", "--config", small, "--out", target, "--force", "--quiet")
+    assert rc == 1 and err.startswith("orbmaint: error: ")
+    left_by_cli = sorted(os.listdir(tmp_path))  # the checkpoint stays, to resume from
+    with pytest.raises(RuntimeError) as e:
+        orbmaint.catalogue(small, target, force=True, progress=False)
+    assert message(e) == err[len("orbmaint: error: "):-1]
+    assert sorted(os.listdir(tmp_path)) == left_by_cli and os.listdir(target) == []
+
+
+def test_lookup_bad_input(small_catalogue, tmp_path):
+    missing = tmp_path / "missing.h5"
+    with pytest.raises(ValueError) as e:
+        orbmaint.Lookup(missing)
+    assert message(e) == cli_bad_input("lookup", "--catalogue", missing, "--label", "111", "--band", "0.005")
+    not_hdf5 = os.path.join(CONFIGS, "sample-234.json")
+    with pytest.raises(ValueError) as e:
+        orbmaint.Lookup(not_hdf5)
+    assert message(e) == cli_bad_input("lookup", "--catalogue", not_hdf5, "--label", "111", "--band", "0.005")
+
+    table = orbmaint.Lookup(small_catalogue)
+    for query, flags in [({"label": "999", "band": 0.005}, ["--label", "999", "--band", "0.005"]),
+                         ({"label": "111", "band": -1.0}, ["--label", "111", "--band", "-1"]),
+                         ({"label": "111", "band": float("nan")}, ["--label", "111", "--band", "nan"]),
+                         ({"td": 1e6, "bbar": 30000.0, "pbar": 1.0, "band": 0.005},
+                          ["--td", "1e6", "--bbar", "30000", "--pbar", "1", "--band", "0.005"]),
+                         ({"td": -1.0, "bbar": 30000.0, "pbar": 1.0, "band": 0.005},
+                          ["--td", "-1", "--bbar", "30000", "--pbar", "1", "--band", "0.005"])]:
+        with pytest.raises(ValueError) as e:
+            table.solve(**query)
+        assert message(e) == cli_bad_input("lookup", "--catalogue", small_catalogue, *flags)
+    with pytest.raises(ValueError, match=r"^lookup: give exactly one of label, td/bbar/pbar, spacecraft$"):
+        table.solve(label="111", td=75.0, band=0.005)
+    with pytest.raises(ValueError, match=r"^lookup: give exactly one of label, td/bbar/pbar, spacecraft$"):
+        table.solve(band=0.005)
+    with pytest.raises(ValueError, match=r"^lookup: td, bbar and pbar go together$"):
+        table.solve(td=75.0, band=0.005)
+    with pytest.raises(ValueError, match=r"^band_units: must be nondim or km, not 'miles'$"):
+        table.solve(label="111", band=5.0, band_units="miles")
+    with pytest.raises(ValueError, match=r"^bands\[1\]: must be a finite band > 0$"):
+        table.solve_many(np.array([0.005, -1.0]), label="111")
+
+
+def test_geo_bad_input_writes_nothing(tmp_path):
+    with open(os.path.join(CONFIGS, "chouw-2013-run-a.json")) as f:
+        base = json.load(f)
+    out = tmp_path / "out" / "g.h5"
+    out.parent.mkdir()
+    for config in [dict(base, propagatr="kepler"), dict(base, propagator="euler"), dict(base, ratio="half")]:
+        path = tmp_path / "bad.json"
+        path.write_text(json.dumps(config))
+        expected = cli_bad_input("geo", "--config", path, "--out", out)
+        for given in (config, path):
+            with pytest.raises(ValueError) as e:
+                orbmaint.geo(given, out)
+            assert message(e) == expected
+        assert os.listdir(out.parent) == []
+    existing = tmp_path / "existing.h5"
+    existing.write_text("")
+    with pytest.raises(ValueError, match=r"^out: '.*existing.h5' exists: use force=True to replace it$"):
+        orbmaint.geo(os.path.join(CONFIGS, "chouw-2013-run-a.json"), existing)
+    assert existing.read_text() == ""

@@ -1,0 +1,52 @@
+"""simulate releases the GIL while it integrates: two Python threads integrate at the same time.
+
+Each result carries the time.monotonic() interval of its integration (the region that runs without
+the GIL). If the GIL were held there, the two intervals could not overlap: one thread's call could
+start only after the other's had returned. No timing threshold: only the order of the instants.
+"""
+import threading
+
+import orbmaint
+
+# About 0.1-0.5 s each on this machine: long enough for the second thread to start in the first's run.
+RUN = {"law": "legacy", "orbits": 10.0, "steps_per_orbit": 5000.0}
+
+
+def test_two_threads_integrate_concurrently():
+    barrier = threading.Barrier(2)
+    results = [None, None]
+
+    def work(i):
+        barrier.wait()
+        results[i] = orbmaint.simulate(**RUN)
+
+    threads = [threading.Thread(target=work, args=(i,)) for i in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    (a0, a1), (b0, b1) = (r._integration_interval for r in results)
+    assert a0 < a1 and b0 < b1
+    assert a0 < b1 and b0 < a1, f"integrations did not overlap: [{a0}, {a1}] and [{b0}, {b1}]"
+    # Concurrency does not change the numbers.
+    assert results[0].to_dict() == results[1].to_dict() == orbmaint.simulate(**RUN).to_dict()
+
+
+def test_python_runs_while_simulate_integrates():
+    """The main thread executes Python bytecode inside the other thread's integration interval."""
+    ticks = []
+    done = threading.Event()
+    result = []
+
+    def work():
+        result.append(orbmaint.simulate(**RUN))
+        done.set()
+
+    import time
+    t = threading.Thread(target=work)
+    t.start()
+    while not done.is_set():
+        ticks.append(time.monotonic())
+    t.join()
+    start, end = result[0]._integration_interval
+    assert any(start < tick < end for tick in ticks)
