@@ -3,7 +3,8 @@
 # they are all present. Needs root (or sudo) only when something is missing.
 set -euo pipefail
 packages=(build-essential cmake gfortran hyperfine libeigen3-dev libsundials-dev libhdf5-dev libcli11-dev nlohmann-json3-dev catch2
-          python3-h5py python3-xarray python3-h5netcdf python3-matplotlib)
+          python3-h5py python3-xarray python3-h5netcdf python3-matplotlib
+          pybind11-dev python3-pybind11 python3-numpy python3-pytest)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
