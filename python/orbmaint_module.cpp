@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <climits>
 #include <cmath>
 #include <cstdio>
@@ -22,6 +23,7 @@
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
 
 #include "config.hpp"
 #include "geo/study.hpp"
@@ -125,6 +127,13 @@ int thread_count(const py::object& threads) {
 
 double monotonic_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// CPU seconds of the calling thread: the benchmark's clock, robust on a loaded machine.
+double thread_cpu_seconds() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 // ---- simulate ----------------------------------------------------------------------------------
@@ -485,7 +494,7 @@ py::object geo(py::handle config, const std::string& out, const py::object& thre
 
 // ---- the C++ side of the per-call overhead benchmark ----------------------------------------------
 
-// Seconds per call of the C++ work behind simulate() (resolve, integrate, the JSON report), `repeats`
+// CPU seconds per call of the C++ work behind simulate() (resolve, integrate, the JSON report), `repeats`
 // times, without Python in between.
 std::vector<double> time_simulate(const py::dict& settings, int repeats) {
   using namespace orbmaint;
@@ -493,16 +502,16 @@ std::vector<double> time_simulate(const py::dict& settings, int repeats) {
   std::vector<double> t;
   py::gil_scoped_release nogil;
   for (int i = 0; i < repeats; ++i) {
-    const double t0 = monotonic_seconds();
+    const double t0 = thread_cpu_seconds();
     const io::RunSpec spec = simulate_spec(layer, "", "", false);
     const leo::Result r = leo::run_trajectory(spec.problem, spec.options);
     const json out = io::result_to_json(r, spec.inputs, spec.resolved);
-    t.push_back(monotonic_seconds() - t0);
+    t.push_back(thread_cpu_seconds() - t0);
   }
   return t;
 }
 
-// Seconds per call of Lookup.solve's C++ work (the answer and its JSON) for a label, averaged over
+// CPU seconds per call of Lookup.solve's C++ work (the answer and its JSON) for a label, averaged over
 // blocks of `per_block` calls, `blocks` times.
 std::vector<double> time_solve(const Lookup& table, const std::string& label, double band, int blocks, int per_block) {
   LookupQuery q;
@@ -511,9 +520,9 @@ std::vector<double> time_solve(const Lookup& table, const std::string& label, do
   py::gil_scoped_release nogil;
   double sink = 0;
   for (int b = 0; b < blocks; ++b) {
-    const double t0 = monotonic_seconds();
+    const double t0 = thread_cpu_seconds();
     for (int i = 0; i < per_block; ++i) sink += table.solve(q, band)["band"].get<double>();
-    t.push_back((monotonic_seconds() - t0) / per_block);
+    t.push_back((thread_cpu_seconds() - t0) / per_block);
   }
   if (sink == -1.0) std::puts("");  // keeps the loop from being optimised away
   return t;
