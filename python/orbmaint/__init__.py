@@ -34,7 +34,7 @@ __all__ = ["simulate", "SimulationResult", "catalogue", "open_catalogue", "Looku
 SERIES_UNITS = {
     "orbit": "orbits (t / 2 pi)",
     "radius": "r_b",
-    "velocity": "sqrt(mu/r_b)",
+    "velocity": "r_b/t_b",
     "fuel": "m_b (fuel used so far)",
     "energy": "mu/r_b (specific energy)",
     "sma": "r_b (semi-major axis)",

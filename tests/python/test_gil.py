@@ -5,11 +5,12 @@ the GIL). If the GIL were held there, the two intervals could not overlap: one t
 start only after the other's had returned. No timing threshold: only the order of the instants.
 """
 import threading
+import time
 
 import orbmaint
 
-# About 0.1-0.5 s each on this machine: long enough for the second thread to start in the first's run.
-RUN = {"law": "legacy", "orbits": 10.0, "steps_per_orbit": 5000.0}
+# About 0.05-0.3 s each on this machine: long enough for the other thread to start within it.
+RUN = {"law": "legacy", "orbits": 20.0, "steps_per_orbit": 5000.0}
 
 
 def test_two_threads_integrate_concurrently():
@@ -42,11 +43,11 @@ def test_python_runs_while_simulate_integrates():
         result.append(orbmaint.simulate(**RUN))
         done.set()
 
-    import time
     t = threading.Thread(target=work)
     t.start()
     while not done.is_set():
-        ticks.append(time.monotonic())
+        ticks.append(time.monotonic())  # Python bytecode, run holding the GIL
+        time.sleep(0.0005)
     t.join()
     start, end = result[0]._integration_interval
     assert any(start < tick < end for tick in ticks)
