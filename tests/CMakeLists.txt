@@ -27,7 +27,8 @@ if(TARGET orbmaint_python AND ORBMAINT_BUILD_APPS)
   add_test(NAME python_module
            COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=$<TARGET_FILE_DIR:orbmaint_python>/.. PYTHONDONTWRITEBYTECODE=1
                    ORBMAINT_BIN=$<TARGET_FILE:orbmaint> ORBMAINT_SOURCE_DIR=${PROJECT_SOURCE_DIR}
-                   /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+                   /usr/bin/python3 -m pytest -q -p no:cacheprovider --basetemp=${CMAKE_CURRENT_BINARY_DIR}/python-tmp
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python)
 endif()
 
 # A consumer project proves that the installed package is usable with find_package(orbmaint).

@@ -57,18 +57,13 @@ def test_run_file(name):
         assert_identical(orbmaint.simulate(**json.load(f)).to_dict(), expected)
 
 
-def test_spacecraft_dict_with_thrust_in_newtons():
+def test_spacecraft_dict_with_thrust_in_newtons(tmp_path):
     spacecraft = {"mass_kg": 1500.0, "area_m2": 4.0, "cd": 2.2, "thrust_n": 0.05, "isp_s": 1600.0,
                   "altitude_km": 300.0, "rho_b_kg_m3": 2.4e-11, "scale_height_km": 50.0}
     settings = {"spacecraft": spacecraft, "band_km": 10.0, "orbits": 20.0, "alpha_deg": 30.0}
-    expected = None
-    import tempfile
-    with tempfile.TemporaryDirectory() as d:
-        path = os.path.join(d, "sc.json")
-        with open(path, "w") as f:
-            json.dump(settings, f)
-        expected = cli_json("simulate", "--config", path)
-    assert_identical(orbmaint.simulate(**settings).to_dict(), expected)
+    path = tmp_path / "sc.json"
+    path.write_text(json.dumps(settings))
+    assert_identical(orbmaint.simulate(**settings).to_dict(), cli_json("simulate", "--config", path))
 
 
 def test_inputs_reproduce_the_run():
