@@ -1,11 +1,30 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
+# No entry may pass by running nothing. Catch2 reports a test spec that matches no case with
+# "No test cases matched" and "No tests ran" but exits 0, and a Python test that reached no check
+# prints "0 passed". Every entry of this directory, including those added below this point, fails
+# on these lines (the call is deferred to the end of the directory).
+set(ORBMAINT_RAN_NOTHING "No tests ran|No test cases matched|(^|[^0-9])0 passed")
+function(orbmaint_fail_entries_that_run_nothing)
+  get_property(entries DIRECTORY PROPERTY TESTS)
+  foreach(entry IN LISTS entries)
+    set_property(TEST ${entry} APPEND PROPERTY FAIL_REGULAR_EXPRESSION "${ORBMAINT_RAN_NOTHING}")
+  endforeach()
+endfunction()
+cmake_language(DEFER CALL orbmaint_fail_entries_that_run_nothing)
+
 add_executable(orbmaint_tests test_main.cpp test_physics.cpp test_legacy.cpp test_sliding.cpp test_config.cpp test_lookup.cpp test_cvode.cpp test_geo.cpp)
 target_link_libraries(orbmaint_tests PRIVATE orbmaint::io Catch2::Catch2)
 target_compile_options(orbmaint_tests PRIVATE ${ORBMAINT_WARNINGS})
 target_compile_definitions(orbmaint_tests PRIVATE ORBMAINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-catch_discover_tests(orbmaint_tests)
+# One ctest entry per Catch2 case, run by its exact name. Case names avoid the test spec's brackets
+# (a "]" once merged five cases into one entry that matched nothing, and Catch2 exits 0 then: the
+# expression makes it a failure). --warn NoAssertions fails a case that checks nothing (Catch2 v2
+# takes one --warn only). Discovered entries are added at ctest time, so they get the expression
+# here, not from the deferred call above.
+catch_discover_tests(orbmaint_tests EXTRA_ARGS --warn NoAssertions
+                     PROPERTIES FAIL_REGULAR_EXPRESSION "${ORBMAINT_RAN_NOTHING}")
 
 # The command line as a user runs it: error messages, exit codes, outputs, the README example.
 if(ORBMAINT_BUILD_APPS)

@@ -54,7 +54,7 @@ TEST_CASE("Julian date and sidereal time match published worked examples", "[geo
   CHECK(gast_deg(jd) - gmst_deg(jd) == Approx(n.dpsi_arcsec / 3600.0 * std::cos(n.eps_deg * kDeg)).margin(1e-12));
 }
 
-TEST_CASE("longitude: a geostationary satellite stays put, wrapped to (-180, 180]", "[geo][time]") {
+TEST_CASE("longitude: a geostationary satellite stays put, wrapped to -180 < lon <= 180", "[geo][time]") {
   const double jd0 = julian_date(2012, 3, 28, 12, 13, 31.0);
   const StateRV geo = elements_to_state({geo_radius(), 0.0, 0.0, 0.0, 0.0, 0.0});
   const double lon0 = longitude_deg(geo.r, jd0);
