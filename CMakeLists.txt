@@ -32,23 +32,39 @@ target_compile_features(orbmaint_core INTERFACE cxx_std_20)
 # The legacy law reproduces the 1994 program bit for bit only if a*b+c is never fused.
 target_compile_options(orbmaint_core INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
 
-# ---- compiled edges: configuration and reports (JSON) -----------------------------------------
+# ---- compiled edges: configuration, reports, HDF5 files, the sweep, CVODE (orbmaint::io) ------
+# The edges' public headers live in src/orbmaint/io/ exactly as they are installed, so code includes
+# them as "orbmaint/io/config.hpp" in the tree and after installation alike. Private headers
+# (h5file.hpp, json_values.hpp) stay beside the sources in src/.
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C HL)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
-find_package(SUNDIALS 6.4 REQUIRED)
+# The CVODE edge is written against the SUNDIALS 6 API (realtype, SUNContext_Create(nullptr, ...)),
+# which SUNDIALS 7 removed; a 7.x install is refused here rather than failing in the compiler.
+find_package(SUNDIALS 6.4...<7 QUIET)
+if(NOT SUNDIALS_FOUND)
+  message(FATAL_ERROR "SUNDIALS 6.x (6.4 or later, not 7) is required: the CVODE edge uses the 6.x API. "
+                      "Considered: ${SUNDIALS_CONSIDERED_CONFIGS} ${SUNDIALS_CONSIDERED_VERSIONS}. "
+                      "Point SUNDIALS_DIR to a SUNDIALS 6 installation.")
+endif()
 add_library(orbmaint_io src/config.cpp src/report.cpp src/h5file.cpp src/sweep.cpp src/json_values.cpp src/leo/catalogue.cpp
             src/leo/lookup.cpp src/leo/cvode_sliding.cpp src/geo/study.cpp)
 add_library(orbmaint::io ALIAS orbmaint_io)
 set_target_properties(orbmaint_io PROPERTIES EXPORT_NAME io)
-target_include_directories(orbmaint_io PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/orbmaint/io>)
+target_include_directories(orbmaint_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>
+                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# BEGIN unprefixed io includes
+# Until scripts/dev/namespace-io-includes.sh has rewritten the includes of the io headers to their
+# prefixed names, the unprefixed ones ("config.hpp", "leo/catalogue.hpp") resolve here. The script
+# deletes this block.
+target_include_directories(orbmaint_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/orbmaint/io>
+                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/orbmaint/io>)
+# END unprefixed io includes
+# Imported targets only, so the exported package names HDF5 and SUNDIALS instead of their paths.
 target_link_libraries(orbmaint_io PUBLIC orbmaint::core nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
-                      PRIVATE HDF5::HDF5 ${HDF5_HL_LIBRARIES} SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+                      PRIVATE hdf5::hdf5 hdf5::hdf5_hl SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
                               SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared
                               SUNDIALS::sunnonlinsolfixedpoint_shared)
-target_include_directories(orbmaint_io PRIVATE ${HDF5_INCLUDE_DIRS})
 
 set(ORBMAINT_WARNINGS $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow>)
 target_compile_options(orbmaint_io PRIVATE ${ORBMAINT_WARNINGS})
@@ -69,24 +85,27 @@ if(ORBMAINT_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
+# ---- the CMake package: components core (nothing but a compiler) and io ---------------------
 if(ORBMAINT_INSTALL)
   include(CMakePackageConfigHelpers)
-  install(TARGETS orbmaint_core orbmaint_io EXPORT orbmaintTargets
+  set(ORBMAINT_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/orbmaint)
+  install(TARGETS orbmaint_core EXPORT orbmaintCoreTargets)
+  install(TARGETS orbmaint_io EXPORT orbmaintIoTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(DIRECTORY include/orbmaint DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(FILES ${ORBMAINT_GENERATED_DIR}/orbmaint/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/orbmaint)
-  install(FILES src/config.hpp src/report.hpp src/sweep.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/orbmaint/io)
-  install(FILES src/leo/catalogue.hpp src/leo/lookup.hpp src/leo/cvode_sliding.hpp
-          DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/orbmaint/io/leo)
-  install(FILES src/geo/study.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/orbmaint/io/geo)
+  install(DIRECTORY src/orbmaint/io DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/orbmaint FILES_MATCHING PATTERN "*.hpp")
   if(ORBMAINT_BUILD_APPS)
     install(TARGETS orbmaint RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   endif()
-  install(EXPORT orbmaintTargets NAMESPACE orbmaint:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/orbmaint)
+  # One export file per component: a consumer of core alone never reads the io targets or their
+  # dependencies.
+  install(EXPORT orbmaintCoreTargets NAMESPACE orbmaint:: DESTINATION ${ORBMAINT_CMAKE_DIR})
+  install(EXPORT orbmaintIoTargets NAMESPACE orbmaint:: DESTINATION ${ORBMAINT_CMAKE_DIR})
   configure_package_config_file(cmake/orbmaintConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/orbmaintConfig.cmake
-                                INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/orbmaint)
+                                INSTALL_DESTINATION ${ORBMAINT_CMAKE_DIR})
   write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/orbmaintConfigVersion.cmake
                                    COMPATIBILITY SameMajorVersion)
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/orbmaintConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/orbmaintConfigVersion.cmake
-          DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/orbmaint)
+          DESTINATION ${ORBMAINT_CMAKE_DIR})
 endif()

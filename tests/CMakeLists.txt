@@ -44,12 +44,17 @@ if(ORBMAINT_BUILD_APPS)
            $<TARGET_FILE:orbmaint> ${PROJECT_SOURCE_DIR})
 endif()
 
-# A consumer project proves that the installed package is usable with find_package(orbmaint).
+# Consumer projects prove that the installed package is relocatable, that find_package(orbmaint
+# COMPONENTS core) needs nothing but a compiler, and that orbmaint::io links. They are built with this
+# build's compiler and flags (a sanitized library links only into a sanitized consumer).
 if(ORBMAINT_INSTALL)
   add_test(NAME find_package_consumer
            COMMAND ${CMAKE_COMMAND} -DORBMAINT_BINARY_DIR=${PROJECT_BINARY_DIR}
                    -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/find-package
                    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/find-package-work
+                   -DGENERATOR=${CMAKE_GENERATOR} -DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}
+                   -DC_COMPILER=${CMAKE_C_COMPILER} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+                   "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}" -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/find-package/run.cmake)
 endif()
 

@@ -1,7 +1,7 @@
 // Runs the Appendix D sample for one orbit through the installed headers and library.
 #include <cstdio>
 
-#include "config.hpp"
+#include "orbmaint/io/config.hpp"
 #include "orbmaint/orbmaint.hpp"
 
 int main() {
