@@ -61,7 +61,8 @@ endif()
 # A SUNDIALS 7 installation is refused at configure time with a message saying 6.x is required.
 add_test(NAME sundials_7_refused
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DSUNDIALS_DIR=${SUNDIALS_DIR}
-                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/sundials-7-work -P ${CMAKE_CURRENT_SOURCE_DIR}/sundials_7_refused.cmake)
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/sundials-7-work
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/sundials_7_refused.cmake)
 
 # The benchmark's quick mode runs in CI (a few seconds) and its plot is drawn from the CSV.
 if(ORBMAINT_BUILD_BENCH)
