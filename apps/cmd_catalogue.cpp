@@ -67,7 +67,7 @@ int run_lookup(const LookupRequest& q) {
     pbar = spec.pbar[i];
   } else {
     if (!q.spacecraft.empty()) {
-      const io::RunSpec sc = io::resolve(io::normalise_layer(io::read_json_file(q.spacecraft), "spacecraft"));
+      const io::RunSpec sc = io::resolve(io::normalise_layer(io::read_json_file(q.spacecraft, "spacecraft"), "spacecraft"));
       td = sc.problem.sc.td;
       bbar = sc.problem.sc.bbar;
       pbar = sc.problem.sc.pbar;

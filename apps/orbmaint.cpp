@@ -13,7 +13,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -33,9 +35,21 @@ struct NumberFlag {
   const char* flag;
   const char* key;
   const char* help;
-  double value = 0.0;
+  std::string text = {};
   CLI::Option* opt = nullptr;
 };
+
+// A number given on the command line: a decimal such as 75, -0.5 or 1e-3, finite. Numeric flags
+// are read as text and converted here, because CLI11 reads an empty value as 0 and accepts hex.
+double flag_number(const std::string& flag, const std::string& text) {
+  static const std::regex decimal(R"([+-]?([0-9]+[.]?[0-9]*|[.][0-9]+)([eE][+-]?[0-9]+)?)");
+  if (!std::regex_match(text, decimal))
+    throw orbmaint::leo::InvalidInput(flag, "'" + text + "' is not a number (give a decimal such as 75, 0.5 or 1e-3)");
+  const double v = std::strtod(text.c_str(), nullptr);
+  if (!std::isfinite(v))
+    throw orbmaint::leo::InvalidInput(flag, "'" + text + "' is out of range (numbers must be finite, |x| < 1.8e308)");
+  return v;
+}
 
 }  // namespace
 
@@ -71,10 +85,12 @@ int main(int argc, char** argv) {
       {"--print-interval", "print_interval", "series record interval, orbits [0.1 with --series]"},
       {"--decay-floor", "decay_floor", "sliding: stop with status decayed below this radius, r_b [0.985]"},
   };
-  for (NumberFlag& n : numbers) n.opt = sim->add_option(n.flag, n.value, n.help);
-  long max_steps = 0, max_events = 0;
-  CLI::Option* o_steps = sim->add_option("--max-steps", max_steps, "budget of integration steps [1e8]");
-  CLI::Option* o_events = sim->add_option("--max-events", max_events, "budget of located events [1e6]");
+  for (NumberFlag& n : numbers) n.opt = sim->add_option(n.flag, n.text, n.help);
+  std::string max_steps, max_events;
+  CLI::Option* o_steps =
+      sim->add_option("--max-steps", max_steps, "budget of integration steps, a whole number in [1, 1e12] [1e8]");
+  CLI::Option* o_events =
+      sim->add_option("--max-events", max_events, "budget of located events, a whole number in [1, 1e12] [1e6]");
   CLI::Option* o_law = sim->add_option("--law", law, "control law: sliding (continuous-time limit, default) or "
                                                      "legacy (the 1994 program step by step)");
   CLI::Option* o_int = sim->add_option("--integrator", integrator, "sliding-law integrator: taylor (adaptive "
@@ -100,14 +116,15 @@ int main(int argc, char** argv) {
 
   CLI::App* look = app.add_subcommand("lookup", "Control settings (dr, E_th) that give a requested band");
   LookupRequest lq;
+  std::string l_td, l_bbar, l_pbar, l_band;
   look->add_option("--catalogue", lq.catalogue, "catalogue HDF5 file from orbmaint catalogue")->required();
   CLI::Option* o_label = look->add_option("--label", lq.label, "configuration label, e.g. 234");
-  CLI::Option* o_ltd = look->add_option("--td", lq.td, "T/D (with --bbar and --pbar: interpolated between grid configurations)");
-  CLI::Option* o_lb = look->add_option("--bbar", lq.bbar, "nondimensional ballistic coefficient");
-  CLI::Option* o_lp = look->add_option("--pbar", lq.pbar, "nondimensional mass-flow parameter");
+  CLI::Option* o_ltd = look->add_option("--td", l_td, "T/D (with --bbar and --pbar: interpolated between grid configurations)");
+  CLI::Option* o_lb = look->add_option("--bbar", l_bbar, "nondimensional ballistic coefficient");
+  CLI::Option* o_lp = look->add_option("--pbar", l_pbar, "nondimensional mass-flow parameter");
   CLI::Option* o_lsc = look->add_option("--spacecraft", lq.spacecraft, "a simulate run file (dimensional spacecraft or td/bbar/pbar)")
                            ->check(CLI::ExistingFile);
-  look->add_option("--band", lq.band, "requested actual band (ACTBAND), in --band-units")->required();
+  look->add_option("--band", l_band, "requested actual band (ACTBAND), in --band-units")->required();
   look->add_option("--band-units", lq.band_units, "nondim (r_b, default) or km");
   look->add_flag("--verify", lq.verify, "re-simulate each solution and report the achieved band");
   look->add_flag("--refine", lq.refine, "solve for dr by simulation until the band matches to 1e-9 relative");
@@ -143,9 +160,9 @@ int main(int argc, char** argv) {
     if (sim->parsed()) {
       json flags = json::object();
       for (const NumberFlag& n : numbers)
-        if (n.opt->count()) flags[n.key] = n.value;
-      if (o_steps->count()) flags["max_steps"] = max_steps;
-      if (o_events->count()) flags["max_events"] = max_events;
+        if (n.opt->count()) flags[n.key] = flag_number(n.flag, n.text);
+      if (o_steps->count()) flags["max_steps"] = flag_number("--max-steps", max_steps);
+      if (o_events->count()) flags["max_events"] = flag_number("--max-events", max_events);
       if (o_law->count()) flags["law"] = law;
       if (o_int->count()) flags["integrator"] = integrator;
       return run_simulate(config, legacy, flags, series, arcs, as_json);
@@ -153,6 +170,10 @@ int main(int argc, char** argv) {
     if (cat->parsed()) return run_catalogue(cat_config, build, cat_json);
     if (geo_cmd->parsed()) return run_geo(geo_config, geo_out, geo_threads, geo_force, geo_json);
     if (look->parsed()) {
+      lq.band = flag_number("--band", l_band);
+      if (o_ltd->count()) lq.td = flag_number("--td", l_td);
+      if (o_lb->count()) lq.bbar = flag_number("--bbar", l_bbar);
+      if (o_lp->count()) lq.pbar = flag_number("--pbar", l_pbar);
       const int ways = (o_label->count() ? 1 : 0) + (o_lsc->count() ? 1 : 0) +
                        ((o_ltd->count() || o_lb->count() || o_lp->count()) ? 1 : 0);
       if (ways != 1) throw orbmaint::leo::InvalidInput("lookup", "give exactly one of --label, --td/--bbar/--pbar, --spacecraft");

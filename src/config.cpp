@@ -2,9 +2,12 @@
 #include "config.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
+
+#include "json_values.hpp"
 
 namespace orbmaint::io {
 
@@ -12,11 +15,10 @@ using leo::InvalidInput;
 
 namespace {
 
-const std::set<std::string> kNumberKeys = {
-    "td",   "bbar", "pbar",   "beta_bar", "alpha_deg", "r0",  "m0",  "dr",        "eth",        "band_km",
-    "rb_km", "orbits", "tol", "steps_per_orbit", "print_interval", "decay_floor"};
-const std::set<std::string> kIntegerKeys = {"max_steps", "max_events"};
-const std::set<std::string> kStringKeys = {"law", "integrator", "name", "description"};
+// Keys of the simulate run file beyond the shared run settings (json_values.hpp).
+const std::set<std::string> kNumberKeys = {"td",      "bbar",   "pbar",          "dr",
+                                           "eth",     "band_km", "rb_km",        "print_interval"};
+const std::set<std::string> kStringKeys = {"name", "description"};
 const std::set<std::string> kSpacecraftKeys = {"mass_kg",      "area_m2",     "cd",          "thrust_n",
                                                "thrust_to_drag", "isp_s",     "rb_km",       "altitude_km",
                                                "rho_b_kg_m3",  "scale_height_km", "mu_km3_s2", "g0_m_s2"};
@@ -28,34 +30,40 @@ std::string join_keys(const std::set<std::string>& keys) {
   return s;
 }
 
-double number_at(const json& obj, const std::string& key, const std::string& where) {
-  const json& v = obj.at(key);
-  if (!v.is_number()) throw InvalidInput(where + "." + key, "must be a number");
-  const double d = v.get<double>();
-  if (!std::isfinite(d)) throw InvalidInput(where + "." + key, "must be finite");
-  return d;
-}
-
 double positive_at(const json& obj, const std::string& key, const std::string& where) {
   if (!obj.contains(key)) throw InvalidInput(where + "." + key, "is required");
-  const double d = number_at(obj, key, where);
-  if (!(d > 0.0)) throw InvalidInput(where + "." + key, "must be > 0");
-  return d;
+  return io::json_positive(obj.at(key), where + "." + key);
+}
+
+// Every key a simulate run file may hold.
+std::set<std::string> all_keys() {
+  std::set<std::string> all = kNumberKeys;
+  for (const auto* group : {&kStringKeys, &kRunSettingNumbers, &kRunSettingIntegers, &kRunSettingChoices})
+    all.insert(group->begin(), group->end());
+  all.insert("spacecraft");
+  return all;
 }
 
 }  // namespace
 
-json read_json_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InvalidInput("config", "cannot open '" + path + "'");
-  json j;
-  try {
-    in >> j;
-  } catch (const json::parse_error& e) {
-    throw InvalidInput("config", "'" + path + "' is not valid JSON (byte " + std::to_string(e.byte) + ")");
+std::string read_text_file(const std::string& path, const std::string& param) {
+  // Only regular files: a device or a pipe could be read forever or block.
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw InvalidInput(param, "cannot open '" + path + "' (not a regular file)");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InvalidInput(param, "cannot open '" + path + "'");
+  std::string text;
+  char buf[65536];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    text.append(buf, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxInputBytes) throw InvalidInput(param, "'" + path + "' is larger than 64 MiB");
   }
-  if (!j.is_object()) throw InvalidInput("config", "'" + path + "' must hold a JSON object");
-  return j;
+  if (in.bad()) throw InvalidInput(param, "cannot read '" + path + "'");
+  return text;
+}
+
+json read_json_file(const std::string& path, const std::string& param) {
+  return parse_json_object(read_text_file(path, param), param, "'" + path + "'");
 }
 
 json read_legacy_input(const std::string& path) {
@@ -69,8 +77,7 @@ json read_legacy_input(const std::string& path) {
                                   {{"PRNT", "PRNT"}, "print_interval"}, {{"BETABAR", "BETABAR"}, "beta_bar"},
                                   {{"TDBAR", "TDBAR"}, "td"},        {{"BBAR", "BBAR"}, "bbar"},
                                   {{"PBAR", "PBAR"}, "pbar"}};
-  std::ifstream in(path);
-  if (!in) throw InvalidInput("legacy-input", "cannot open '" + path + "'");
+  std::istringstream in(read_text_file(path, "legacy-input"));
   json layer = json::object();
   std::string line;
   int n = 0;
@@ -78,6 +85,7 @@ json read_legacy_input(const std::string& path) {
     std::istringstream ls(line);
     std::string value, name;
     if (!(ls >> value)) continue;  // blank line
+
     if (n >= 9) throw InvalidInput("legacy-input", "'" + path + "' has more than nine value lines");
     ls >> name;
     const Field& f = fields[n];
@@ -142,29 +150,17 @@ json spacecraft_to_nondimensional(const json& sc, const std::string& where) {
 }
 
 json normalise_layer(const json& layer, const std::string& where) {
-  if (!layer.is_object()) throw InvalidInput(where, "must be a JSON object");
-  json out = json::object();
+  check_keys(layer, where, all_keys());
   for (const auto& [k, v] : layer.items()) {
     const std::string name = where + "." + k;
-    if (kNumberKeys.count(k)) {
-      (void)number_at(layer, k, where);
-    } else if (kIntegerKeys.count(k)) {
-      if (!v.is_number_integer()) throw InvalidInput(name, "must be an integer");
-    } else if (kStringKeys.count(k)) {
-      if (!v.is_string()) throw InvalidInput(name, "must be a string");
-    } else if (k != "spacecraft") {
-      throw InvalidInput(name, "unknown key (allowed: " +
-                                   join_keys([] {
-                                     std::set<std::string> all = kNumberKeys;
-                                     all.insert(kIntegerKeys.begin(), kIntegerKeys.end());
-                                     all.insert(kStringKeys.begin(), kStringKeys.end());
-                                     all.insert("spacecraft");
-                                     return all;
-                                   }()) +
-                                   ")");
-    }
-    out[k] = v;
+    if (k == "rb_km") (void)json_positive(v, name);
+    else if (kNumberKeys.count(k)) (void)json_number(v, name);
+    else if (kStringKeys.count(k)) (void)json_string(v, name);
   }
+  leo::Problem scratch_problem;
+  leo::Options scratch_options;
+  read_run_settings(layer, where, scratch_problem, scratch_options);  // their types and choices
+  json out = layer;
   if (out.contains("band_km") && (out.contains("dr") || out.contains("eth")))
     throw InvalidInput(where + ".band_km", "conflicts with dr/eth: give the band or the control parameters");
   if (out.contains("spacecraft")) {
@@ -216,41 +212,22 @@ RunSpec resolve(const json& merged_in) {
     for (const auto& [k, v] : nd.items()) shape[k] = v;
   }
   auto num = [](const json& from, const char* k, double& dst) {
-    if (from.contains(k)) dst = from.at(k).get<double>();
+    if (from.contains(k)) dst = json_number(from.at(k), k);
   };
   num(shape, "td", p.sc.td);
   num(shape, "bbar", p.sc.bbar);
   num(shape, "pbar", p.sc.pbar);
-  num(shape, "beta_bar", p.sc.beta_bar);
-  num(merged, "alpha_deg", p.sc.alpha_deg);
-  num(merged, "r0", p.r0);
-  num(merged, "m0", p.m0);
-  num(merged, "orbits", p.orbits);
-  num(merged, "tol", o.tol);
-  num(merged, "steps_per_orbit", o.steps_per_orbit);
+  read_run_settings(shape, "", p, o);
   num(merged, "print_interval", o.print_interval);
-  num(merged, "decay_floor", o.decay_floor);
-  if (merged.contains("max_steps")) o.max_steps = merged.at("max_steps").get<long>();
-  if (merged.contains("max_events")) o.max_events = merged.at("max_events").get<long>();
-  const double rb_km = shape.value("rb_km", kDefaultRbKm);
+  double rb_km = kDefaultRbKm;
+  if (shape.contains("rb_km")) rb_km = json_positive(shape.at("rb_km"), "rb_km");
   if (merged.contains("band_km")) {
-    const leo::BandControl c = leo::control_for_band_km(merged.at("band_km").get<double>(), rb_km);
+    const leo::BandControl c = leo::control_for_band_km(json_number(merged.at("band_km"), "band_km"), rb_km);
     p.dr = c.dr;
     p.eth = c.eth;
   } else {
     num(merged, "dr", p.dr);
     num(merged, "eth", p.eth);
-  }
-  if (merged.contains("law")) {
-    const std::string law = merged.at("law").get<std::string>();
-    if (law == "sliding") o.law = leo::Law::sliding;
-    else if (law == "legacy") o.law = leo::Law::legacy;
-    else throw InvalidInput("law", "must be sliding or legacy, not '" + law + "'");
-  }
-  if (merged.contains("integrator")) {
-    const std::string in = merged.at("integrator").get<std::string>();
-    if (!leo::parse_integrator(in, o.integrator))
-      throw InvalidInput("integrator", "must be dopri5, rk4, taylor, cvode or cvode-bdf, not '" + in + "'");
   }
   leo::validate(p, o);
 

@@ -17,11 +17,18 @@ namespace orbmaint::io {
 
 using nlohmann::json;
 
-// Default base radius: 6378.137 km + 260 km, the thesis's mapping altitude (NOTES.md section 1).
+// Default base radius: 6378.137 km + 260 km, the thesis's mapping altitude.
 inline constexpr double kDefaultRbKm = 6638.137;
 
-// Reads a JSON object from a file; malformed or missing files throw InvalidInput naming the file.
-json read_json_file(const std::string& path);
+// The largest input file read (a run file, the 1994 input file).
+inline constexpr std::size_t kMaxInputBytes = 64u << 20;
+
+// The text of a regular file of at most kMaxInputBytes; otherwise InvalidInput(param, ...).
+std::string read_text_file(const std::string& path, const std::string& param);
+
+// Reads a run file: one JSON object, strictly (see io::parse_json_object); malformed or missing
+// files throw InvalidInput(param, ...) naming the file.
+json read_json_file(const std::string& path, const std::string& param = "config");
 
 // Reads the Appendix D input file (nine lines, value then name) into a layer.
 json read_legacy_input(const std::string& path);

@@ -3,18 +3,162 @@
 
 #include <cmath>
 
-#include "orbmaint/leo/problem.hpp"
-
 namespace orbmaint::io {
 
 using leo::InvalidInput;
 using nlohmann::json;
+
+namespace {
+
+// Where the parser is, as a key path ("grid.td[2]"), kept from the parser's events so that a
+// duplicate key or an out-of-range number can be named.
+struct ParsePosition {
+  struct Frame {
+    bool object;
+    std::set<std::string> keys;
+    std::string key;
+    std::size_t index = 0;
+  };
+  std::vector<Frame> frames;
+  bool top_closed = false;  // the top-level value is complete: what follows is trailing text
+
+  std::string path(const std::string& param) const {
+    std::string s = param;
+    for (const Frame& f : frames) {
+      if (f.object && !f.key.empty()) s += "." + f.key;
+      if (!f.object) s += "[" + std::to_string(f.index) + "]";
+    }
+    return s;
+  }
+  void value_done() {
+    if (frames.empty()) top_closed = true;
+    else if (!frames.back().object) ++frames.back().index;
+  }
+};
+
+// A bound as people write it: 1e12 rather than 1000000000000.
+std::string bound_text(long v) {
+  long p = 1;
+  int e = 0;
+  while (p < v && p <= 1'000'000'000'000'000L) {
+    p *= 10;
+    ++e;
+  }
+  return (p == v && e >= 4) ? "1e" + std::to_string(e) : std::to_string(v);
+}
+
+std::string join_choices(std::initializer_list<const char*> choices) {
+  std::string s;
+  std::size_t i = 0;
+  for (const char* c : choices) {
+    s += (i == 0 ? "" : (i + 1 == choices.size() ? " or " : ", "));
+    s += c;
+    ++i;
+  }
+  return s;
+}
+
+}  // namespace
+
+json parse_json_object(const std::string& text, const std::string& param, const std::string& source) {
+  ParsePosition pos;
+  const json::parser_callback_t track = [&](int, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+      case json::parse_event_t::array_start:
+        pos.frames.push_back({event == json::parse_event_t::object_start, {}, {}, 0});
+        break;
+      case json::parse_event_t::key: {
+        const std::string key = parsed.get<std::string>();
+        ParsePosition::Frame& f = pos.frames.back();
+        f.key = key;
+        if (!f.keys.insert(key).second)
+          throw InvalidInput(pos.path(param), "appears twice in one object of " + source + " (each key may be given once)");
+        break;
+      }
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        pos.frames.pop_back();
+        pos.value_done();
+        break;
+      case json::parse_event_t::value:
+        pos.value_done();
+        break;
+    }
+    return true;
+  };
+  json j;
+  try {
+    j = json::parse(text, track);
+  } catch (const json::out_of_range&) {
+    throw InvalidInput(pos.path(param), "a number in " + source + " is out of range (numbers must be finite doubles, |x| < 1.8e308)");
+  } catch (const json::parse_error& e) {
+    if (pos.top_closed)
+      throw InvalidInput(param, source + " has text after its JSON object (byte " + std::to_string(e.byte) +
+                                    "): it must hold one object only");
+    throw InvalidInput(param, source + " is not valid JSON (byte " + std::to_string(e.byte) + ")");
+  }
+  if (!j.is_object()) {
+    const std::string type = j.type_name();
+    throw InvalidInput(param, source + " must hold a JSON object {...}, not " + (type == "array" ? "an " : "a ") + type);
+  }
+  return j;
+}
+
+std::string key_path(const std::string& where, const std::string& key) {
+  return where.empty() ? key : where + "." + key;
+}
+
+void check_keys(const json& v, const std::string& where, const std::set<std::string>& allowed) {
+  if (!v.is_object()) throw InvalidInput(where, "must be a JSON object {...}");
+  for (const auto& [k, x] : v.items())
+    if (!allowed.count(k)) {
+      std::string list;
+      for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      throw InvalidInput(key_path(where, k), "unknown key (allowed: " + list + ")");
+    }
+}
 
 double json_number(const json& v, const std::string& where) {
   if (!v.is_number()) throw InvalidInput(where, "must be a number");
   const double d = v.get<double>();
   if (!std::isfinite(d)) throw InvalidInput(where, "must be finite");
   return d;
+}
+
+double json_positive(const json& v, const std::string& where) {
+  const double d = json_number(v, where);
+  if (!(d > 0.0)) throw InvalidInput(where, "must be > 0");
+  return d;
+}
+
+long json_integer(const json& v, const std::string& where, long lo, long hi) {
+  const std::string range = "must be a whole number in [" + bound_text(lo) + ", " + bound_text(hi) + "]";
+  if (!v.is_number()) throw InvalidInput(where, range);
+  // Integers beyond a long and numbers like 1e8 alike: compared as doubles (exact up to 2^53, and
+  // every bound here is far below that).
+  const double d = v.get<double>();
+  if (!std::isfinite(d) || d != std::floor(d) || d < static_cast<double>(lo) || d > static_cast<double>(hi))
+    throw InvalidInput(where, range);
+  return static_cast<long>(d);
+}
+
+std::string json_string(const json& v, const std::string& where) {
+  if (!v.is_string()) throw InvalidInput(where, "must be a string");
+  return v.get<std::string>();
+}
+
+bool json_boolean(const json& v, const std::string& where) {
+  if (!v.is_boolean()) throw InvalidInput(where, "must be true or false");
+  return v.get<bool>();
+}
+
+std::string json_choice(const json& v, const std::string& where, std::initializer_list<const char*> choices) {
+  if (!v.is_string()) throw InvalidInput(where, "must be a string: " + join_choices(choices));
+  const std::string s = v.get<std::string>();
+  for (const char* c : choices)
+    if (s == c) return s;
+  throw InvalidInput(where, "must be " + join_choices(choices) + ", not '" + s + "'");
 }
 
 std::vector<double> json_values(const json& v, const std::string& where) {
@@ -32,9 +176,9 @@ std::vector<double> json_values(const json& v, const std::string& where) {
     const double s = json_number(v["step"], where + ".step");
     if (!(s > 0.0)) throw InvalidInput(where + ".step", "must be > 0");
     const double count = std::round(std::fabs(b - a) / s);
-    if (std::fabs(count * s - std::fabs(b - a)) > 1e-9 * std::fmax(1.0, std::fabs(b - a)))
+    if (!std::isfinite(count) || std::fabs(count * s - std::fabs(b - a)) > 1e-9 * std::fmax(1.0, std::fabs(b - a)))
       throw InvalidInput(where + ".step", "must divide stop - start into whole steps");
-    if (count > 1e6) throw InvalidInput(where + ".step", "gives more than a million values");
+    if (count + 1 > kMaxGridValues) throw InvalidInput(where + ".step", "gives more than a million values (at most 1e6)");
     const long n = static_cast<long>(count) + 1;
     for (long k = 0; k < n; ++k) out.push_back(n == 1 ? a : a + (b - a) * static_cast<double>(k) / (n - 1));
   } else {
@@ -42,6 +186,31 @@ std::vector<double> json_values(const json& v, const std::string& where) {
   }
   if (out.empty()) throw InvalidInput(where, "must not be empty");
   return out;
+}
+
+void read_run_settings(const json& obj, const std::string& where, leo::Problem& p, leo::Options& o) {
+  auto num = [&](const char* k, double& dst) {
+    if (obj.contains(k)) dst = json_number(obj.at(k), key_path(where, k));
+  };
+  num("alpha_deg", p.sc.alpha_deg);
+  num("beta_bar", p.sc.beta_bar);
+  num("r0", p.r0);
+  num("m0", p.m0);
+  num("orbits", p.orbits);
+  num("tol", o.tol);
+  num("steps_per_orbit", o.steps_per_orbit);
+  num("decay_floor", o.decay_floor);
+  if (obj.contains("max_steps")) o.max_steps = json_integer(obj.at("max_steps"), key_path(where, "max_steps"), 1, leo::kMaxBudget);
+  if (obj.contains("max_events"))
+    o.max_events = json_integer(obj.at("max_events"), key_path(where, "max_events"), 1, leo::kMaxBudget);
+  if (obj.contains("law"))
+    o.law = json_choice(obj.at("law"), key_path(where, "law"), {"sliding", "legacy"}) == "sliding" ? leo::Law::sliding
+                                                                                                    : leo::Law::legacy;
+  if (obj.contains("integrator")) {
+    const std::string name = json_choice(obj.at("integrator"), key_path(where, "integrator"),
+                                         {"dopri5", "rk4", "taylor", "cvode", "cvode-bdf"});
+    leo::parse_integrator(name, o.integrator);
+  }
 }
 
 }  // namespace orbmaint::io

@@ -23,7 +23,6 @@ namespace {
 
 using io::json_number;
 
-double number(const json& v, const std::string& where) { return json_number(v, where); }
 std::vector<double> values(const json& v, const std::string& where) { return io::json_values(v, where); }
 
 // Exactly one of two keys of an object.
@@ -51,77 +50,49 @@ Problem CatalogueSpec::problem(std::size_t config, std::size_t band) const {
 }
 
 CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
-  static const std::set<std::string> allowed = {
-      "name", "description", "grid", "bands", "rb_km", "alpha_deg", "beta_bar", "r0", "m0", "orbits", "law",
-      "integrator", "tol", "steps_per_orbit", "max_steps", "max_events", "decay_floor", "trust", "bbar_per_b_kg_m2",
-      "pbar_times_isp_s"};
-  if (!j.is_object()) throw InvalidInput(where, "must be a JSON object");
-  for (const auto& [k, v] : j.items())
-    if (!allowed.count(k)) throw InvalidInput(where + "." + k, "unknown key");
+  std::set<std::string> allowed = {"name",   "description", "grid",  "bands", "rb_km", "trust", "bbar_per_b_kg_m2",
+                                   "pbar_times_isp_s"};
+  for (const auto* group : {&io::kRunSettingNumbers, &io::kRunSettingIntegers, &io::kRunSettingChoices})
+    allowed.insert(group->begin(), group->end());
+  io::check_keys(j, where, allowed);
   CatalogueSpec s;
   json& r = s.resolved;
   r = json::object();
   for (const char* k : {"name", "description"})
-    if (j.contains(k)) {
-      if (!j[k].is_string()) throw InvalidInput(where + "." + k, "must be a string");
-      r[k] = j[k];
-    }
-  auto num = [&](const char* k, double& dst) {
-    if (j.contains(k)) dst = number(j[k], where + "." + k);
-    r[k] = dst;
-  };
-  num("rb_km", s.rb_km);
-  num("alpha_deg", s.base.sc.alpha_deg);
-  num("beta_bar", s.base.sc.beta_bar);
-  num("r0", s.base.r0);
-  num("m0", s.base.m0);
-  num("orbits", s.base.orbits);
-  num("tol", s.options.tol);
-  num("steps_per_orbit", s.options.steps_per_orbit);
-  num("decay_floor", s.options.decay_floor);
+    if (j.contains(k)) r[k] = io::json_string(j[k], where + "." + k);
+  io::read_run_settings(j, where, s.base, s.options);
+  if (j.contains("rb_km")) s.rb_km = io::json_positive(j["rb_km"], where + ".rb_km");
   double bbar_per_b = kBbarPerB, pbar_isp = kPbarTimesIsp;
-  num("bbar_per_b_kg_m2", bbar_per_b);
-  num("pbar_times_isp_s", pbar_isp);
-  for (const char* k : {"max_steps", "max_events"}) {
-    long& dst = std::string(k) == "max_steps" ? s.options.max_steps : s.options.max_events;
-    if (j.contains(k)) {
-      if (!j[k].is_number_integer()) throw InvalidInput(where + "." + k, "must be an integer");
-      dst = j[k].get<long>();
-    }
-    r[k] = dst;
-  }
-  if (j.contains("law")) {
-    const std::string law = j["law"].is_string() ? j["law"].get<std::string>() : "";
-    if (law == "sliding") s.options.law = Law::sliding;
-    else if (law == "legacy") s.options.law = Law::legacy;
-    else throw InvalidInput(where + ".law", "must be sliding or legacy");
-  }
+  if (j.contains("bbar_per_b_kg_m2")) bbar_per_b = io::json_positive(j["bbar_per_b_kg_m2"], where + ".bbar_per_b_kg_m2");
+  if (j.contains("pbar_times_isp_s")) pbar_isp = io::json_positive(j["pbar_times_isp_s"], where + ".pbar_times_isp_s");
+  // The resolved file lists every setting, in the order and form the catalogue has always stored.
+  r["rb_km"] = s.rb_km;
+  r["alpha_deg"] = s.base.sc.alpha_deg;
+  r["beta_bar"] = s.base.sc.beta_bar;
+  r["r0"] = s.base.r0;
+  r["m0"] = s.base.m0;
+  r["orbits"] = s.base.orbits;
+  r["tol"] = s.options.tol;
+  r["steps_per_orbit"] = s.options.steps_per_orbit;
+  r["decay_floor"] = s.options.decay_floor;
+  r["bbar_per_b_kg_m2"] = bbar_per_b;
+  r["pbar_times_isp_s"] = pbar_isp;
+  r["max_steps"] = s.options.max_steps;
+  r["max_events"] = s.options.max_events;
   r["law"] = to_string(s.options.law);
-  if (j.contains("integrator")) {
-    const std::string in = j["integrator"].is_string() ? j["integrator"].get<std::string>() : "";
-    if (!parse_integrator(in, s.options.integrator))
-      throw InvalidInput(where + ".integrator", "must be dopri5, rk4, taylor, cvode or cvode-bdf");
-  }
   r["integrator"] = to_string(s.options.integrator);
   if (j.contains("trust")) {
     const json& t = j["trust"];
-    if (!t.is_object()) throw InvalidInput(where + ".trust", "must be an object");
-    for (const auto& [k, v] : t.items()) {
-      if (k != "error_estimate" && k != "conditioning")
-        throw InvalidInput(where + ".trust." + k, "unknown key (allowed: error_estimate, conditioning)");
-      if (!v.is_boolean()) throw InvalidInput(where + ".trust." + k, "must be true or false");
-    }
-    s.error_estimate = t.value("error_estimate", true);
-    s.conditioning = t.value("conditioning", true);
+    io::check_keys(t, where + ".trust", {"error_estimate", "conditioning"});
+    if (t.contains("error_estimate")) s.error_estimate = io::json_boolean(t["error_estimate"], where + ".trust.error_estimate");
+    if (t.contains("conditioning")) s.conditioning = io::json_boolean(t["conditioning"], where + ".trust.conditioning");
   }
   r["trust"] = {{"error_estimate", s.error_estimate}, {"conditioning", s.conditioning}};
 
   // The configuration grid.
-  if (!j.contains("grid") || !j["grid"].is_object()) throw InvalidInput(where + ".grid", "is required: {td, bbar|b_kg_m2, pbar|isp_s}");
+  if (!j.contains("grid")) throw InvalidInput(where + ".grid", "is required: {td, bbar|b_kg_m2, pbar|isp_s}");
   const json& g = j["grid"];
-  for (const auto& [k, v] : g.items())
-    if (k != "td" && k != "bbar" && k != "b_kg_m2" && k != "pbar" && k != "isp_s")
-      throw InvalidInput(where + ".grid." + k, "unknown key (allowed: td, bbar, b_kg_m2, pbar, isp_s)");
+  io::check_keys(g, where + ".grid", {"td", "bbar", "b_kg_m2", "pbar", "isp_s"});
   if (!g.contains("td")) throw InvalidInput(where + ".grid.td", "is required");
   const std::vector<double> td = values(g["td"], where + ".grid.td");
   const std::string bkey = one_of(g, "bbar", "b_kg_m2", where + ".grid");
@@ -138,6 +109,22 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
     require(pb[i] > 0.0, (where + ".grid." + pkey + "[" + std::to_string(i) + "]").c_str(), "must be > 0");
     if (pkey == "isp_s") pb[i] = pbar_isp / pb[i];
   }
+
+  // The band axis.
+  if (!j.contains("bands")) throw InvalidInput(where + ".bands", "is required: {band_km} or {dr}");
+  const json& bd = j["bands"];
+  io::check_keys(bd, where + ".bands", {"band_km", "dr"});
+  const std::string key = one_of(bd, "band_km", "dr", where + ".bands");
+  const std::vector<double> v = values(bd[key], where + ".bands." + key);
+
+  // Each axis is bounded by json_values; their product is bounded here, before anything is built.
+  const double points = static_cast<double>(td.size()) * static_cast<double>(bb.size()) *
+                        static_cast<double>(pb.size()) * static_cast<double>(v.size());
+  if (points > kMaxCataloguePoints)
+    throw InvalidInput(where + ".grid", "gives " + std::to_string(td.size()) + " x " + std::to_string(bb.size()) + " x " +
+                                            std::to_string(pb.size()) + " configurations x " + std::to_string(v.size()) +
+                                            " bands: at most 1e6 points in one catalogue");
+
   s.n_td = td.size();
   s.n_b = bb.size();
   s.n_p = pb.size();
@@ -154,21 +141,12 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
   // config_json reads back to the very same doubles.
   r["grid"] = {{"td", td}, {"bbar", bb}, {"pbar", pb}};
 
-  // The band axis.
-  if (!j.contains("bands")) throw InvalidInput(where + ".bands", "is required: {band_km} or {dr}");
-  const json& bd = j["bands"];
-  if (!bd.is_object()) throw InvalidInput(where + ".bands", "must be {\"band_km\": ...} or {\"dr\": ...}");
-  for (const auto& [k, v] : bd.items())
-    if (k != "band_km" && k != "dr") throw InvalidInput(where + ".bands." + k, "unknown key (allowed: band_km, dr)");
-  const std::string key = one_of(bd, "band_km", "dr", where + ".bands");
-  const std::vector<double> v = values(bd[key], where + ".bands." + key);
-  require(s.rb_km > 0.0, (where + ".rb_km").c_str(), "must be > 0");
   for (std::size_t i = 0; i < v.size(); ++i) {
     const std::string at = where + ".bands." + key + "[" + std::to_string(i) + "]";
     require(v[i] >= 0.0, at.c_str(), "must be >= 0");
     const double dr = key == "dr" ? v[i] : (v[i] / 2.0) / s.rb_km;
     s.dr.push_back(dr);
-    s.eth.push_back(-1.0 / (2.0 * (1.0 + dr)));
+    s.eth.push_back(eth_for_dr(dr));
     s.band_km.push_back(2.0 * dr * s.rb_km);
     if (key == "band_km") s.band_km.back() = v[i];
   }

@@ -37,6 +37,9 @@ inline const char* const kPointFieldNames[kPointFields] = {"actband", "r_min",  
 
 inline PointStatus status_of(const PointRecord& q) { return static_cast<PointStatus>(static_cast<int>(q[kStatus])); }
 
+// The most (configuration, band) points one catalogue may hold (each costs up to three trajectories).
+inline constexpr double kMaxCataloguePoints = 1e6;
+
 struct CatalogueSpec {
   // Configurations, flattened T/D-major, then B, then Isp (p_bar); label = three 1-based indices.
   std::vector<double> td, bbar, pbar;
@@ -47,7 +50,8 @@ struct CatalogueSpec {
   double rb_km = 6638.137;
   Problem base;     // alpha, beta_bar, r0, m0, orbits (td/bbar/pbar/dr/eth are set per point)
   Options options;  // law, integrator, tolerance, budgets
-  bool error_estimate = true;  // err_est from a run 100x tighter (dopri5) or with 4x the steps
+  bool error_estimate = true;  // err_est from a second run: 100x tighter tol (taylor, dopri5, cvode)
+                               // or 4x the fixed steps (rk4, legacy)
   bool conditioning = true;    // ill_conditioned test: start radius perturbed by 1e-12
   nlohmann::json resolved;     // the fully resolved run file (stored as config_json)
 

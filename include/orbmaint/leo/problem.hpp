@@ -31,6 +31,15 @@ inline const char* to_string(IntegratorKind k) {
 
 inline bool uses_tolerance(IntegratorKind k) { return k != IntegratorKind::rk4; }
 
+inline bool parse_law(const std::string& name, Law& out) {
+  for (Law l : {Law::sliding, Law::legacy})
+    if (name == to_string(l)) {
+      out = l;
+      return true;
+    }
+  return false;
+}
+
 inline bool parse_integrator(const std::string& name, IntegratorKind& out) {
   for (IntegratorKind k : {IntegratorKind::dopri5, IntegratorKind::rk4, IntegratorKind::taylor, IntegratorKind::cvode,
                            IntegratorKind::cvode_bdf})
@@ -64,10 +73,15 @@ struct Options {
   double tol = 1e-12;               // dopri5, taylor and cvode: rtol = atol
   double steps_per_orbit = 5000.0;  // rk4 and legacy: fixed steps per 2*pi (legacy STEP = 1/this)
   double print_interval = 0.0;      // series output every this many orbits; 0 = no series
-  long max_steps = 100'000'000;     // budget: a run never hangs
+  long max_steps = 100'000'000;     // budget: a run never hangs (at most kMaxBudget)
   long max_events = 1'000'000;      // budget on mode switches and extrema
   double decay_floor = 0.985;       // sliding: r below this ends the run with status "decayed"
 };
+
+// The largest step or event budget a run accepts: 1e5 orbits of 1e7 fixed steps each.
+inline constexpr long kMaxBudget = 1'000'000'000'000L;
+// The most series records a run may collect (each is 14 doubles in memory and one CSV row).
+inline constexpr double kMaxSeriesRows = 1e6;
 
 // One-line message naming the parameter and what it may be; thrown on bad input.
 class InvalidInput : public std::invalid_argument {
@@ -103,13 +117,27 @@ inline void validate(const Problem& p, const Options& o) {
           "must be in [8, 1e7]");
   require(finite(o.print_interval) && o.print_interval >= 0.0, "print_interval",
           "must be a finite number of orbits >= 0 (0 = no series)");
-  require(o.max_steps > 0, "max_steps", "must be > 0");
-  require(o.max_events > 0, "max_events", "must be > 0");
+  require(o.max_steps >= 1 && o.max_steps <= kMaxBudget, "max_steps", "must be a whole number in [1, 1e12]");
+  require(o.max_events >= 1 && o.max_events <= kMaxBudget, "max_events", "must be a whole number in [1, 1e12]");
+  // The series is collected in memory before it is written: its size is bounded before the run.
+  require(o.print_interval == 0.0 || p.orbits / o.print_interval <= kMaxSeriesRows, "print_interval",
+          "gives more than 1e6 series records (orbits / print_interval must be at most 1e6)");
+  // The 1994 program prints every round(print_interval * steps_per_orbit) steps: at least one.
+  const double two_pi = 8.0 * std::atan(1.0);  // as the legacy loop computes its print period
+  require(o.law != Law::legacy || o.print_interval == 0.0 ||
+              std::lround((two_pi * o.print_interval) / (two_pi * (1.0 / o.steps_per_orbit))) >= 1,
+          "print_interval", "must be at least half a step (0.5 / steps_per_orbit orbits) with the legacy law");
   require(finite(o.decay_floor) && o.decay_floor > 0.0 && o.decay_floor < p.r0 - p.dr, "decay_floor",
           "must be in (0, r0 - dr)");
 }
 
-// Ordered band in km -> control parameters (NOTES.md section 1): dr = (b/2)/r_b, E_th = -1/(2(1+dr)).
+// The cut-off energy that goes with an allowed decay dr on the ordered-band line: the energy of the
+// circle of radius 1 + dr, E_th = -1/(2(1+dr)), so a burn ends when the orbit's semi-major axis is
+// back at r_b + dr, the top of a band of width 2 dr around r_b. Every band-to-control conversion
+// (flags, catalogue bands, lookup answers) goes through here.
+inline double eth_for_dr(double dr) { return -1.0 / (2.0 * (1.0 + dr)); }
+
+// Ordered band in km -> control parameters: dr = (b/2)/r_b and E_th = eth_for_dr(dr).
 struct BandControl {
   double dr, eth;
 };
@@ -117,7 +145,7 @@ inline BandControl control_for_band_km(double band_km, double rb_km) {
   require(std::isfinite(band_km) && band_km >= 0.0, "band_km", "must be a finite band >= 0 km");
   require(std::isfinite(rb_km) && rb_km > 0.0, "rb_km", "must be a finite radius > 0 km");
   const double dr = (band_km / 2.0) / rb_km;
-  return {dr, -1.0 / (2.0 * (1.0 + dr))};
+  return {dr, eth_for_dr(dr)};
 }
 
 }  // namespace orbmaint::leo
