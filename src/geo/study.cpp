@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <regex>
 #include <set>
 
 #include "h5file.hpp"
@@ -23,16 +24,40 @@ namespace {
 double number(const json& v, const std::string& where) { return io::json_number(v, where); }
 std::vector<double> range(const json& v, const std::string& where) { return io::json_values(v, where); }
 
-// "YYYY-MM-DDTHH:MM:SS(.sss)" -> Julian date (UTC).
+// Limits on what one study may ask for, checked before any work (each names itself in the message).
+constexpr double kMaxCases = 1e7;            // start x separation x split cases (5 doubles each, twice)
+constexpr double kMaxHistorySamples = 1e6;   // samples of one history
+constexpr double kMaxRk4Steps = 1e10;        // RK4 steps of the whole sweep
+constexpr double kMaxHours = 1e6;            // any duration, hours (114 years)
+constexpr double kMinStepS = 1e-3;           // any step, s: far above the spacing of doubles near 1e10 s
+
+std::string count_text(double n) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", n);
+  return buf;
+}
+
+// "YYYY-MM-DDTHH:MM:SS(.sss)" -> Julian date (UTC). Years 1901-2099: the Julian-date formula
+// (earth_rotation.hpp) holds in that range only. No leap second: UTC is taken as uniform time.
 double parse_epoch(const json& v, const std::string& where) {
-  if (!v.is_string()) throw InvalidInput(where, "must be a date-time string YYYY-MM-DDTHH:MM:SS");
+  const std::string form = "a date-time YYYY-MM-DDTHH:MM:SS";
+  if (!v.is_string()) throw InvalidInput(where, "must be " + form + " (a string)");
   const std::string s = v.get<std::string>();
-  int y = 0, mo = 0, d = 0, h = 0, mi = 0;
-  double sec = 0.0;
-  char tail = 0;
-  if (std::sscanf(s.c_str(), "%d-%d-%dT%d:%d:%lf%c", &y, &mo, &d, &h, &mi, &sec, &tail) != 6 || mo < 1 || mo > 12 ||
-      d < 1 || d > 31 || h < 0 || h > 23 || mi < 0 || mi > 59 || sec < 0 || sec >= 61)
-    throw InvalidInput(where, "'" + s + "' is not a date-time YYYY-MM-DDTHH:MM:SS");
+  static const std::regex pattern(R"(([0-9]{4})-([0-9]{2})-([0-9]{2})T([0-9]{2}):([0-9]{2}):([0-9]{2}([.][0-9]+)?))");
+  std::smatch m;
+  if (!std::regex_match(s, m, pattern)) throw InvalidInput(where, "'" + s + "' is not " + form);
+  const int y = std::stoi(m[1]), mo = std::stoi(m[2]), d = std::stoi(m[3]), h = std::stoi(m[4]), mi = std::stoi(m[5]);
+  const double sec = std::stod(m[6]);
+  const bool leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
+  static const int month_days[12] = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+  const auto bad = [&](const std::string& why) { throw InvalidInput(where, "'" + s + "' is not a valid date-time: " + why); };
+  if (y < 1901 || y > 2099) bad("the year must be in 1901..2099");
+  if (mo < 1 || mo > 12) bad("the month must be 01..12");
+  const int days = month_days[mo - 1] + (mo == 2 && leap ? 1 : 0);
+  if (d < 1 || d > days) bad("the day must be 01.." + std::to_string(days) + " in that month");
+  if (h > 23) bad("the hour must be 00..23");
+  if (mi > 59) bad("the minute must be 00..59");
+  if (!(sec < 60.0)) bad("the seconds must be in [0, 60)");
   return julian_date(y, mo, d, h, mi, sec);
 }
 
@@ -66,31 +91,38 @@ double angle(const json& el, const std::string& name, const std::string& where) 
 }  // namespace
 
 GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
-  static const std::set<std::string> allowed = {
-      "name",  "description", "decoding", "elements", "epoch", "first_burn", "separation_h", "ratio",
-      "propagate_after_h", "target_longitude_deg", "propagator", "rk4_step_s", "dv_reference",
-      "nominal_separation_h", "history_step_s"};
-  if (!j.is_object()) throw InvalidInput(where, "must be a JSON object");
-  for (const auto& [k, v] : j.items())
-    if (!allowed.count(k)) throw InvalidInput(where + "." + k, "unknown key");
+  io::check_keys(j, where, {"name", "description", "decoding", "elements", "epoch", "first_burn", "separation_h", "ratio",
+                            "propagate_after_h", "target_longitude_deg", "propagator", "rk4_step_s", "dv_reference",
+                            "nominal_separation_h", "history_step_s"});
   GeoStudySpec g;
   json& r = g.resolved;
   for (const char* k : {"name", "description", "decoding"})
-    if (j.contains(k)) r[k] = j[k];
+    if (j.contains(k)) r[k] = io::json_string(j[k], where + "." + k);
+  // A duration in hours: finite, > 0 (or >= 0), at most kMaxHours.
+  auto hours = [](const json& v, const std::string& at, bool zero_ok) {
+    const double h = number(v, at);
+    if (!(zero_ok ? h >= 0.0 : h > 0.0) || h > kMaxHours)
+      throw InvalidInput(at, std::string("must be in ") + (zero_ok ? "[0" : "(0") + ", 1e6] hours");
+    return h;
+  };
 
-  if (!j.contains("elements") || !j["elements"].is_object()) throw InvalidInput(where + ".elements", "is required (an object)");
+  if (!j.contains("elements")) throw InvalidInput(where + ".elements", "is required (an object)");
   const json& el = j["elements"];
-  static const std::set<std::string> el_keys = {"a_km", "e", "i_deg", "i_rad", "raan_deg", "raan_rad", "argp_deg",
-                                                "argp_rad", "nu_deg", "nu_rad"};
-  for (const auto& [k, v] : el.items())
-    if (!el_keys.count(k)) throw InvalidInput(where + ".elements." + k, "unknown key (angles as <name>_deg or <name>_rad)");
   const std::string ew = where + ".elements";
+  io::check_keys(el, ew, {"a_km", "e", "i_deg", "i_rad", "raan_deg", "raan_rad", "argp_deg", "argp_rad", "nu_deg", "nu_rad"});
   if (!el.contains("a_km")) throw InvalidInput(ew + ".a_km", "is required");
   if (!el.contains("e")) throw InvalidInput(ew + ".e", "is required");
   g.elements.a = number(el["a_km"], ew + ".a_km");
   g.elements.e = number(el["e"], ew + ".e");
   if (!(g.elements.a > 0.0)) throw InvalidInput(ew + ".a_km", "must be > 0");
   if (!(g.elements.e >= 0.0 && g.elements.e < 1.0)) throw InvalidInput(ew + ".e", "must be in [0, 1) (elliptic orbit)");
+  // The drift-nulling delta-V, dV = D0 V/3, is the linear theory of a near-geostationary orbit: far
+  // from it the burns can leave the ellipse (and D0 V/3 means nothing).
+  const double geo_a = geo_radius(g.settings.mu);
+  if (std::fabs(g.elements.a / geo_a - 1.0) > 0.1)
+    throw InvalidInput(ew + ".a_km", "must be within 10% of the geostationary radius " + std::to_string(geo_a).substr(0, 8) +
+                                         " km (near-GEO drift theory)");
+  if (g.elements.e > 0.1) throw InvalidInput(ew + ".e", "must be at most 0.1 (near-GEO drift theory)");
   g.elements.i = angle(el, "i", ew);
   g.elements.raan = angle(el, "raan", ew);
   g.elements.argp = angle(el, "argp", ew);
@@ -112,14 +144,13 @@ GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
   if (fb.is_string()) {
     start_jd.push_back(parse_epoch(fb, where + ".first_burn"));
   } else if (fb.is_object()) {
-    for (const auto& [k, v] : fb.items())
-      if (k != "start" && k != "stop" && k != "step_h") throw InvalidInput(where + ".first_burn." + k, "unknown key (allowed: start, stop, step_h)");
+    io::check_keys(fb, where + ".first_burn", {"start", "stop", "step_h"});
     if (!fb.contains("start")) throw InvalidInput(where + ".first_burn.start", "is required");
     const double a = parse_epoch(fb["start"], where + ".first_burn.start");
     const double b = fb.contains("stop") ? parse_epoch(fb["stop"], where + ".first_burn.stop") : a;
-    const double step_h = fb.contains("step_h") ? number(fb["step_h"], where + ".first_burn.step_h") : 1.0;
-    const std::vector<double> hours = range({{"start", 0.0}, {"stop", (b - a) * 24.0}, {"step", step_h}}, where + ".first_burn");
-    for (double hh : hours) start_jd.push_back(a + hh / 24.0);
+    const double step_h = fb.contains("step_h") ? hours(fb["step_h"], where + ".first_burn.step_h", false) : 1.0;
+    const std::vector<double> hours_after = range({{"start", 0.0}, {"stop", (b - a) * 24.0}, {"step", step_h}}, where + ".first_burn");
+    for (double hh : hours_after) start_jd.push_back(a + hh / 24.0);
   } else {
     throw InvalidInput(where + ".first_burn", "must be a date-time or {start, stop, step_h}");
   }
@@ -133,14 +164,14 @@ GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
 
   g.separation_h = j.contains("separation_h") ? range(j["separation_h"], where + ".separation_h") : std::vector<double>{12.0};
   for (double s : g.separation_h)
-    if (!(s > 0.0)) throw InvalidInput(where + ".separation_h", "must be > 0 hours");
+    if (!(s > 0.0) || s > kMaxHours) throw InvalidInput(where + ".separation_h", "must be in (0, 1e6] hours");
   g.ratio = j.contains("ratio") ? range(j["ratio"], where + ".ratio") : range({{"start", 0.0}, {"stop", 1.0}, {"step", 0.01}}, "ratio");
   for (double x : g.ratio)
     if (!(x >= -1e-12 && x <= 1.0 + 1e-12)) throw InvalidInput(where + ".ratio", "must lie within 0..1 (share of the delta-V in burn 1)");
   r["separation_h"] = g.separation_h;
   r["ratio"] = g.ratio;
-  g.settings.t_after = 3600.0 * (j.contains("propagate_after_h") ? number(j["propagate_after_h"], where + ".propagate_after_h") : 24.0);
-  if (!(g.settings.t_after >= 0.0)) throw InvalidInput(where + ".propagate_after_h", "must be >= 0");
+  g.settings.t_after =
+      3600.0 * (j.contains("propagate_after_h") ? hours(j["propagate_after_h"], where + ".propagate_after_h", true) : 24.0);
   r["propagate_after_h"] = g.settings.t_after / 3600.0;
   if (j.contains("target_longitude_deg")) {
     g.has_target = true;
@@ -149,24 +180,45 @@ GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
       throw InvalidInput(where + ".target_longitude_deg", "must be in (-180, 180] degrees east");
     r["target_longitude_deg"] = g.target_lon_deg;
   }
-  const std::string prop = j.value("propagator", "kepler");
-  if (prop == "kepler") g.settings.propagator = Propagator::kepler;
-  else if (prop == "rk4") g.settings.propagator = Propagator::rk4;
-  else throw InvalidInput(where + ".propagator", "must be kepler or rk4");
+  const std::string prop = j.contains("propagator") ? io::json_choice(j["propagator"], where + ".propagator", {"kepler", "rk4"}) : "kepler";
+  g.settings.propagator = prop == "kepler" ? Propagator::kepler : Propagator::rk4;
   r["propagator"] = prop;
   if (j.contains("rk4_step_s")) g.settings.rk4_step = number(j["rk4_step_s"], where + ".rk4_step_s");
-  if (!(g.settings.rk4_step > 0.0)) throw InvalidInput(where + ".rk4_step_s", "must be > 0");
+  if (!(g.settings.rk4_step >= kMinStepS && g.settings.rk4_step <= 3600.0))
+    throw InvalidInput(where + ".rk4_step_s", "must be in [0.001, 3600] s");
   r["rk4_step_s"] = g.settings.rk4_step;
-  const std::string dvr = j.value("dv_reference", "v_burn");
-  if (dvr == "v_burn") g.settings.dv_reference = DvReference::v_burn;
-  else if (dvr == "v_geo") g.settings.dv_reference = DvReference::v_geo;
-  else throw InvalidInput(where + ".dv_reference", "must be v_burn or v_geo");
+  const std::string dvr =
+      j.contains("dv_reference") ? io::json_choice(j["dv_reference"], where + ".dv_reference", {"v_burn", "v_geo"}) : "v_burn";
+  g.settings.dv_reference = dvr == "v_burn" ? DvReference::v_burn : DvReference::v_geo;
   r["dv_reference"] = dvr;
-  if (j.contains("nominal_separation_h")) g.nominal_separation_h = number(j["nominal_separation_h"], where + ".nominal_separation_h");
+  if (j.contains("nominal_separation_h"))
+    g.nominal_separation_h = hours(j["nominal_separation_h"], where + ".nominal_separation_h", false);
   r["nominal_separation_h"] = g.nominal_separation_h;
   if (j.contains("history_step_s")) g.history_step_s = number(j["history_step_s"], where + ".history_step_s");
-  if (!(g.history_step_s > 0.0)) throw InvalidInput(where + ".history_step_s", "must be > 0");
+  if (!(g.history_step_s >= kMinStepS)) throw InvalidInput(where + ".history_step_s", "must be >= 0.001 s");
   r["history_step_s"] = g.history_step_s;
+
+  // What the study will run, bounded before it starts.
+  const double ns = static_cast<double>(g.start_s.size()), np = static_cast<double>(g.separation_h.size()),
+               nr = static_cast<double>(g.ratio.size());
+  if (ns * np * nr > kMaxCases)
+    throw InvalidInput(where + ".ratio", "the study has " + std::to_string(g.start_s.size()) + " first-burn times x " +
+                                             std::to_string(g.separation_h.size()) + " separations x " +
+                                             std::to_string(g.ratio.size()) + " splits: at most 1e7 cases");
+  const double after_s = g.settings.t_after;
+  const double nominal_s = g.separation_h[nominal_separation(g)] * 3600.0;
+  const double samples = std::ceil(nominal_s / g.history_step_s) + std::ceil(after_s / g.history_step_s) + 1.0;
+  if (samples > kMaxHistorySamples)
+    throw InvalidInput(where + ".history_step_s", "gives " + count_text(samples) +
+                                                      " history samples over separation + propagate_after_h: at most 1e6");
+  if (g.settings.propagator == Propagator::rk4) {
+    const double h = g.settings.rk4_step;
+    double steps = 0.0;
+    for (double t1 : g.start_s) steps += std::ceil(t1 / h) + 1.0;
+    for (double sep : g.separation_h) steps += ns * nr * (std::ceil(sep * 3600.0 / h) + std::ceil(after_s / h) + 2.0);
+    if (steps > kMaxRk4Steps)
+      throw InvalidInput(where + ".rk4_step_s", "gives " + count_text(steps) + " RK4 steps over the study: at most 1e10");
+  }
   return g;
 }
 

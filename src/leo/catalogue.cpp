@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <functional>
 #include <set>
 #include <stdexcept>
 
@@ -313,34 +315,105 @@ void build_catalogue(const CatalogueSpec& spec, const BuildOptions& opt) {
   std::remove(checkpoint.c_str());
 }
 
+namespace {
+
+// A root attribute holding text, fixed-length or variable-length (as h5py writes them).
+std::string read_text_attribute(hid_t file, const char* name, const std::function<void(const std::string&)>& fail) {
+  if (H5Aexists(file, name) <= 0) fail(std::string("has no ") + name + " attribute");
+  h5::Handle attr(H5Aopen(file, name, H5P_DEFAULT), H5Aclose, std::string("opening attribute ") + name);
+  h5::Handle type(H5Aget_type(attr.get()), H5Tclose, "attribute type");
+  h5::Handle space(H5Aget_space(attr.get()), H5Sclose, "attribute space");
+  if (H5Tget_class(type.get()) != H5T_STRING || H5Sget_simple_extent_npoints(space.get()) != 1)
+    fail(std::string(name) + " must be one string");
+  if (H5Tis_variable_str(type.get()) > 0) {
+    h5::Handle mem(H5Tcopy(H5T_C_S1), H5Tclose, "string type");
+    H5Tset_size(mem.get(), H5T_VARIABLE);
+    H5Tset_cset(mem.get(), H5Tget_cset(type.get()));
+    char* text = nullptr;
+    if (H5Aread(attr.get(), mem.get(), &text) < 0 || text == nullptr) fail(std::string("cannot read ") + name);
+    std::string out(text);
+    H5free_memory(text);
+    return out;
+  }
+  std::string out(H5Tget_size(type.get()), '\0');
+  if (H5Aread(attr.get(), type.get(), out.data()) < 0) fail(std::string("cannot read ") + name);
+  const auto nul = out.find('\0');
+  if (nul != std::string::npos) out.resize(nul);
+  return out;
+}
+
+// A numeric dataset of the given shape, read as doubles.
+std::vector<double> read_numeric(const h5::File& f, const std::string& name, const std::vector<std::size_t>& shape,
+                                 bool integer, const std::function<void(const std::string&)>& fail) {
+  if (H5Lexists(f.id(), name.c_str(), H5P_DEFAULT) <= 0) fail("has no dataset " + name);
+  {
+    h5::Handle ds(H5Dopen2(f.id(), name.c_str(), H5P_DEFAULT), H5Dclose, "opening dataset " + name);
+    h5::Handle type(H5Dget_type(ds.get()), H5Tclose, "type of " + name);
+    const H5T_class_t cls = H5Tget_class(type.get());
+    if (integer ? cls != H5T_INTEGER : (cls != H5T_FLOAT && cls != H5T_INTEGER))
+      fail(name + " must be " + (integer ? "an integer" : "a numeric") + " dataset");
+  }
+  if (f.shape(name) != shape) {
+    std::string want;
+    for (std::size_t d : shape) want += (want.empty() ? "" : " x ") + std::to_string(d);
+    fail(name + " must have shape " + want + " (the grid of config_json)");
+  }
+  if (!integer) return f.read_doubles(name);
+  std::vector<double> out;
+  for (std::int32_t v : f.read_ints(name)) out.push_back(v);
+  return out;
+}
+
+}  // namespace
+
+// Everything lookup relies on is checked here, so a damaged or foreign file is refused with one
+// line (exit 2) instead of failing inside the library or answering from bad numbers: the run file
+// it was built from, every dataset's type and shape, coordinates equal to what that run file gives,
+// status values that exist, and finite values at every ok point.
 Catalogue Catalogue::load(const std::string& path) {
+  const auto fail = [&](const std::string& what) -> void { throw InvalidInput("catalogue", "'" + path + "' " + what); };
   if (::access(path.c_str(), R_OK) != 0) throw InvalidInput("catalogue", "cannot read '" + path + "'");
-  h5::File f = [&] {
-    try {
-      return h5::File::open_read(path);
-    } catch (const std::exception&) {
-      throw InvalidInput("catalogue", "'" + path + "' is not an HDF5 file");
-    }
-  }();
-  Catalogue c;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) fail("is not a regular file");
+  if (H5Fis_hdf5(path.c_str()) <= 0) fail("is not an HDF5 file");
   try {
-    c.spec = read_catalogue_spec(json::parse(f.read_string_attribute("/", "config_json")), "config_json");
-  } catch (const json::exception&) {
-    throw InvalidInput("catalogue", "'" + path + "' has no readable config_json attribute");
-  }
-  const std::size_t n = c.spec.n_config() * c.spec.n_band();
-  c.points.assign(n, PointRecord{});
-  for (std::size_t fld = 0; fld < kPointFields; ++fld) {
-    std::vector<double> data;
-    if (fld == kStatus) {
-      for (std::int32_t s : f.read_ints("status")) data.push_back(s);
-    } else {
-      data = f.read_doubles(kPointFieldNames[fld]);
+    h5::File f = h5::File::open_read(path);
+    Catalogue c;
+    const std::string text = read_text_attribute(f.id(), "config_json", fail);
+    try {
+      c.spec = read_catalogue_spec(io::parse_json_object(text, "config_json", "the attribute"), "config_json");
+    } catch (const InvalidInput& e) {
+      fail(std::string("is not an orbmaint catalogue: its config_json is not a catalogue run file (") + e.what() + ")");
     }
-    if (data.size() != n) throw InvalidInput("catalogue", "'" + path + "': " + kPointFieldNames[fld] + " has the wrong size");
-    for (std::size_t i = 0; i < n; ++i) c.points[i][fld] = data[i];
+    const std::size_t nc = c.spec.n_config(), nb = c.spec.n_band(), n = nc * nb;
+    // Coordinates: exactly what config_json gives (the writer stores the very same doubles).
+    const struct {
+      const char* name;
+      const std::vector<double>* want;
+    } coords[] = {{"td", &c.spec.td},           {"bbar", &c.spec.bbar}, {"pbar", &c.spec.pbar},
+                  {"band_km", &c.spec.band_km}, {"dr", &c.spec.dr},     {"eth", &c.spec.eth}};
+    for (const auto& co : coords) {
+      const std::vector<double> got = read_numeric(f, co.name, {co.want->size()}, false, fail);
+      if (got != *co.want) fail(std::string(co.name) + " does not match its config_json (a damaged file?)");
+    }
+    c.points.assign(n, PointRecord{});
+    for (std::size_t fld = 0; fld < kPointFields; ++fld) {
+      const std::vector<double> data = read_numeric(f, kPointFieldNames[fld], {nc, nb}, fld == kStatus, fail);
+      for (std::size_t i = 0; i < n; ++i) c.points[i][fld] = data[i];
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const PointRecord& q = c.points[i];
+      const std::string at = " at configuration " + c.spec.label[i / nb] + ", band " + std::to_string(i % nb);
+      if (!(q[kStatus] >= static_cast<double>(kOk) && q[kStatus] <= static_cast<double>(kDecayed))) fail("status" + at + " is not 0..3 (" + kPointStatusNames + ")");
+      if (status_of(q) != kOk) continue;
+      for (PointField fld : {kActband, kRmin, kRmax, kFuel, kFktFuel, kBurns, kSlides, kThrustTime})
+        if (!std::isfinite(q[fld])) fail(std::string(kPointFieldNames[fld]) + at + " is not finite although its status is ok");
+    }
+    return c;
+  } catch (const std::runtime_error& e) {  // an HDF5 call failed on a damaged file
+    fail(std::string("cannot be read as a catalogue (") + e.what() + ")");
   }
-  return c;
+  return {};  // not reached: fail throws
 }
 
 }  // namespace orbmaint::leo

@@ -117,7 +117,7 @@ LookupAnswer LookupTable::solve(const Row& row, const Interpolants& f, double ba
     }
     LookupSolution s;
     s.dr = dr;
-    s.eth = -1.0 / (2.0 * (1.0 + dr));
+    s.eth = eth_for_dr(dr);
     s.band_km = 2.0 * dr * c_.spec.rb_km;
     s.actband = a.eval_in(k, dr);
     s.fuel = fuel.eval_in(k, dr);
@@ -209,7 +209,7 @@ double simulated_band(const CatalogueSpec& spec, double td, double bbar, double 
   p.sc.bbar = bbar;
   p.sc.pbar = pbar;
   p.dr = dr;
-  p.eth = -1.0 / (2.0 * (1.0 + dr));
+  p.eth = eth_for_dr(dr);
   return run_trajectory(p, spec.options).actband;
 }
 
@@ -231,7 +231,7 @@ Refinement refine_by_simulation(const CatalogueSpec& spec, double td, double bba
   out.converged = std::fabs(gx) <= 1e-9 * band;
   out.status = out.converged ? "converged" : "not converged in 100 simulations";
   out.dr = x;
-  out.eth = -1.0 / (2.0 * (1.0 + x));
+  out.eth = eth_for_dr(x);
   out.band_km = 2.0 * x * spec.rb_km;
   out.actband = gx + band;
   out.rel_error = gx / band;
