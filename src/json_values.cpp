@@ -87,6 +87,9 @@ json parse_json_object(const std::string& text, const std::string& param, const 
     }
     return true;
   };
+  // The parser would take a NUL byte for the end of the text and ignore whatever follows it.
+  if (const auto nul = text.find('\0'); nul != std::string::npos)
+    throw InvalidInput(param, source + " holds a NUL byte (byte " + std::to_string(nul + 1) + "): a run file is JSON text");
   json j;
   try {
     j = json::parse(text, track);

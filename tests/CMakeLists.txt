@@ -17,6 +17,9 @@ if(ORBMAINT_BUILD_APPS)
            $<TARGET_FILE:orbmaint> ${PROJECT_SOURCE_DIR})
   add_test(NAME geo_study COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_geo_cli.py
            $<TARGET_FILE:orbmaint> ${PROJECT_SOURCE_DIR})
+  # Several hundred malformed run files, flags and catalogue files, each refused cleanly (exit 2, one line).
+  add_test(NAME bad_input COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_bad_input.py $<TARGET_FILE:orbmaint>
+           ${PROJECT_SOURCE_DIR})
   # The legacy law against the 1994 listing itself, compiled with gfortran: identical to the last bit.
   add_test(NAME legacy_vs_fortran_1994 COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_fortran_legacy.py
            $<TARGET_FILE:orbmaint> ${PROJECT_SOURCE_DIR})

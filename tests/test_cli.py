@@ -97,12 +97,14 @@ bad_input(["simulate", "--td", "-1"], "orbmaint: td: must be a finite number >= 
 bad_input(["simulate", "--orbits", "0"], "orbmaint: orbits: must be a number in (0, 1e5]")
 bad_input(["simulate", "--alpha-deg", "90"], "orbmaint: alpha_deg: must be a finite angle with |alpha| < 90 degrees")
 bad_input(["simulate", "--dr", "1"], "orbmaint: dr: must be a finite number with 0 <= dr < r0 (r0 = 1)")
-bad_input(["simulate", "--td", "nan"], "orbmaint: flag.td: must be finite")
-bad_input(["simulate", "--td", "inf"], "orbmaint: flag.td: must be finite")
-bad_input(["simulate", "--td", "abc"], "orbmaint: Could not convert: --td = abc")
+for text in ["nan", "inf", "abc", "", "0x10", "1e5x"]:
+    bad_input(["simulate", "--td", text], f"orbmaint: --td: '{text}' is not a number (give a decimal such as 75, 0.5 or 1e-3)")
+bad_input(["simulate", "--td", "1e400"], "orbmaint: --td: '1e400' is out of range (numbers must be finite, |x| < 1.8e308)")
+bad_input(["simulate", "--max-steps", "1e13"], "orbmaint: flag.max_steps: must be a whole number in [1, 1e12]")
+bad_input(["simulate", "--rb-km", "-1"], "orbmaint: flag.rb_km: must be > 0")
 bad_input(["simulate", "--frobnicate", "3"], "orbmaint: The following arguments were not expected: 3 --frobnicate")
-bad_input(["simulate", "--law", "smart"], "orbmaint: law: must be sliding or legacy, not 'smart'")
-bad_input(["simulate", "--integrator", "euler"], "orbmaint: integrator: must be dopri5, rk4, taylor, cvode or cvode-bdf, not 'euler'")
+bad_input(["simulate", "--law", "smart"], "orbmaint: flag.law: must be sliding or legacy, not 'smart'")
+bad_input(["simulate", "--integrator", "euler"], "orbmaint: flag.integrator: must be dopri5, rk4, taylor, cvode or cvode-bdf, not 'euler'")
 bad_input(["simulate", "--config", f"{SRC}/tests/data/nonexistent.json"],
           f"orbmaint: --config: File does not exist: {SRC}/tests/data/nonexistent.json")
 bad_input(["simulate", "--config", f"{SRC}/tests/data/malformed.json"],

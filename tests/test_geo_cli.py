@@ -98,7 +98,9 @@ bad(lambda c: c.__setitem__("ratio", {"start": 0.0, "stop": 1.5, "step": 0.5}),
     "orbmaint: config.ratio: must lie within 0..1 (share of the delta-V in burn 1)")
 bad(lambda c: c["elements"].pop("i_deg"), "orbmaint: config.elements.i_deg: give exactly one of i_deg and i_rad")
 bad(lambda c: c.__setitem__("epoch", "yesterday"), "orbmaint: config.epoch: 'yesterday' is not a date-time YYYY-MM-DDTHH:MM:SS")
-bad(lambda c: c.__setitem__("propagatr", "rk4"), "orbmaint: config.propagatr: unknown key")
+bad(lambda c: c.__setitem__("propagatr", "rk4"), "orbmaint: config.propagatr: unknown key (allowed: decoding, description, "
+    "dv_reference, elements, epoch, first_burn, history_step_s, name, nominal_separation_h, propagate_after_h, propagator, "
+    "ratio, rk4_step_s, separation_h, target_longitude_deg)")
 p = run("geo", "--config", run_a, "--out", out1)
 check(p.returncode == 2 and "exists: use --force" in p.stderr, f"existing output refused: {p.stderr!r}")
 
