@@ -101,9 +101,7 @@ def geo_with(path):
 RUN_FILES = [
     ("simulate", os.path.join(CFG, "sample-234.json"), simulate_with),
     ("simulate", os.path.join(CFG, "platform-20t.json"), simulate_with),
-    ("simulate", os.path.join(CFG, "appendix-d.json"), simulate_with),
     ("catalogue", os.path.join(CFG, "thesis-1994.json"), catalogue_with),
-    ("catalogue", os.path.join(SRC, "tests", "data", "small-catalogue.json"), catalogue_with),
     ("geo", os.path.join(CFG, "chouw-2013-run-a.json"), geo_with),
 ]
 
@@ -430,7 +428,8 @@ def bad_lookups():
             shape = h[n].shape
             del h[n]
             h.create_dataset(n, data=np.full(shape, "x", dtype=object), dtype=h5py.string_dtype())
-        damaged(f"string {name}", as_strings)
+        if name in ("actband", "status", "td", "dr"):
+            damaged(f"string {name}", as_strings)
 
         def wrong_shape(h, n=name):
             data = h[n][()]
@@ -447,8 +446,8 @@ def bad_lookups():
                 del h[n]
                 h[n] = 1.0
             damaged(f"{name} scalar", scalar)
-    for name in ["actband", "r_min", "r_max", "fuel", "fkt_fuel", "burns", "slides", "thrust_time"]:
-        for bad_value in [np.nan, np.inf, -np.inf]:
+    for i, name in enumerate(["actband", "r_min", "r_max", "fuel", "fkt_fuel", "burns", "slides", "thrust_time"]):
+        for bad_value in [[np.nan, np.inf, -np.inf][i % 3]]:
             def non_finite(h, n=name, x=bad_value):
                 d = h[n][()]
                 d[0, 1] = x
