@@ -6,6 +6,8 @@
 #include <string>
 
 #include "config.hpp"
+#include "json_values.hpp"
+#include "leo/catalogue.hpp"
 
 using namespace orbmaint;
 using io::json;
@@ -113,4 +115,59 @@ TEST_CASE("bad configuration values name the key and what is allowed", "[config]
   CHECK(message_of([] {
           io::normalise_layer({{"spacecraft", {{"mass_kg", 1.0}}}, {"td", 3.0}}, "config");
         }) == "config.td: conflicts with spacecraft: give one or the other");
+}
+
+TEST_CASE("run files are read strictly: one object, each key once, numbers in range", "[config][errors]") {
+  const auto parse = [](const std::string& text) {
+    return message_of([&] { io::parse_json_object(text, "config", "'f.json'"); });
+  };
+  CHECK(parse(R"({"td": 1e400})") ==
+        "config.td: a number in 'f.json' is out of range (numbers must be finite doubles, |x| < 1.8e308)");
+  CHECK(parse(R"({"grid": {"td": [1, -1e400]}})") ==
+        "config.grid.td[1]: a number in 'f.json' is out of range (numbers must be finite doubles, |x| < 1.8e308)");
+  CHECK(parse(R"({"td": 75} x)") == "config: 'f.json' has text after its JSON object (byte 12): it must hold one object only");
+  CHECK(parse(R"({"td": 75, "td": 76})") == "config.td: appears twice in one object of 'f.json' (each key may be given once)");
+  CHECK(parse(R"({"spacecraft": {"cd": 2, "cd": 2}})") ==
+        "config.spacecraft.cd: appears twice in one object of 'f.json' (each key may be given once)");
+  CHECK(parse("[1, 2]") == "config: 'f.json' must hold a JSON object {...}, not an array");
+  CHECK(parse(std::string("{}\0{\"td\": 1}", 12)) == "config: 'f.json' holds a NUL byte (byte 3): a run file is JSON text");
+  // The same key in two different objects is not a duplicate.
+  CHECK(parse(R"({"a": {"x": 1}, "b": {"x": 2}, "c": [{"x": 1}, {"x": 2}]})") == "(no error)");
+}
+
+TEST_CASE("typed values name the key and the allowed values", "[config][errors]") {
+  CHECK(message_of([] { io::json_integer(1.5, "max_steps", 1, leo::kMaxBudget); }) ==
+        "max_steps: must be a whole number in [1, 1e12]");
+  CHECK(io::json_integer(1e8, "max_steps", 1, leo::kMaxBudget) == 100'000'000);  // the help's own notation
+  CHECK(message_of([] { io::json_integer(1e13, "max_steps", 1, leo::kMaxBudget); }) ==
+        "max_steps: must be a whole number in [1, 1e12]");
+  CHECK(message_of([] { io::json_choice(3, "config.propagator", {"kepler", "rk4"}); }) ==
+        "config.propagator: must be a string: kepler or rk4");
+  CHECK(message_of([] { io::json_choice("rk45", "integrator", {"dopri5", "rk4", "taylor"}); }) ==
+        "integrator: must be dopri5, rk4 or taylor, not 'rk45'");
+  CHECK(message_of([] { io::normalise_layer({{"rb_km", -1.0}}, "flag"); }) == "flag.rb_km: must be > 0");
+  CHECK(message_of([] { io::normalise_layer({{"max_steps", 0}}, "config"); }) ==
+        "config.max_steps: must be a whole number in [1, 1e12]");
+  CHECK(message_of([] { io::normalise_layer({{"law", 1}}, "config"); }) == "config.law: must be a string: sliding or legacy");
+}
+
+TEST_CASE("accepted values are bounded by what can run", "[config][errors]") {
+  // 50 orbits every 1e-12 orbits would be 5e13 series records.
+  CHECK(message_of([] { io::resolve({{"print_interval", 1e-12}}); }) ==
+        "print_interval: gives more than 1e6 series records (orbits / print_interval must be at most 1e6)");
+  CHECK(message_of([] { io::resolve({{"law", "legacy"}, {"orbits", 1.0}, {"print_interval", 1e-5}}); }) ==
+        "print_interval: must be at least half a step (0.5 / steps_per_orbit orbits) with the legacy law");
+  // Three axes of 1000 values each pass the per-axis limit; their product does not.
+  const json axis = {{"start", 1}, {"stop", 1000}, {"step", 1}};
+  CHECK(message_of([&] {
+          leo::read_catalogue_spec({{"grid", {{"td", axis}, {"bbar", axis}, {"pbar", axis}}}, {"bands", {{"dr", {0.001}}}}},
+                                   "config");
+        }) == "config.grid: gives 1000 x 1000 x 1000 configurations x 1 bands: at most 1e6 points in one catalogue");
+}
+
+TEST_CASE("the ordered-band line: E_th = -1/(2(1+dr)), the energy of the circle at 1 + dr", "[config]") {
+  // -mu/(2a) with a = 1 + dr, evaluated by hand for dr = 0.001035681 (the Appendix D control):
+  // -1/2.002071362 = -0.49948269526...
+  CHECK(std::fabs(leo::eth_for_dr(0.001035681) - (-0.4994826953)) < 1e-10);
+  CHECK(leo::control_for_band_km(13.75, 6638.137).eth == leo::eth_for_dr((13.75 / 2.0) / 6638.137));
 }
