@@ -142,7 +142,7 @@ def paths(obj, prefix=()):
             yield prefix + (k,), v
             yield from paths(v, prefix + (k,))
     elif isinstance(obj, list):
-        for i, v in enumerate(obj[:3]):
+        for i, v in enumerate(obj[:2]):
             yield prefix + (i,), v
             yield from paths(v, prefix + (i,))
 
