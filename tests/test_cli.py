@@ -91,6 +91,11 @@ check(rc == 0 and "--band-km" in out and "km" in out and "degrees" in out, "help
 rc, out, err = run("--version")
 check(rc == 0 and re.match(r"\d+\.\d+\.\d+", out.strip()), f"version {out!r}")
 
+# The help's own notation for a budget is accepted, and the value is the one given.
+rc, out, err = run("simulate", "--orbits", "1", "--max-steps", "1e8", "--max-events", "2e6", "--json")
+check(rc == 0 and json.loads(out)["inputs"]["max_steps"] == 100000000 and json.loads(out)["inputs"]["max_events"] == 2000000,
+      f"--max-steps 1e8 accepted: {rc} {err}")
+
 # --- bad input --------------------------------------------------------------------------------------
 bad_input(["simulate", "--bbar", "0"], "orbmaint: bbar: must be a finite number > 0")
 bad_input(["simulate", "--td", "-1"], "orbmaint: td: must be a finite number >= 0")
