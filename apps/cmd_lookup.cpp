@@ -83,7 +83,7 @@ int run_lookup(const LookupRequest& q) {
   std::string warning;  // a spacecraft whose atmosphere, thrust angle or r_b is not the catalogue's
   json sc_beta;         // the spacecraft file's beta_bar, alpha and r_b, checked once the catalogue is read
   if (!q.spacecraft.empty()) {
-    const json file = io::read_json_file(q.spacecraft);
+    const json file = io::read_json_file(q.spacecraft, "spacecraft");
     const json layer = io::normalise_layer(file, "spacecraft");
     if (!layer.contains("spacecraft"))
       for (const char* k : {"td", "bbar", "pbar"})

@@ -13,7 +13,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -35,7 +37,7 @@ struct NumberFlag {
   const char* flag;
   const char* key;
   const char* help;
-  double value = 0.0;
+  std::string text = {};
   CLI::Option* opt = nullptr;
 };
 
@@ -53,6 +55,18 @@ std::string resume_command(int argc, char** argv) {
     cmd += (i ? " " : "") + (plain ? a : quoted + "'");
   }
   return has_resume ? cmd : cmd + " --resume";
+}
+
+// A number given on the command line: a decimal such as 75, -0.5 or 1e-3, finite. Numeric flags
+// are read as text and converted here, because CLI11 reads an empty value as 0 and accepts hex.
+double flag_number(const std::string& flag, const std::string& text) {
+  static const std::regex decimal(R"([+-]?([0-9]+[.]?[0-9]*|[.][0-9]+)([eE][+-]?[0-9]+)?)");
+  if (!std::regex_match(text, decimal))
+    throw orbmaint::leo::InvalidInput(flag, "'" + text + "' is not a number (give a decimal such as 75, 0.5 or 1e-3)");
+  const double v = std::strtod(text.c_str(), nullptr);
+  if (!std::isfinite(v))
+    throw orbmaint::leo::InvalidInput(flag, "'" + text + "' is out of range (numbers must be finite, |x| < 1.8e308)");
+  return v;
 }
 
 }  // namespace
@@ -90,14 +104,16 @@ int main(int argc, char** argv) {
       {"--print-interval", "print_interval", "series record interval, orbits [0.1 with --series]"},
       {"--decay-floor", "decay_floor", "sliding: stop with status decayed below this radius, r_b [0.985]"},
   };
-  for (NumberFlag& n : numbers) n.opt = sim->add_option(n.flag, n.value, n.help);
+  for (NumberFlag& n : numbers) n.opt = sim->add_option(n.flag, n.text, n.help);
   std::string sim_label;
   CLI::Option* o_sim_label =
       sim->add_option("--label", sim_label, "a Table 1 configuration by its three 1-based indices (T/D, B, Isp): "
                                             "234 = T/D 75, B 150 kg/m^2, Isp 1000 s; sets td, bbar, pbar");
-  long max_steps = 0, max_events = 0;
-  CLI::Option* o_steps = sim->add_option("--max-steps", max_steps, "budget of integration steps [1e8]");
-  CLI::Option* o_events = sim->add_option("--max-events", max_events, "budget of located events [1e6]");
+  std::string max_steps, max_events;
+  CLI::Option* o_steps =
+      sim->add_option("--max-steps", max_steps, "budget of integration steps, a whole number in [1, 1e12] [1e8]");
+  CLI::Option* o_events =
+      sim->add_option("--max-events", max_events, "budget of located events, a whole number in [1, 1e12] [1e6]");
   CLI::Option* o_law = sim->add_option("--law", law, "control law: sliding (continuous-time limit, default) or "
                                                      "legacy (the 1994 program step by step)");
   CLI::Option* o_int = sim->add_option("--integrator", integrator, "sliding-law integrator: taylor (adaptive "
@@ -128,17 +144,18 @@ int main(int argc, char** argv) {
                "reachable band range is printed), 2 bad input (one line on stderr naming the parameter), 1 any "
                "other failure.");
   LookupRequest lq;
+  std::string l_td, l_bbar, l_pbar, l_band, l_band_km;
   look->add_option("--catalogue", lq.catalogue, "catalogue HDF5 file from orbmaint catalogue")->required();
   CLI::Option* o_label = look->add_option("--label", lq.label, "configuration label, e.g. 234 (Table 1 indices of "
                                                                 "T/D, B, Isp)");
-  CLI::Option* o_ltd = look->add_option("--td", lq.td, "T/D (with --bbar and --pbar; off the grid: simulated)");
-  CLI::Option* o_lb = look->add_option("--bbar", lq.bbar, "nondimensional ballistic coefficient");
-  CLI::Option* o_lp = look->add_option("--pbar", lq.pbar, "nondimensional mass-flow parameter");
+  CLI::Option* o_ltd = look->add_option("--td", l_td, "T/D (with --bbar and --pbar; off the grid: simulated)");
+  CLI::Option* o_lb = look->add_option("--bbar", l_bbar, "nondimensional ballistic coefficient");
+  CLI::Option* o_lp = look->add_option("--pbar", l_pbar, "nondimensional mass-flow parameter");
   CLI::Option* o_lsc = look->add_option("--spacecraft", lq.spacecraft, "a simulate run file (dimensional spacecraft "
                                                                         "block: results also in km, kg, days; or td/bbar/pbar)")
                            ->check(CLI::ExistingFile);
-  CLI::Option* o_band = look->add_option("--band", lq.band, "requested actual band (ACTBAND), in --band-units");
-  CLI::Option* o_band_km = look->add_option("--band-km", lq.band_km, "requested actual band (ACTBAND), km "
+  CLI::Option* o_band = look->add_option("--band", l_band, "requested actual band (ACTBAND), in --band-units");
+  CLI::Option* o_band_km = look->add_option("--band-km", l_band_km, "requested actual band (ACTBAND), km "
                                                                       "(with the catalogue's r_b)");
   o_band->excludes(o_band_km);
   look->add_option("--band-units", lq.band_units, "units of --band: nondim (r_b, default) or km");
@@ -178,9 +195,9 @@ int main(int argc, char** argv) {
     if (sim->parsed()) {
       json flags = json::object();
       for (const NumberFlag& n : numbers)
-        if (n.opt->count()) flags[n.key] = n.value;
-      if (o_steps->count()) flags["max_steps"] = max_steps;
-      if (o_events->count()) flags["max_events"] = max_events;
+        if (n.opt->count()) flags[n.key] = flag_number(n.flag, n.text);
+      if (o_steps->count()) flags["max_steps"] = flag_number("--max-steps", max_steps);
+      if (o_events->count()) flags["max_events"] = flag_number("--max-events", max_events);
       if (o_law->count()) flags["law"] = law;
       if (o_int->count()) flags["integrator"] = integrator;
       if (o_sim_label->count()) {
@@ -197,6 +214,11 @@ int main(int argc, char** argv) {
     if (cat->parsed()) return run_catalogue(cat_config, build, cat_json);
     if (geo_cmd->parsed()) return run_geo(geo_config, geo_out, geo_threads, geo_force, geo_json);
     if (look->parsed()) {
+      if (o_band->count()) lq.band = flag_number("--band", l_band);
+      if (o_band_km->count()) lq.band_km = flag_number("--band-km", l_band_km);
+      if (o_ltd->count()) lq.td = flag_number("--td", l_td);
+      if (o_lb->count()) lq.bbar = flag_number("--bbar", l_bbar);
+      if (o_lp->count()) lq.pbar = flag_number("--pbar", l_pbar);
       const int ways = (o_label->count() ? 1 : 0) + (o_lsc->count() ? 1 : 0) +
                        ((o_ltd->count() || o_lb->count() || o_lp->count()) ? 1 : 0);
       if (ways != 1) throw orbmaint::leo::InvalidInput("lookup", "give exactly one of --label, --td/--bbar/--pbar, --spacecraft");

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <filesystem>
+#include <functional>
 #include <set>
 #include <stdexcept>
 
@@ -25,7 +27,6 @@ namespace {
 
 using io::json_number;
 
-double number(const json& v, const std::string& where) { return json_number(v, where); }
 std::vector<double> values(const json& v, const std::string& where) { return io::json_values(v, where); }
 
 // Exactly one of two keys of an object.
@@ -53,77 +54,49 @@ Problem CatalogueSpec::problem(std::size_t config, std::size_t band) const {
 }
 
 CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
-  static const std::set<std::string> allowed = {
-      "name", "description", "grid", "bands", "rb_km", "alpha_deg", "beta_bar", "r0", "m0", "orbits", "law",
-      "integrator", "tol", "steps_per_orbit", "max_steps", "max_events", "decay_floor", "trust", "bbar_per_b_kg_m2",
-      "pbar_times_isp_s"};
-  if (!j.is_object()) throw InvalidInput(where, "must be a JSON object");
-  for (const auto& [k, v] : j.items())
-    if (!allowed.count(k)) throw InvalidInput(where + "." + k, "unknown key");
+  std::set<std::string> allowed = {"name",   "description", "grid",  "bands", "rb_km", "trust", "bbar_per_b_kg_m2",
+                                   "pbar_times_isp_s"};
+  for (const auto* group : {&io::kRunSettingNumbers, &io::kRunSettingIntegers, &io::kRunSettingChoices})
+    allowed.insert(group->begin(), group->end());
+  io::check_keys(j, where, allowed);
   CatalogueSpec s;
   json& r = s.resolved;
   r = json::object();
   for (const char* k : {"name", "description"})
-    if (j.contains(k)) {
-      if (!j[k].is_string()) throw InvalidInput(where + "." + k, "must be a string");
-      r[k] = j[k];
-    }
-  auto num = [&](const char* k, double& dst) {
-    if (j.contains(k)) dst = number(j[k], where + "." + k);
-    r[k] = dst;
-  };
-  num("rb_km", s.rb_km);
-  num("alpha_deg", s.base.sc.alpha_deg);
-  num("beta_bar", s.base.sc.beta_bar);
-  num("r0", s.base.r0);
-  num("m0", s.base.m0);
-  num("orbits", s.base.orbits);
-  num("tol", s.options.tol);
-  num("steps_per_orbit", s.options.steps_per_orbit);
-  num("decay_floor", s.options.decay_floor);
+    if (j.contains(k)) r[k] = io::json_string(j[k], where + "." + k);
+  io::read_run_settings(j, where, s.base, s.options);
+  if (j.contains("rb_km")) s.rb_km = io::json_positive(j["rb_km"], where + ".rb_km");
   double bbar_per_b = kBbarPerB, pbar_isp = kPbarTimesIsp;
-  num("bbar_per_b_kg_m2", bbar_per_b);
-  num("pbar_times_isp_s", pbar_isp);
-  for (const char* k : {"max_steps", "max_events"}) {
-    long& dst = std::string(k) == "max_steps" ? s.options.max_steps : s.options.max_events;
-    if (j.contains(k)) {
-      if (!j[k].is_number_integer()) throw InvalidInput(where + "." + k, "must be an integer");
-      dst = j[k].get<long>();
-    }
-    r[k] = dst;
-  }
-  if (j.contains("law")) {
-    const std::string law = j["law"].is_string() ? j["law"].get<std::string>() : "";
-    if (law == "sliding") s.options.law = Law::sliding;
-    else if (law == "legacy") s.options.law = Law::legacy;
-    else throw InvalidInput(where + ".law", "must be sliding or legacy");
-  }
+  if (j.contains("bbar_per_b_kg_m2")) bbar_per_b = io::json_positive(j["bbar_per_b_kg_m2"], where + ".bbar_per_b_kg_m2");
+  if (j.contains("pbar_times_isp_s")) pbar_isp = io::json_positive(j["pbar_times_isp_s"], where + ".pbar_times_isp_s");
+  // The resolved file lists every setting, in the order and form the catalogue has always stored.
+  r["rb_km"] = s.rb_km;
+  r["alpha_deg"] = s.base.sc.alpha_deg;
+  r["beta_bar"] = s.base.sc.beta_bar;
+  r["r0"] = s.base.r0;
+  r["m0"] = s.base.m0;
+  r["orbits"] = s.base.orbits;
+  r["tol"] = s.options.tol;
+  r["steps_per_orbit"] = s.options.steps_per_orbit;
+  r["decay_floor"] = s.options.decay_floor;
+  r["bbar_per_b_kg_m2"] = bbar_per_b;
+  r["pbar_times_isp_s"] = pbar_isp;
+  r["max_steps"] = s.options.max_steps;
+  r["max_events"] = s.options.max_events;
   r["law"] = to_string(s.options.law);
-  if (j.contains("integrator")) {
-    const std::string in = j["integrator"].is_string() ? j["integrator"].get<std::string>() : "";
-    if (!parse_integrator(in, s.options.integrator))
-      throw InvalidInput(where + ".integrator", "must be dopri5, rk4, taylor, cvode or cvode-bdf");
-  }
   r["integrator"] = to_string(s.options.integrator);
   if (j.contains("trust")) {
     const json& t = j["trust"];
-    if (!t.is_object()) throw InvalidInput(where + ".trust", "must be an object");
-    for (const auto& [k, v] : t.items()) {
-      if (k != "error_estimate" && k != "conditioning")
-        throw InvalidInput(where + ".trust." + k, "unknown key (allowed: error_estimate, conditioning)");
-      if (!v.is_boolean()) throw InvalidInput(where + ".trust." + k, "must be true or false");
-    }
-    s.error_estimate = t.value("error_estimate", true);
-    s.conditioning = t.value("conditioning", true);
+    io::check_keys(t, where + ".trust", {"error_estimate", "conditioning"});
+    if (t.contains("error_estimate")) s.error_estimate = io::json_boolean(t["error_estimate"], where + ".trust.error_estimate");
+    if (t.contains("conditioning")) s.conditioning = io::json_boolean(t["conditioning"], where + ".trust.conditioning");
   }
   r["trust"] = {{"error_estimate", s.error_estimate}, {"conditioning", s.conditioning}};
 
   // The configuration grid.
-  if (!j.contains("grid") || !j["grid"].is_object()) throw InvalidInput(where + ".grid", "is required: {td, bbar|b_kg_m2, pbar|isp_s}");
+  if (!j.contains("grid")) throw InvalidInput(where + ".grid", "is required: {td, bbar|b_kg_m2, pbar|isp_s}");
   const json& g = j["grid"];
-  for (const auto& [k, v] : g.items())
-    if (k != "td" && k != "bbar" && k != "b_kg_m2" && k != "pbar" && k != "isp_s")
-      throw InvalidInput(where + ".grid." + k, "unknown key (allowed: td, bbar, b_kg_m2, pbar, isp_s)");
+  io::check_keys(g, where + ".grid", {"td", "bbar", "b_kg_m2", "pbar", "isp_s"});
   if (!g.contains("td")) throw InvalidInput(where + ".grid.td", "is required");
   const std::vector<double> td = values(g["td"], where + ".grid.td");
   const std::string bkey = one_of(g, "bbar", "b_kg_m2", where + ".grid");
@@ -140,6 +113,22 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
     require(pb[i] > 0.0, (where + ".grid." + pkey + "[" + std::to_string(i) + "]").c_str(), "must be > 0");
     if (pkey == "isp_s") pb[i] = pbar_isp / pb[i];
   }
+
+  // The band axis.
+  if (!j.contains("bands")) throw InvalidInput(where + ".bands", "is required: {band_km} or {dr}");
+  const json& bd = j["bands"];
+  io::check_keys(bd, where + ".bands", {"band_km", "dr"});
+  const std::string key = one_of(bd, "band_km", "dr", where + ".bands");
+  const std::vector<double> v = values(bd[key], where + ".bands." + key);
+
+  // Each axis is bounded by json_values; their product is bounded here, before anything is built.
+  const double points = static_cast<double>(td.size()) * static_cast<double>(bb.size()) *
+                        static_cast<double>(pb.size()) * static_cast<double>(v.size());
+  if (points > kMaxCataloguePoints)
+    throw InvalidInput(where + ".grid", "gives " + std::to_string(td.size()) + " x " + std::to_string(bb.size()) + " x " +
+                                            std::to_string(pb.size()) + " configurations x " + std::to_string(v.size()) +
+                                            " bands: at most 1e6 points in one catalogue");
+
   s.n_td = td.size();
   s.n_b = bb.size();
   s.n_p = pb.size();
@@ -156,21 +145,12 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
   // config_json reads back to the very same doubles.
   r["grid"] = {{"td", td}, {"bbar", bb}, {"pbar", pb}};
 
-  // The band axis.
-  if (!j.contains("bands")) throw InvalidInput(where + ".bands", "is required: {band_km} or {dr}");
-  const json& bd = j["bands"];
-  if (!bd.is_object()) throw InvalidInput(where + ".bands", "must be {\"band_km\": ...} or {\"dr\": ...}");
-  for (const auto& [k, v] : bd.items())
-    if (k != "band_km" && k != "dr") throw InvalidInput(where + ".bands." + k, "unknown key (allowed: band_km, dr)");
-  const std::string key = one_of(bd, "band_km", "dr", where + ".bands");
-  const std::vector<double> v = values(bd[key], where + ".bands." + key);
-  require(s.rb_km > 0.0, (where + ".rb_km").c_str(), "must be > 0");
   for (std::size_t i = 0; i < v.size(); ++i) {
     const std::string at = where + ".bands." + key + "[" + std::to_string(i) + "]";
     require(v[i] >= 0.0, at.c_str(), "must be >= 0");
     const double dr = key == "dr" ? v[i] : (v[i] / 2.0) / s.rb_km;
     s.dr.push_back(dr);
-    s.eth.push_back(-1.0 / (2.0 * (1.0 + dr)));
+    s.eth.push_back(eth_for_dr(dr));
     s.band_km.push_back(2.0 * dr * s.rb_km);
     if (key == "band_km") s.band_km.back() = v[i];
   }
@@ -354,34 +334,105 @@ std::vector<PointRecord> build_catalogue(const CatalogueSpec& spec, const BuildO
   return results;
 }
 
+namespace {
+
+// A root attribute holding text, fixed-length or variable-length (as h5py writes them).
+std::string read_text_attribute(hid_t file, const char* name, const std::function<void(const std::string&)>& fail) {
+  if (H5Aexists(file, name) <= 0) fail(std::string("has no ") + name + " attribute");
+  h5::Handle attr(H5Aopen(file, name, H5P_DEFAULT), H5Aclose, std::string("opening attribute ") + name);
+  h5::Handle type(H5Aget_type(attr.get()), H5Tclose, "attribute type");
+  h5::Handle space(H5Aget_space(attr.get()), H5Sclose, "attribute space");
+  if (H5Tget_class(type.get()) != H5T_STRING || H5Sget_simple_extent_npoints(space.get()) != 1)
+    fail(std::string(name) + " must be one string");
+  if (H5Tis_variable_str(type.get()) > 0) {
+    h5::Handle mem(H5Tcopy(H5T_C_S1), H5Tclose, "string type");
+    H5Tset_size(mem.get(), H5T_VARIABLE);
+    H5Tset_cset(mem.get(), H5Tget_cset(type.get()));
+    char* text = nullptr;
+    if (H5Aread(attr.get(), mem.get(), &text) < 0 || text == nullptr) fail(std::string("cannot read ") + name);
+    std::string out(text);
+    H5free_memory(text);
+    return out;
+  }
+  std::string out(H5Tget_size(type.get()), '\0');
+  if (H5Aread(attr.get(), type.get(), out.data()) < 0) fail(std::string("cannot read ") + name);
+  const auto nul = out.find('\0');
+  if (nul != std::string::npos) out.resize(nul);
+  return out;
+}
+
+// A numeric dataset of the given shape, read as doubles.
+std::vector<double> read_numeric(const h5::File& f, const std::string& name, const std::vector<std::size_t>& shape,
+                                 bool integer, const std::function<void(const std::string&)>& fail) {
+  if (H5Lexists(f.id(), name.c_str(), H5P_DEFAULT) <= 0) fail("has no dataset " + name);
+  {
+    h5::Handle ds(H5Dopen2(f.id(), name.c_str(), H5P_DEFAULT), H5Dclose, "opening dataset " + name);
+    h5::Handle type(H5Dget_type(ds.get()), H5Tclose, "type of " + name);
+    const H5T_class_t cls = H5Tget_class(type.get());
+    if (integer ? cls != H5T_INTEGER : (cls != H5T_FLOAT && cls != H5T_INTEGER))
+      fail(name + " must be " + (integer ? "an integer" : "a numeric") + " dataset");
+  }
+  if (f.shape(name) != shape) {
+    std::string want;
+    for (std::size_t d : shape) want += (want.empty() ? "" : " x ") + std::to_string(d);
+    fail(name + " must have shape " + want + " (the grid of config_json)");
+  }
+  if (!integer) return f.read_doubles(name);
+  std::vector<double> out;
+  for (std::int32_t v : f.read_ints(name)) out.push_back(v);
+  return out;
+}
+
+}  // namespace
+
+// Everything lookup relies on is checked here, so a damaged or foreign file is refused with one
+// line (exit 2) instead of failing inside the library or answering from bad numbers: the run file
+// it was built from, every dataset's type and shape, coordinates equal to what that run file gives,
+// status values that exist, and finite values at every ok point.
 Catalogue Catalogue::load(const std::string& path) {
+  const auto fail = [&](const std::string& what) -> void { throw InvalidInput("catalogue", "'" + path + "' " + what); };
   if (::access(path.c_str(), R_OK) != 0) throw InvalidInput("catalogue", "cannot read '" + path + "'");
-  h5::File f = [&] {
-    try {
-      return h5::File::open_read(path);
-    } catch (const std::exception&) {
-      throw InvalidInput("catalogue", "'" + path + "' is not an HDF5 file");
-    }
-  }();
-  Catalogue c;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) fail("is not a regular file");
+  if (H5Fis_hdf5(path.c_str()) <= 0) fail("is not an HDF5 file");
   try {
-    c.spec = read_catalogue_spec(json::parse(f.read_string_attribute("/", "config_json")), "config_json");
-  } catch (const json::exception&) {
-    throw InvalidInput("catalogue", "'" + path + "' has no readable config_json attribute");
-  }
-  const std::size_t n = c.spec.n_config() * c.spec.n_band();
-  c.points.assign(n, PointRecord{});
-  for (std::size_t fld = 0; fld < kPointFields; ++fld) {
-    std::vector<double> data;
-    if (fld == kStatus) {
-      for (std::int32_t s : f.read_ints("status")) data.push_back(s);
-    } else {
-      data = f.read_doubles(kPointFieldNames[fld]);
+    h5::File f = h5::File::open_read(path);
+    Catalogue c;
+    const std::string text = read_text_attribute(f.id(), "config_json", fail);
+    try {
+      c.spec = read_catalogue_spec(io::parse_json_object(text, "config_json", "the attribute"), "config_json");
+    } catch (const InvalidInput& e) {
+      fail(std::string("is not an orbmaint catalogue: its config_json is not a catalogue run file (") + e.what() + ")");
     }
-    if (data.size() != n) throw InvalidInput("catalogue", "'" + path + "': " + kPointFieldNames[fld] + " has the wrong size");
-    for (std::size_t i = 0; i < n; ++i) c.points[i][fld] = data[i];
+    const std::size_t nc = c.spec.n_config(), nb = c.spec.n_band(), n = nc * nb;
+    // Coordinates: exactly what config_json gives (the writer stores the very same doubles).
+    const struct {
+      const char* name;
+      const std::vector<double>* want;
+    } coords[] = {{"td", &c.spec.td},           {"bbar", &c.spec.bbar}, {"pbar", &c.spec.pbar},
+                  {"band_km", &c.spec.band_km}, {"dr", &c.spec.dr},     {"eth", &c.spec.eth}};
+    for (const auto& co : coords) {
+      const std::vector<double> got = read_numeric(f, co.name, {co.want->size()}, false, fail);
+      if (got != *co.want) fail(std::string(co.name) + " does not match its config_json (a damaged file?)");
+    }
+    c.points.assign(n, PointRecord{});
+    for (std::size_t fld = 0; fld < kPointFields; ++fld) {
+      const std::vector<double> data = read_numeric(f, kPointFieldNames[fld], {nc, nb}, fld == kStatus, fail);
+      for (std::size_t i = 0; i < n; ++i) c.points[i][fld] = data[i];
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const PointRecord& q = c.points[i];
+      const std::string at = " at configuration " + c.spec.label[i / nb] + ", band " + std::to_string(i % nb);
+      if (!(q[kStatus] >= static_cast<double>(kOk) && q[kStatus] <= static_cast<double>(kDecayed))) fail("status" + at + " is not 0..3 (" + kPointStatusNames + ")");
+      if (status_of(q) != kOk) continue;
+      for (PointField fld : {kActband, kRmin, kRmax, kFuel, kFktFuel, kBurns, kSlides, kThrustTime})
+        if (!std::isfinite(q[fld])) fail(std::string(kPointFieldNames[fld]) + at + " is not finite although its status is ok");
+    }
+    return c;
+  } catch (const std::runtime_error& e) {  // an HDF5 call failed on a damaged file
+    fail(std::string("cannot be read as a catalogue (") + e.what() + ")");
   }
-  return c;
+  return {};  // not reached: fail throws
 }
 
 }  // namespace orbmaint::leo

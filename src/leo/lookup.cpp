@@ -117,7 +117,7 @@ LookupAnswer LookupTable::solve(const Row& row, const Interpolants& f, double ba
     }
     LookupSolution s;
     s.dr = dr;
-    s.eth = -1.0 / (2.0 * (1.0 + dr));
+    s.eth = eth_for_dr(dr);
     s.band_km = 2.0 * dr * c_.spec.rb_km;
     s.actband = a.eval_in(k, dr);
     s.fuel = fuel.eval_in(k, dr);
@@ -209,7 +209,7 @@ SimulatedSetting simulate_setting(const CatalogueSpec& spec, double td, double b
   p.sc.bbar = bbar;
   p.sc.pbar = pbar;
   p.dr = dr;
-  p.eth = -1.0 / (2.0 * (1.0 + dr));
+  p.eth = eth_for_dr(dr);
   const Result r = run_trajectory(p, spec.options);
   SimulatedSetting s;
   s.dr = dr;
