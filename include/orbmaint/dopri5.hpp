@@ -99,7 +99,6 @@ class Dopri5 {
         dense_ready_ = false;
         return;
       }
-      ++rejections_;
       rejected = true;
       h_ = h * fac;
     }
@@ -146,7 +145,6 @@ class Dopri5 {
 
   long steps() const { return steps_; }
   long rhs_evals() const { return evals_; }
-  long rejections() const { return rejections_; }
 
  private:
   // Stages 2-6 from x with slope k1 over h (k[0] = k1 ... k[5] = k6); returns the 5th-order solution.
@@ -180,7 +178,7 @@ class Dopri5 {
   std::array<State, 7> k_{};
   std::array<State, 5> rc_{};
   bool dense_ready_ = false;
-  long steps_ = 0, evals_ = 0, rejections_ = 0;
+  long steps_ = 0, evals_ = 0;
 };
 
 }  // namespace orbmaint

@@ -1,11 +1,11 @@
 // src/leo/cvode_sliding.cpp: see cvode_sliding.hpp.
 //
 // CVODE follows the SUNDIALS rocket example's shape: a root return -> CVodeGetRootInfo -> the
-// switch rules of hybrid.hpp -> CVodeRootInit with the new mode's mask and CVodeReInit. Root
-// functions that are identically zero in a mode (E - E_th while sliding) are never active
-// (NOTES.md section 4), and COAST watches "E falls to E_th" only when it starts above E_th (after
-// BURN or SLIDE the energy leaves E_th downward, so its round-off sign must not fire). The right-
-// hand side is the very same HybridLeo::rhs the Runge-Kutta steppers call.
+// switch rules of hybrid.hpp -> CVodeRootInit with the new mode's mask and CVodeReInit. The root
+// functions and their directions are built from the mode's watch list (hybrid.hpp), masked by
+// cvode_watches (run.hpp: why CVODE guards a switch differently from the Runge-Kutta loop). The
+// mode, the result, the extrema, the series and the transitions are the shared HybridRun's; the
+// right-hand side is the very same HybridLeo::rhs the Runge-Kutta steppers call.
 #include "leo/cvode_sliding.hpp"
 
 #include <cvode/cvode.h>
@@ -18,6 +18,7 @@
 #include <string>
 
 #include "orbmaint/leo/hybrid.hpp"
+#include "orbmaint/leo/run.hpp"
 #include "orbmaint/leo/simulate.hpp"
 
 namespace orbmaint::leo {
@@ -58,12 +59,17 @@ struct CvodeObjects {
   CvodeObjects& operator=(const CvodeObjects&) = delete;
 };
 
+// The run and the root functions of its current mode (switch indices, in CVODE's order).
 struct UserData {
-  const detail::HybridLeo* sys;
-  Mode mode;
+  const detail::HybridRun* run;
   int active[detail::kSwCount];
   int n_active;
 };
+
+// CVODE's root direction for a listed crossing: -1 falling, +1 rising.
+int direction(detail::Crossing c) {
+  return (c == detail::Crossing::down_incl || c == detail::Crossing::down_strict) ? -1 : +1;
+}
 
 State state_of(N_Vector y) {
   State x;
@@ -73,14 +79,14 @@ State state_of(N_Vector y) {
 
 int rhs(realtype, N_Vector y, N_Vector ydot, void* ud) {
   const UserData& u = *static_cast<UserData*>(ud);
-  const State d = u.sys->rhs(u.mode, state_of(y));
+  const State d = u.run->rhs(state_of(y));
   for (std::size_t i = 0; i < kStateSize; ++i) NV_Ith_S(ydot, static_cast<sunindextype>(i)) = d[i];
   return 0;
 }
 
 int roots(realtype, N_Vector y, realtype* gout, void* ud) {
   const UserData& u = *static_cast<UserData*>(ud);
-  const detail::Values g = u.sys->switches(state_of(y), u.mode == Mode::slide);
+  const detail::Values g = u.run->sample(state_of(y));
   for (int k = 0; k < u.n_active; ++k) gout[k] = g[u.active[k]];
   return 0;
 }
@@ -94,18 +100,11 @@ void keep_message(int, const char*, const char* function, char* msg, void*) {
 
 Result propagate_sliding_cvode(const Problem& p, const Options& o) {
   using namespace detail;
-  validate(p, o);
-  const HybridLeo sys(p, o);
-  const double t_final = kTwoPi * p.orbits;
-  Result res;
-  ModeLog log(res);
-  UserData ud{&sys, Mode::coast, {}, 0};
-  State x = initial_state(p);
-  res.r_min = res.r_max = x[kR];
-  auto note = [&](double r) {
-    res.r_min = std::min(res.r_min, r);
-    res.r_max = std::max(res.r_max, r);
-  };
+  HybridRun run(p, o);
+  const HybridLeo& sys = run.system();
+  const double t_final = run.t_final();
+  UserData ud{&run, {}, 0};
+  State x = run.initial();
 
   last_cvode_message.clear();
   CvodeObjects cv;
@@ -129,36 +128,24 @@ Result propagate_sliding_cvode(const Problem& p, const Options& o) {
   check(CVodeSetStopTime(cv.mem, t_final), "CVodeSetStopTime");
   check(CVodeSetNoInactiveRootWarn(cv.mem), "CVodeSetNoInactiveRootWarn");
 
-  // The root functions of a mode and their directions (CVODE: -1 falling, +1 rising, 0 both).
-  // `resting` is left out: the switch that has just fired sits at zero on the restart point, and
-  // CVODE would stop with "root found at and very near t"; it is armed again once the trajectory
-  // has moved on (kSettle later, far shorter than the half orbit before it can cross again).
-  // COAST watches "E falls to E_th" only from the start: after BURN or SLIDE it can only fall.
+  // The root functions of the current mode: rdot both ways (the extrema of r), then the mode's
+  // watch list as cvode_watches masks it; `resting` is the switch that has just fired.
   const bool energy_above_at_start = sys.switches(x)[kSwEnergy] > 0.0;
-  auto arm = [&](Mode m, int resting) {
-    ud.mode = m;
+  auto arm = [&](int resting) {
     ud.n_active = 0;
     int dirs[kSwCount];
-    auto add = [&](int sw, int dir) {
-      if (sw == resting) return;
-      ud.active[ud.n_active] = sw;
-      dirs[ud.n_active++] = dir;
-    };
-    add(kSwRdot, 0);
-    add(kSwFloor, -1);
-    if (m == Mode::coast) {
-      add(kSwRadius, -1);
-      if (energy_above_at_start && res.arcs.empty()) add(kSwEnergy, -1);
-    } else if (m == Mode::burn) {
-      add(kSwEnergy, +1);
-    } else {
-      add(kSwRadius, +1);
-      add(kSwSaturation, -1);
+    if (kSwRdot != resting) {
+      ud.active[ud.n_active] = kSwRdot;
+      dirs[ud.n_active++] = 0;
     }
+    for (const Watch& w : watch_list(run.mode()))
+      if (cvode_watches(run.mode(), w.sw, resting, energy_above_at_start, !run.result().arcs.empty())) {
+        ud.active[ud.n_active] = w.sw;
+        dirs[ud.n_active++] = direction(w.c);
+      }
     check(CVodeRootInit(cv.mem, ud.n_active, roots), "CVodeRootInit");
     check(CVodeSetRootDirection(cv.mem, dirs), "CVodeSetRootDirection");
   };
-  const double kSettle = 1e-6 * kTwoPi;
   double rearm_at = -1.0;  // when the resting switch is armed again (< 0: nothing resting)
   long steps = 0, nfe = 0, nge = 0;
   auto collect = [&] {  // CVodeReInit resets the counters: add them up first
@@ -171,22 +158,18 @@ Result propagate_sliding_cvode(const Problem& p, const Options& o) {
     nge += v;
   };
 
-  if (const Mode m0 = initial_mode(sys.switches(x)); m0 != Mode::coast) log.change(m0, 0.0);
-  arm(log.mode(), -1);
-
-  const double print_dt = kTwoPi * o.print_interval;
-  long next_print = 1;
+  arm(-1);
   double t = 0.0;
   while (t < t_final) {
-    if (res.events >= o.max_events) {
-      res.status = Status::budget_exhausted;
+    if (run.events_exhausted()) {
+      run.out_of_budget();
       break;
     }
-    double tout = print_dt > 0.0 ? std::min(t_final, next_print * print_dt) : t_final;
+    double tout = run.printing() ? std::min(t_final, run.next_print_time()) : t_final;
     if (rearm_at >= 0.0) tout = std::min(tout, rearm_at);
     const int flag = CVode(cv.mem, tout, cv.y, &t, CV_NORMAL);
     if (flag == CV_TOO_MUCH_WORK) {
-      res.status = Status::budget_exhausted;
+      run.out_of_budget();
       break;
     }
     check(flag, "CVode");
@@ -195,41 +178,33 @@ Result propagate_sliding_cvode(const Problem& p, const Options& o) {
       int found[kSwCount] = {};
       check(CVodeGetRootInfo(cv.mem, found), "CVodeGetRootInfo");
       const Values g = sys.switches(x);
-      ++res.events;
-      note(x[kR]);
+      run.count_event();
+      run.note_extremum(x[kR]);
+      // The first switch (in the order of the root functions) whose crossing changes the run.
       Transition tr = Transition::ignore;
       int fired = -1;
       for (int k = 0; k < ud.n_active; ++k)
         if (found[k] != 0 && ud.active[k] != kSwRdot && tr == Transition::ignore) {
-          tr = on_crossing(ud.mode, ud.active[k], g);
+          tr = run.judge(ud.active[k], g);
           fired = ud.active[k];
         }
-      if (tr == Transition::decayed) {
-        res.status = Status::decayed;
-        break;
-      }
+      if (run.apply(tr, t)) break;
       if (tr != Transition::ignore) {
-        log.change(target_mode(tr), t);
         collect();
         check(CVodeReInit(cv.mem, t, cv.y), "CVodeReInit");
-        arm(log.mode(), fired);
-        rearm_at = std::min(t + kSettle, t_final);
+        arm(fired);
+        rearm_at = std::min(t + kCvodeSettleTime, t_final);
       }
       continue;
     }
     if (rearm_at >= 0.0 && t >= rearm_at) {
-      arm(ud.mode, -1);
+      arm(-1);
       rearm_at = -1.0;
     }
-    if (print_dt > 0.0 && t == next_print * print_dt) {
-      res.series.push_back(sys.record(ud.mode, x, next_print * o.print_interval, t));
-      ++next_print;
-    }
+    if (run.printing() && t == run.next_print_time()) run.print(x, t);
   }
   collect();
-  note(x[kR]);
-  finish_run(res, log, p, sys, x, t, steps, nfe + nge);
-  return res;
+  return run.finish(x, t, steps, nfe + nge);
 }
 
 Result run_trajectory(const Problem& p, const Options& o) {

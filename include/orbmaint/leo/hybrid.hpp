@@ -8,8 +8,9 @@
 //                      -> COAST when r rises strictly above r_th
 //                      -> BURN  when T_eq would exceed T_cap (the arc cannot be held)
 // This is the step -> 0 limit of the 1994 rule ("on while r <= r_th and E <= E_th, off at E >= E_th").
-// The propagators (sliding.hpp for the Runge-Kutta steppers, src/leo/cvode_sliding.cpp for CVODE)
-// locate the crossings; what a crossing does is decided here, once.
+// The propagators (sliding.hpp for the Runge-Kutta and Taylor steppers, src/leo/cvode_sliding.cpp
+// for CVODE) locate the crossings and hand them to one HybridRun (run.hpp); which switches a mode
+// watches (watch_list) and what a crossing does (on_crossing) are decided here, once.
 #pragma once
 
 #include <algorithm>
@@ -47,19 +48,51 @@ inline bool is_post(Crossing c, double g) {
   }
 }
 
-// The switch functions a mode watches and in which direction (rdot is handled on its own).
-inline Crossing watched(Mode m, int sw) {
-  if (sw == kSwFloor) return Crossing::down_strict;
+// A switch a mode watches: the switch function and the side of zero that counts as "after it".
+struct Watch {
+  int sw;
+  Crossing c;
+};
+
+// The switches each mode watches, listed once: the Runge-Kutta scan (watched() below) and CVODE's
+// root functions, directions and masks (src/leo/cvode_sliding.cpp) are both built from this list.
+// The decay floor comes first because every mode watches it. rdot is not a switch: both loops
+// watch it in every mode, in both directions, to locate the extrema of r.
+struct WatchList {
+  std::array<Watch, kSwCount> items{};
+  int n = 0;
+  constexpr const Watch* begin() const { return items.data(); }
+  constexpr const Watch* end() const { return items.data() + n; }
+};
+
+constexpr WatchList watch_list(Mode m) {
+  WatchList l;
+  l.items[l.n++] = {kSwFloor, Crossing::down_strict};  // r falls below the floor: the run has decayed
   switch (m) {
     case Mode::coast:
-      return (sw == kSwRadius || sw == kSwEnergy) ? Crossing::down_incl : Crossing::none;
+      l.items[l.n++] = {kSwRadius, Crossing::down_incl};  // r falls to r_th
+      l.items[l.n++] = {kSwEnergy, Crossing::down_incl};  // E falls to E_th
+      break;
     case Mode::burn:
-      return sw == kSwEnergy ? Crossing::up_incl : Crossing::none;
+      l.items[l.n++] = {kSwEnergy, Crossing::up_incl};  // E rises to E_th
+      break;
     case Mode::slide:
-      return sw == kSwRadius ? Crossing::up_strict : (sw == kSwSaturation ? Crossing::down_strict : Crossing::none);
+      l.items[l.n++] = {kSwRadius, Crossing::up_strict};       // r rises strictly above r_th
+      l.items[l.n++] = {kSwSaturation, Crossing::down_strict};  // T_eq would exceed T_cap
+      break;
   }
-  return Crossing::none;
+  return l;
 }
+
+// The same list as a table by mode and switch: how `sw` is watched in `m` (none: not at all).
+inline constexpr auto kWatchTable = [] {
+  std::array<std::array<Crossing, kSwCount>, 3> t{};
+  for (Mode m : {Mode::coast, Mode::burn, Mode::slide})
+    for (const Watch& w : watch_list(m)) t[static_cast<int>(m)][w.sw] = w.c;
+  return t;
+}();
+
+inline Crossing watched(Mode m, int sw) { return kWatchTable[static_cast<int>(m)][sw]; }
 
 class HybridLeo {
  public:
@@ -92,8 +125,6 @@ class HybridLeo {
     }
     return {x[kR] - r_th_, specific_energy(v, x[kR]) - p_.eth, x[kRdot], margin, x[kR] - o_.decay_floor};
   }
-
-  bool holdable(const State& x) const { return switches(x)[kSwSaturation] >= 0.0; }
 
   // One series record of a consistent state (every column from x), at time t labelled `orbit`.
   SeriesRecord record(Mode m, const State& x, double orbit, double t) const {

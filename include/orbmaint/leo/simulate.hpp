@@ -1,8 +1,7 @@
 // orbmaint/leo/simulate.hpp: one entry point for a LEO run, dispatching on law and integrator.
 //
 // The seam for further integrators (CVODE lives in src/, because SUNDIALS must not reach users
-// of this header-only core): anything with start/step/dense/advance_to/t0/t1/x1/steps/rhs_evals
-// can be handed to propagate_sliding directly.
+// of this header-only core): any Stepper (stepper.hpp) can be handed to propagate_sliding directly.
 #pragma once
 
 #include <stdexcept>

@@ -9,7 +9,8 @@
 // inside one step cannot hide two crossings); a crossing is located with locate_root, which lands
 // on the post-switch side; the state there comes from a partial step (full method accuracy); the
 // function that caused a switch is disarmed until it is seen back on its pre side, so no root fires
-// twice. Any integrator with start/step/dense/advance_to/t0/t1/x1 (rk4.hpp, dopri5.hpp) plugs in.
+// twice (PreSideGuard in run.hpp). Any Stepper (stepper.hpp: rk4.hpp, dopri5.hpp, taylor.hpp) plugs
+// in; the mode, the result, the extrema, the series and the transitions are the HybridRun's.
 #pragma once
 
 #include <algorithm>
@@ -18,6 +19,8 @@
 #include <limits>
 
 #include "orbmaint/leo/hybrid.hpp"
+#include "orbmaint/leo/run.hpp"
+#include "orbmaint/leo/stepper.hpp"
 #include "orbmaint/root.hpp"
 
 namespace orbmaint::leo {
@@ -28,202 +31,191 @@ namespace orbmaint::leo {
 // to a few ulps.
 inline constexpr double kExtremumTimeTol = 1e-9;
 
+namespace detail {
+
+// The right-hand side handed to the stepper: the model in the run's current mode.
+struct ModeRhs {
+  const HybridRun* run;
+  State operator()(const State& x) const { return run->rhs(x); }
+};
+
+// The loop of one run on a Runge-Kutta or Taylor stepper: step, scan the step for switches and
+// extrema, land on the earliest switch and restart there.
 template <class Integrator>
-Result propagate_sliding(const Problem& p, const Options& o, Integrator& integ, int samples_per_step) {
-  using namespace detail;
-  validate(p, o);
-  const HybridLeo sys(p, o);
-  const double t_final = kTwoPi * p.orbits;
+  requires Stepper<Integrator, ModeRhs>
+class SlidingLoop {
+ public:
+  SlidingLoop(const Problem& p, const Options& o, Integrator& integ, int samples_per_step)
+      : run_(p, o), integ_(integ), samples_(samples_per_step), f_{&run_}, x_(run_.initial()) {}
 
-  Result res;
-  ModeLog log(res);
-  Mode mode = Mode::coast;
-  auto f = [&](const State& x) { return sys.rhs(mode, x); };
-  auto change_mode = [&](Mode next, double t) {
-    log.change(next, t);
-    mode = next;
-  };
-  // Integrators that evaluate the model themselves (the Taylor jet) are told the model and the mode.
-  if constexpr (requires { integ.bind(sys); }) integ.bind(sys);
-  auto restart = [&](double t, const State& xs) {
-    if constexpr (requires { integ.set_mode(mode); }) integ.set_mode(mode);
-    integ.start(f, t, xs);
-    // A thrust arc usually lasts about as long as the one before it of the same kind (they change
-    // slowly from orbit to orbit): an integrator that can use it is told, with a margin.
-    if constexpr (requires { integ.set_step_hint(0.0); }) {
-      double expected = 0.0;
-      if (mode != Mode::coast)
-        for (auto a = res.arcs.rbegin(); a != res.arcs.rend(); ++a)
-          if (a->slide == (mode == Mode::slide)) {
-            expected = 1.5 * (a->t_end - a->t_begin);
-            break;
-          }
-      integ.set_step_hint(expected);
-    }
-  };
-
-  State x = initial_state(p);
-  res.r_min = res.r_max = x[kR];
-  // Switches that may not fire until seen back on their pre side: the one that fired last, and E
-  // on entering COAST (E has just been held at or cut off at E_th and only falls from there, so its
-  // round-off sign must not count as "E falls to E_th").
-  unsigned disarmed = 0;
-  auto disarm = [&](int sw) { disarmed |= 1u << sw; };
-  auto is_disarmed = [&](int sw) { return (disarmed >> sw) & 1u; };
-  if (const Mode m0 = initial_mode(sys.switches(x)); m0 != Mode::coast) change_mode(m0, 0.0);
-
-  // Series output at fixed times k * print_interval orbits, on the accurate state.
-  const double print_dt = kTwoPi * o.print_interval;
-  long next_print = 1;
-  auto emit_until = [&](double t_upto) {
-    if (print_dt <= 0.0) return;
-    for (double tk = next_print * print_dt; tk <= t_upto && tk <= t_final * (1 + 1e-15); tk = ++next_print * print_dt) {
-      const State xs = (tk <= integ.t0()) ? integ.dense(tk) : integ.advance_to(f, tk);
-      res.series.push_back(sys.record(mode, xs, next_print * o.print_interval, tk));
-    }
-  };
-  // Switch values for scanning in the current mode (the saturation margin only where watched).
-  auto sample = [&](const State& xs) { return sys.switches(xs, mode == Mode::slide); };
-  auto note_extremum = [&](double r) {
-    res.r_min = std::min(res.r_min, r);
-    res.r_max = std::max(res.r_max, r);
-  };
-
-  restart(0.0, x);
-  bool stop = false;
-  Values g_start{};
-  bool g_start_valid = false;
-  while (!stop && integ.t1() < t_final) {
-    if (integ.steps() >= o.max_steps || res.events >= o.max_events) {
-      res.status = Status::budget_exhausted;
-      break;
-    }
-    integ.step(f, t_final);
-    const double t0 = integ.t0(), t1 = integ.t1();
-
-    // Scan the step piece by piece, from the switch values at its start (kept from the previous
-    // step's end unless the step restarted after a switch).
-    double ta = t0;
-    if (!g_start_valid) g_start = sample(integ.dense(t0));
-    Values ga = g_start;
-    bool switched = false;
-    double t_sw = t1;
-    State x_sw{};
-
-    // Handle one piece [ts, te] on which r is monotone: the earliest accepted switch wins.
-    auto scan_piece = [&](double ts, const Values& gs, double te, const Values& ge) {
-      struct Candidate {
-        int sw;
-        double t;
-      };
-      std::array<Candidate, kSwCount> cand{};
-      int n = 0;
-      for (int sw = 0; sw < kSwCount; ++sw) {
-        const Crossing c = watched(mode, sw);
-        if (c == Crossing::none || is_disarmed(sw)) continue;
-        if (is_post(c, gs[sw]) || !is_post(c, ge[sw])) continue;
-        auto g = [&](double t) { return sample(integ.dense(t))[sw]; };
-        const Bracket br = locate_root(g, [c](double v) { return is_post(c, v); }, ts, gs[sw], te, ge[sw]);
-        cand[n++] = {sw, br.post};
-      }
-      for (int i = 1; i < n; ++i)  // at most kSwCount entries: insertion sort by time
-        for (int k = i; k > 0 && cand[k].t < cand[k - 1].t; --k) std::swap(cand[k], cand[k - 1]);
-      for (int i = 0; i < n; ++i) {
-        const int sw = cand[i].sw;
-        const Crossing c = watched(mode, sw);
-        // The root was found on the dense output; the state comes from a partial step. Where the two
-        // differ (by about the local error), move forward until the accurate state is on the post
-        // side too: Newton steps with the dense output's slope, then doubling nudges as a fallback.
-        double tc = cand[i].t;
-        State xc = integ.advance_to(f, tc);
-        Values gc = sys.switches(xc);
-        if (!is_post(c, gc[sw])) {
-          const double d = 1e-3 * (te - ts);
-          const double slope = (sample(integ.dense(std::fmin(tc + d, te)))[sw] -
-                                sample(integ.dense(std::fmax(tc - d, ts)))[sw]) /
-                               (std::fmin(tc + d, te) - std::fmax(tc - d, ts));
-          const double tiny = 4.0 * std::numeric_limits<double>::epsilon() * std::fmax(1.0, tc);
-          for (int k = 0; k < 3 && !is_post(c, gc[sw]) && slope != 0.0; ++k) {
-            const double dt = std::fmax(std::fabs(gc[sw] / slope) * 1.01, tiny);
-            if (tc + dt > te) break;
-            tc += dt;
-            xc = integ.advance_to(f, tc);
-            gc = sys.switches(xc);
-          }
-          for (double nudge = tiny; !is_post(c, gc[sw]) && nudge < 1e-6 && tc + nudge <= te; nudge *= 2.0) {
-            tc += nudge;
-            xc = integ.advance_to(f, tc);
-            gc = sys.switches(xc);
-          }
-        }
-        ++res.events;
-        const Transition tr = on_crossing(mode, sw, gc);
-        if (tr == Transition::ignore) continue;  // e.g. r at r_th with E above E_th: keep coasting
-        if (tr == Transition::decayed) {
-          res.status = Status::decayed;
-          stop = true;
-        } else {
-          change_mode(target_mode(tr), tc);
-        }
-        switched = true;
-        t_sw = tc;
-        x_sw = xc;
-        disarmed = 0;
-        disarm(sw);
-        if (mode == Mode::coast) disarm(kSwEnergy);
-        return true;
-      }
-      for (int sw = 0; sw < kSwCount; ++sw) {
-        if (!is_disarmed(sw)) continue;
-        const Crossing c = watched(mode, sw);
-        if (c == Crossing::none || !is_post(c, ge[sw])) disarmed &= ~(1u << sw);
-      }
-      return false;
-    };
-
-    for (int j = 1; j <= samples_per_step && !switched; ++j) {
-      const double tb = (j == samples_per_step) ? t1 : t0 + (t1 - t0) * j / samples_per_step;
-      const Values gb = sample(j == samples_per_step ? integ.x1() : integ.dense(tb));
-      const double ra = ga[kSwRdot], rb = gb[kSwRdot];
-      if ((ra < 0.0 && rb >= 0.0) || (ra > 0.0 && rb <= 0.0)) {
-        // An extremum of r inside: split the piece there.
-        const Crossing c = ra < 0.0 ? Crossing::up_incl : Crossing::down_incl;
-        auto g = [&](double t) { return integ.dense(t)[kRdot]; };
-        const Bracket br = locate_root(g, [c](double v) { return is_post(c, v); }, ta, ra, tb, rb, kExtremumTimeTol);
-        const double tm = br.post;
-        const State xm = integ.advance_to(f, tm);
-        const Values gm = sample(xm);
-        if (scan_piece(ta, ga, tm, gm)) break;
-        ++res.events;
-        note_extremum(xm[kR]);
-        if (scan_piece(tm, gm, tb, gb)) break;
-      } else if (scan_piece(ta, ga, tb, gb)) {
+  Result run() {
+    if constexpr (ModelAwareStepper<Integrator>) integ_.bind(run_.system());
+    restart(0.0, x_);
+    while (!stop_ && integ_.t1() < run_.t_final()) {
+      if (integ_.steps() >= run_.options().max_steps || run_.events_exhausted()) {
+        run_.out_of_budget();
         break;
       }
+      integ_.step(f_, run_.t_final());
+      scan_step();
+      if (switched_) take_switch();
+      else end_step();
+    }
+    if (!stop_) x_ = integ_.x1();
+    return run_.finish(x_, stop_ ? t_sw_ : integ_.t1(), integ_.steps(), integ_.rhs_evals());
+  }
+
+ private:
+  // Start integrating at (t, x) in the current mode.
+  void restart(double t, const State& x) {
+    if constexpr (ModelAwareStepper<Integrator>) integ_.set_mode(run_.mode());
+    integ_.start(f_, t, x);
+    if constexpr (ModelAwareStepper<Integrator>) integ_.set_step_hint(run_.expected_arc_length());
+  }
+
+  // The accurate state at t inside the last step (the dense output at its start).
+  State state_at(double t) { return t <= integ_.t0() ? integ_.dense(t) : integ_.advance_to(f_, t); }
+
+  // Scan the step piece by piece, from the switch values at its start (kept from the previous
+  // step's end unless the step restarted after a switch), splitting at extrema of r.
+  void scan_step() {
+    const double t0 = integ_.t0(), t1 = integ_.t1();
+    if (!g_start_valid_) g_start_ = run_.sample(integ_.dense(t0));
+    double ta = t0;
+    Values ga = g_start_;
+    switched_ = false;
+    t_sw_ = t1;
+    for (int j = 1; j <= samples_; ++j) {
+      const double tb = (j == samples_) ? t1 : t0 + (t1 - t0) * j / samples_;
+      const Values gb = run_.sample(j == samples_ ? integ_.x1() : integ_.dense(tb));
+      if (scan_sample(ta, ga, tb, gb)) return;
       ta = tb;
       ga = gb;
     }
-
-    if (switched) {
-      emit_until(t_sw);
-      note_extremum(x_sw[kR]);
-      x = x_sw;
-      if (stop) {
-        res.t_end = t_sw;
-        break;
-      }
-      restart(t_sw, x_sw);
-      g_start_valid = false;
-    } else {
-      emit_until(t1);
-      g_start = ga;  // the values at t1: the last piece ended there
-      g_start_valid = true;
-    }
+    g_end_ = ga;  // the values at t1: the last piece ended there
   }
-  if (!stop) x = integ.x1();
-  note_extremum(x[kR]);
-  finish_run(res, log, p, sys, x, stop ? res.t_end : integ.t1(), integ.steps(), integ.rhs_evals());
-  return res;
+
+  // One sample interval [ta, tb]: split at an extremum of r inside it, if any. True if a switch fired.
+  bool scan_sample(double ta, const Values& ga, double tb, const Values& gb) {
+    const double ra = ga[kSwRdot], rb = gb[kSwRdot];
+    if (!((ra < 0.0 && rb >= 0.0) || (ra > 0.0 && rb <= 0.0))) return scan_piece(ta, ga, tb, gb);
+    const Crossing c = ra < 0.0 ? Crossing::up_incl : Crossing::down_incl;
+    auto g = [&](double t) { return integ_.dense(t)[kRdot]; };
+    const Bracket br = locate_root(g, [c](double v) { return is_post(c, v); }, ta, ra, tb, rb, kExtremumTimeTol);
+    const double tm = br.post;
+    const State xm = integ_.advance_to(f_, tm);
+    const Values gm = run_.sample(xm);
+    if (scan_piece(ta, ga, tm, gm)) return true;
+    run_.count_event();
+    run_.note_extremum(xm[kR]);
+    return scan_piece(tm, gm, tb, gb);
+  }
+
+  // One piece [ts, te] on which r is monotone: the earliest switch whose crossing changes the run
+  // wins. True if one did.
+  bool scan_piece(double ts, const Values& gs, double te, const Values& ge) {
+    struct Candidate {
+      int sw;
+      double t;
+    };
+    std::array<Candidate, kSwCount> cand{};
+    int n = 0;
+    const Mode mode = run_.mode();
+    for (int sw = 0; sw < kSwCount; ++sw) {
+      const Crossing c = watched(mode, sw);
+      if (c == Crossing::none || guard_.blocks(sw)) continue;
+      if (is_post(c, gs[sw]) || !is_post(c, ge[sw])) continue;
+      auto g = [&](double t) { return run_.sample(integ_.dense(t))[sw]; };
+      const Bracket br = locate_root(g, [c](double v) { return is_post(c, v); }, ts, gs[sw], te, ge[sw]);
+      cand[n++] = {sw, br.post};
+    }
+    for (int i = 1; i < n; ++i)  // at most kSwCount entries: insertion sort by time
+      for (int k = i; k > 0 && cand[k].t < cand[k - 1].t; --k) std::swap(cand[k], cand[k - 1]);
+    for (int i = 0; i < n; ++i) {
+      const int sw = cand[i].sw;
+      double tc = cand[i].t;
+      Values gc;
+      const State xc = land(sw, watched(mode, sw), tc, ts, te, gc);
+      run_.count_event();
+      const Transition tr = run_.judge(sw, gc);
+      if (tr == Transition::ignore) continue;  // e.g. r at r_th with E above E_th: keep coasting
+      stop_ = run_.apply(tr, tc);
+      switched_ = true;
+      t_sw_ = tc;
+      x_sw_ = xc;
+      guard_.fired(sw, run_.mode());
+      return true;
+    }
+    guard_.seen(mode, ge);
+    return false;
+  }
+
+  // The state at the crossing of `sw` located at tc in [ts, te], and its switch values gc. The root was found on the dense
+  // output; the state comes from a partial step. Where the two differ (by about the local error),
+  // move tc forward until the accurate state is on the post side too: Newton steps with the dense
+  // output's slope, then doubling nudges as a fallback.
+  State land(int sw, Crossing c, double& tc, double ts, double te, Values& gc) {
+    State xc = integ_.advance_to(f_, tc);
+    gc = run_.system().switches(xc);
+    if (is_post(c, gc[sw])) return xc;
+    const double d = 1e-3 * (te - ts);
+    const double slope = (run_.sample(integ_.dense(std::fmin(tc + d, te)))[sw] -
+                          run_.sample(integ_.dense(std::fmax(tc - d, ts)))[sw]) /
+                         (std::fmin(tc + d, te) - std::fmax(tc - d, ts));
+    const double tiny = 4.0 * std::numeric_limits<double>::epsilon() * std::fmax(1.0, tc);
+    for (int k = 0; k < 3 && !is_post(c, gc[sw]) && slope != 0.0; ++k) {
+      const double dt = std::fmax(std::fabs(gc[sw] / slope) * 1.01, tiny);
+      if (tc + dt > te) break;
+      tc += dt;
+      xc = integ_.advance_to(f_, tc);
+      gc = run_.system().switches(xc);
+    }
+    for (double nudge = tiny; !is_post(c, gc[sw]) && nudge < 1e-6 && tc + nudge <= te; nudge *= 2.0) {
+      tc += nudge;
+      xc = integ_.advance_to(f_, tc);
+      gc = run_.system().switches(xc);
+    }
+    return xc;
+  }
+
+  // A switch fired at t_sw_: print up to it, record its state, and restart there (unless the run
+  // is over).
+  void take_switch() {
+    run_.print_through(t_sw_, [this](double t) { return state_at(t); });
+    run_.note_extremum(x_sw_[kR]);
+    x_ = x_sw_;
+    if (stop_) return;
+    restart(t_sw_, x_sw_);
+    g_start_valid_ = false;
+  }
+
+  // A step without a switch: print up to its end; its end values start the next scan.
+  void end_step() {
+    run_.print_through(integ_.t1(), [this](double t) { return state_at(t); });
+    g_start_ = g_end_;
+    g_start_valid_ = true;
+  }
+
+  HybridRun run_;
+  Integrator& integ_;
+  int samples_;
+  ModeRhs f_;
+  State x_;
+  PreSideGuard guard_;
+  bool stop_ = false, switched_ = false, g_start_valid_ = false;
+  double t_sw_ = 0.0;
+  State x_sw_{};
+  Values g_start_{}, g_end_{};
+};
+
+}  // namespace detail
+
+// The sliding law on `integ`, with the switch functions sampled samples_per_step times per step.
+template <class Integrator>
+  requires Stepper<Integrator, detail::ModeRhs>
+Result propagate_sliding(const Problem& p, const Options& o, Integrator& integ, int samples_per_step) {
+  detail::SlidingLoop<Integrator> loop(p, o, integ, samples_per_step);
+  return loop.run();
 }
 
 }  // namespace orbmaint::leo
