@@ -37,6 +37,28 @@ struct NumberFlag {
   CLI::Option* opt = nullptr;
 };
 
+// "50,100,200" -> [50, 100, 200]; the values are checked with the run (leo::validate).
+json parse_horizons(const std::string& text) {
+  json out = json::array();
+  std::size_t at = 0;
+  while (at <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', at), text.size());
+    const std::string item = text.substr(at, comma - at);
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (item.empty() || used != item.size())
+      throw orbmaint::leo::InvalidInput("horizons", "must be a comma-separated list of numbers of orbits, not '" + text + "'");
+    out.push_back(v);
+    at = comma + 1;
+  }
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -70,6 +92,8 @@ int main(int argc, char** argv) {
       {"--steps-per-orbit", "steps_per_orbit", "rk4 and legacy fixed steps per orbit (legacy STEP = 1/this) [5000]"},
       {"--print-interval", "print_interval", "series record interval, orbits [0.1 with --series]"},
       {"--decay-floor", "decay_floor", "sliding: stop with status decayed below this radius, r_b [0.985]"},
+      {"--dry-mass", "dry_mass", "sliding: mass with the propellant spent, m_b, 0 <= dry mass < m0 [0: none]"},
+      {"--settle-window", "settle_window", "sliding: the band is settled after this many orbits without growth [0: off]"},
   };
   for (NumberFlag& n : numbers) n.opt = sim->add_option(n.flag, n.value, n.help);
   long max_steps = 0, max_events = 0;
@@ -82,6 +106,12 @@ int main(int argc, char** argv) {
   sim->add_option("--series", series, "write the time series (ORBPAR+ORBEL+ORBETC columns) to this CSV file");
   sim->add_option("--arcs", arcs, "write the thrusting arcs (orbit_begin, orbit_end, burn|slide) to this CSV file");
   sim->add_flag("--json", as_json, "print one JSON object instead of the text summary");
+  std::string horizons;
+  bool until_settled = false;
+  CLI::Option* o_hor = sim->add_option("--horizons", horizons, "sliding: also report the run over [0, h] for "
+                                                               "each h of this comma list (orbits, increasing, <= --orbits)");
+  CLI::Option* o_until = sim->add_flag("--until-settled", until_settled, "sliding: stop once the band has settled "
+                                                                         "(window 500 orbits unless --settle-window) or at --orbits");
 
   CLI::App* cat = app.add_subcommand("catalogue", "Compute the band maps of a configuration grid into HDF5");
   std::string cat_config;
@@ -148,6 +178,8 @@ int main(int argc, char** argv) {
       if (o_events->count()) flags["max_events"] = max_events;
       if (o_law->count()) flags["law"] = law;
       if (o_int->count()) flags["integrator"] = integrator;
+      if (o_hor->count()) flags["horizons"] = parse_horizons(horizons);
+      if (o_until->count()) flags["until_settled"] = true;
       return run_simulate(config, legacy, flags, series, arcs, as_json);
     }
     if (cat->parsed()) return run_catalogue(cat_config, build, cat_json);

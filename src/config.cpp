@@ -14,12 +14,14 @@ namespace {
 
 const std::set<std::string> kNumberKeys = {
     "td",   "bbar", "pbar",   "beta_bar", "alpha_deg", "r0",  "m0",  "dr",        "eth",        "band_km",
-    "rb_km", "orbits", "tol", "steps_per_orbit", "print_interval", "decay_floor"};
+    "rb_km", "orbits", "tol", "steps_per_orbit", "print_interval", "decay_floor",
+    "dry_mass", "settle_window"};
 const std::set<std::string> kIntegerKeys = {"max_steps", "max_events"};
 const std::set<std::string> kStringKeys = {"law", "integrator", "name", "description"};
 const std::set<std::string> kSpacecraftKeys = {"mass_kg",      "area_m2",     "cd",          "thrust_n",
                                                "thrust_to_drag", "isp_s",     "rb_km",       "altitude_km",
-                                               "rho_b_kg_m3",  "scale_height_km", "mu_km3_s2", "g0_m_s2"};
+                                               "rho_b_kg_m3",  "scale_height_km", "mu_km3_s2", "g0_m_s2",
+                                               "dry_mass_kg", "propellant_kg"};
 const std::set<std::string> kShapeKeys = {"td", "bbar", "pbar", "beta_bar"};
 
 std::string join_keys(const std::set<std::string>& keys) {
@@ -134,11 +136,24 @@ json spacecraft_to_nondimensional(const json& sc, const std::string& where) {
   const double d0_n = 0.5 * rho_b * vb_m_s * vb_m_s * cd * area;
   const double td = sc.contains("thrust_n") ? positive_at(sc, "thrust_n", where) / d0_n
                                             : positive_at(sc, "thrust_to_drag", where);
-  return {{"td", td},
-          {"bbar", ballistic / (rho_b * rb_m)},
-          {"pbar", vb_m_s / (g0 * isp)},
-          {"beta_bar", rb_km / scale_height},
-          {"rb_km", rb_km}};
+  json nd = {{"td", td},
+             {"bbar", ballistic / (rho_b * rb_m)},
+             {"pbar", vb_m_s / (g0 * isp)},
+             {"beta_bar", rb_km / scale_height},
+             {"rb_km", rb_km}};
+  // The propellant limit in m_b (the spacecraft's mass at the start is the unit of mass).
+  if (sc.contains("dry_mass_kg") && sc.contains("propellant_kg"))
+    throw InvalidInput(where + ".dry_mass_kg", "give at most one of dry_mass_kg and propellant_kg");
+  if (sc.contains("dry_mass_kg")) {
+    const double dry = number_at(sc, "dry_mass_kg", where);
+    if (!(dry >= 0.0 && dry < mass)) throw InvalidInput(where + ".dry_mass_kg", "must be in [0, mass_kg)");
+    nd["dry_mass"] = dry / mass;
+  } else if (sc.contains("propellant_kg")) {
+    const double prop = number_at(sc, "propellant_kg", where);
+    if (!(prop > 0.0 && prop <= mass)) throw InvalidInput(where + ".propellant_kg", "must be in (0, mass_kg]");
+    nd["dry_mass"] = (mass - prop) / mass;
+  }
+  return nd;
 }
 
 json normalise_layer(const json& layer, const std::string& where) {
@@ -152,13 +167,19 @@ json normalise_layer(const json& layer, const std::string& where) {
       if (!v.is_number_integer()) throw InvalidInput(name, "must be an integer");
     } else if (kStringKeys.count(k)) {
       if (!v.is_string()) throw InvalidInput(name, "must be a string");
+    } else if (k == "until_settled") {
+      if (!v.is_boolean()) throw InvalidInput(name, "must be true or false");
+    } else if (k == "horizons") {
+      if (!v.is_array() || v.empty()) throw InvalidInput(name, "must be a non-empty list of numbers of orbits");
+      for (const json& h : v)
+        if (!h.is_number() || !std::isfinite(h.get<double>())) throw InvalidInput(name, "must be a list of finite numbers");
     } else if (k != "spacecraft") {
       throw InvalidInput(name, "unknown key (allowed: " +
                                    join_keys([] {
                                      std::set<std::string> all = kNumberKeys;
                                      all.insert(kIntegerKeys.begin(), kIntegerKeys.end());
                                      all.insert(kStringKeys.begin(), kStringKeys.end());
-                                     all.insert("spacecraft");
+                                     all.insert({"spacecraft", "horizons", "until_settled"});
                                      return all;
                                    }()) +
                                    ")");
@@ -230,6 +251,11 @@ RunSpec resolve(const json& merged_in) {
   num(merged, "steps_per_orbit", o.steps_per_orbit);
   num(merged, "print_interval", o.print_interval);
   num(merged, "decay_floor", o.decay_floor);
+  num(shape, "dry_mass", p.dry_mass);   // from the spacecraft block ...
+  num(merged, "dry_mass", p.dry_mass);  // ... unless given directly
+  num(merged, "settle_window", o.settle_window);
+  if (merged.contains("horizons")) o.horizons = merged.at("horizons").get<std::vector<double>>();
+  if (merged.contains("until_settled")) o.until_settled = merged.at("until_settled").get<bool>();
   if (merged.contains("max_steps")) o.max_steps = merged.at("max_steps").get<long>();
   if (merged.contains("max_events")) o.max_events = merged.at("max_events").get<long>();
   const double rb_km = shape.value("rb_km", kDefaultRbKm);
@@ -266,6 +292,10 @@ RunSpec resolve(const json& merged_in) {
     r["integrator"] = leo::to_string(o.integrator);
     if (!fixed_step) r["tol"] = o.tol;
     r["decay_floor"] = o.decay_floor;
+    if (p.dry_mass > 0.0) r["dry_mass"] = p.dry_mass;
+    if (!o.horizons.empty()) r["horizons"] = o.horizons;
+    if (o.settle_window > 0.0) r["settle_window"] = o.settle_window;
+    if (o.until_settled) r["until_settled"] = true;
   }
   if (merged.contains("band_km") || merged.contains("spacecraft")) r["rb_km"] = rb_km;
 

@@ -167,6 +167,7 @@ Result propagate_sliding_cvode(const Problem& p, const Options& o) {
     }
     double tout = run.printing() ? std::min(t_final, run.next_print_time()) : t_final;
     if (rearm_at >= 0.0) tout = std::min(tout, rearm_at);
+    tout = std::min(tout, run.next_horizon_time());
     const int flag = CVode(cv.mem, tout, cv.y, &t, CV_NORMAL);
     if (flag == CV_TOO_MUCH_WORK) {
       run.out_of_budget();
@@ -179,7 +180,8 @@ Result propagate_sliding_cvode(const Problem& p, const Options& o) {
       check(CVodeGetRootInfo(cv.mem, found), "CVodeGetRootInfo");
       const Values g = sys.switches(x);
       run.count_event();
-      run.note_extremum(x[kR]);
+      run.pass(t, [&](double) { return x; });
+      run.note_extremum(x, t);
       // The first switch (in the order of the root functions) whose crossing changes the run.
       Transition tr = Transition::ignore;
       int fired = -1;
@@ -195,6 +197,7 @@ Result propagate_sliding_cvode(const Problem& p, const Options& o) {
         arm(fired);
         rearm_at = std::min(t + kCvodeSettleTime, t_final);
       }
+      if (run.done_settling(t)) break;
       continue;
     }
     if (rearm_at >= 0.0 && t >= rearm_at) {
@@ -202,6 +205,8 @@ Result propagate_sliding_cvode(const Problem& p, const Options& o) {
       rearm_at = -1.0;
     }
     if (run.printing() && t == run.next_print_time()) run.print(x, t);
+    if (t == run.next_horizon_time()) run.pass(t, [&](double) { return x; });
+    if (run.done_settling(t)) break;
   }
   collect();
   return run.finish(x, t, steps, nfe + nge);

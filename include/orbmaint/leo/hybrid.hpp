@@ -4,6 +4,7 @@
 //   COAST  T = 0.      -> BURN  when r falls to r_th with E < E_th
 //                      -> SLIDE when E falls to E_th with r <= r_th
 //   BURN   T = T_cap.  -> COAST when E rises to E_th with r > r_th, else -> SLIDE
+//   (BURN and SLIDE -> SPENT when m falls to the dry mass; SPENT: T = 0 for the rest of the run)
 //   SLIDE  T = T_eq,   the thrust that holds E = E_th: T_eq = D*v / (rdot*sin(alpha) + r*thetadot*cos(alpha))
 //                      -> COAST when r rises strictly above r_th
 //                      -> BURN  when T_eq would exceed T_cap (the arc cannot be held)
@@ -23,16 +24,18 @@
 
 namespace orbmaint::leo {
 
-enum class Mode { coast, burn, slide };
+// spent: coasting with the propellant spent, for good (no switch but the decay floor).
+enum class Mode { coast, burn, slide, spent };
+inline constexpr int kModeCount = 4;
 
 inline const char* to_string(Mode m) {
-  return m == Mode::coast ? "coast" : (m == Mode::burn ? "burn" : "slide");
+  return m == Mode::coast ? "coast" : (m == Mode::burn ? "burn" : (m == Mode::slide ? "slide" : "spent"));
 }
 
 namespace detail {
 
 // Switch functions, all evaluated on one state.
-enum Switch : int { kSwRadius, kSwEnergy, kSwRdot, kSwSaturation, kSwFloor, kSwCount };
+enum Switch : int { kSwRadius, kSwEnergy, kSwRdot, kSwSaturation, kSwFloor, kSwPropellant, kSwCount };
 using Values = std::array<double, kSwCount>;
 
 // Which side of zero counts as "after the switch", including or excluding zero.
@@ -74,11 +77,15 @@ constexpr WatchList watch_list(Mode m) {
       l.items[l.n++] = {kSwEnergy, Crossing::down_incl};  // E falls to E_th
       break;
     case Mode::burn:
-      l.items[l.n++] = {kSwEnergy, Crossing::up_incl};  // E rises to E_th
+      l.items[l.n++] = {kSwEnergy, Crossing::up_incl};          // E rises to E_th
+      l.items[l.n++] = {kSwPropellant, Crossing::down_incl};  // m falls to the dry mass
       break;
     case Mode::slide:
       l.items[l.n++] = {kSwRadius, Crossing::up_strict};       // r rises strictly above r_th
       l.items[l.n++] = {kSwSaturation, Crossing::down_strict};  // T_eq would exceed T_cap
+      l.items[l.n++] = {kSwPropellant, Crossing::down_incl};    // m falls to the dry mass
+      break;
+    case Mode::spent:
       break;
   }
   return l;
@@ -86,8 +93,8 @@ constexpr WatchList watch_list(Mode m) {
 
 // The same list as a table by mode and switch: how `sw` is watched in `m` (none: not at all).
 inline constexpr auto kWatchTable = [] {
-  std::array<std::array<Crossing, kSwCount>, 3> t{};
-  for (Mode m : {Mode::coast, Mode::burn, Mode::slide})
+  std::array<std::array<Crossing, kSwCount>, kModeCount> t{};
+  for (Mode m : {Mode::coast, Mode::burn, Mode::slide, Mode::spent})
     for (const Watch& w : watch_list(m)) t[static_cast<int>(m)][w.sw] = w.c;
   return t;
 }();
@@ -97,13 +104,13 @@ inline Crossing watched(Mode m, int sw) { return kWatchTable[static_cast<int>(m)
 class HybridLeo {
  public:
   HybridLeo(const Problem& p, const Options& o)
-      : p_(p), o_(o), axis_(p.sc.alpha_deg), r_th_(p.r0 - p.dr) {
+      : p_(p), o_(o), axis_(p.sc.alpha_deg), r_th_(p.r0 - p.dr), m_limit_(mass_limit(p)) {
     d0_ = drag_at(p.sc, leo::initial_state(p)).drag;
     t_cap_ = p.sc.td * d0_;
   }
 
   double thrust(Mode m, const State& x, const DragPoint& dp) const {
-    if (m == Mode::coast) return 0.0;
+    if (m == Mode::coast || m == Mode::spent) return 0.0;
     if (m == Mode::burn) return t_cap_;
     return std::min(holding_thrust(axis_, x, dp), t_cap_);
   }
@@ -123,7 +130,8 @@ class HybridLeo {
       const double along = x[kRdot] * axis_.sin_alpha + x[kR] * x[kThetadot] * axis_.cos_alpha;
       margin = t_cap_ * along - dp.drag * dp.v;
     }
-    return {x[kR] - r_th_, specific_energy(v, x[kR]) - p_.eth, x[kRdot], margin, x[kR] - o_.decay_floor};
+    return {x[kR] - r_th_, specific_energy(v, x[kR]) - p_.eth, x[kRdot], margin, x[kR] - o_.decay_floor,
+            x[kMass] - m_limit_};
   }
 
   // One series record of a consistent state (every column from x), at time t labelled `orbit`.
@@ -144,15 +152,16 @@ class HybridLeo {
   Problem p_;
   Options o_;
   ThrustAxis axis_;
-  double r_th_, d0_ = 0.0, t_cap_ = 0.0;
+  double r_th_, m_limit_, d0_ = 0.0, t_cap_ = 0.0;
 };
 
 // What a located crossing of switch `sw` does in `mode`, judged on the switch values `g` at the
 // crossing (the rules of the banner, shared by every integrator).
-enum class Transition { ignore, to_coast, to_burn, to_slide, decayed };
+enum class Transition { ignore, to_coast, to_burn, to_slide, exhausted, decayed };
 
 inline Transition on_crossing(Mode mode, int sw, const Values& g) {
   if (sw == kSwFloor) return Transition::decayed;
+  if (sw == kSwPropellant) return Transition::exhausted;  // watched only while thrusting
   const bool holdable = g[kSwSaturation] >= 0.0;
   switch (mode) {
     case Mode::coast:
@@ -175,12 +184,19 @@ inline Transition on_crossing(Mode mode, int sw, const Values& g) {
       if (sw == kSwRadius) return Transition::to_coast;
       if (sw == kSwSaturation) return Transition::to_burn;
       break;
+    case Mode::spent:
+      break;
   }
   return Transition::ignore;
 }
 
 inline Mode target_mode(Transition t) {
-  return t == Transition::to_coast ? Mode::coast : (t == Transition::to_burn ? Mode::burn : Mode::slide);
+  switch (t) {
+    case Transition::to_coast: return Mode::coast;
+    case Transition::to_burn: return Mode::burn;
+    case Transition::exhausted: return Mode::spent;
+    default: return Mode::slide;
+  }
 }
 
 // The mode at the start, by the same on-condition (only dr = 0 starts on the threshold).
@@ -196,7 +212,7 @@ class ModeLog {
   explicit ModeLog(Result& r) : r_(r) {}
   Mode mode() const { return mode_; }
   void change(Mode next, double t) {
-    if (mode_ != Mode::coast) {
+    if (mode_ == Mode::burn || mode_ == Mode::slide) {
       r_.thrust_time += t - start_;
       r_.arcs.push_back({start_, t, mode_ == Mode::slide});
     }
@@ -206,7 +222,7 @@ class ModeLog {
     mode_ = next;
     start_ = t;
   }
-  void close(double t) { change(Mode::coast, t); }
+  void close(double t) { change(mode_ == Mode::spent ? Mode::spent : Mode::coast, t); }
 
  private:
   Result& r_;

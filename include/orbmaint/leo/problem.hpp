@@ -8,6 +8,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "orbmaint/leo/model.hpp"
 
@@ -49,7 +50,16 @@ struct Problem {
   double eth = -0.499492695;     // cut-off specific energy E_th, mu/r_b
   double orbits = 50.0;          // length of the run, orbits of 2*pi time units
   double r_perturbation = 0.0;   // added to the initial radius only (conditioning checks), r_b
+  double dry_mass = 0.0;         // sliding law: the mass with the propellant spent, m_b (0: none, see
+                                 // kNoDryMassLimit)
 };
+
+// Without a dry mass the whole mass is propellant, and the limit is m -> 0. The model's drag and
+// thrust accelerations grow as 1/m, so no integrator can reach m = 0 itself (its steps shrink with
+// m); the run stops thrusting at this fraction of m0 instead, which is zero for every purpose of
+// the result.
+inline constexpr double kNoDryMassLimit = 1e-6;
+inline double mass_limit(const Problem& p) { return p.dry_mass > 0.0 ? p.dry_mass : kNoDryMassLimit * p.m0; }
 
 // The start of every run: circular at r0 (+ r_perturbation), thetadot = r^-3/2, mass m0.
 inline State initial_state(const Problem& p) {
@@ -67,7 +77,19 @@ struct Options {
   long max_steps = 100'000'000;     // budget: a run never hangs
   long max_events = 1'000'000;      // budget on mode switches and extrema
   double decay_floor = 0.985;       // sliding: r below this ends the run with status "decayed"
+  std::vector<double> horizons;     // sliding: also report the run over [0, h] for each h, orbits
+  double settle_window = 0.0;       // sliding: the band is settled after this many orbits without
+                                    // growth (0: no settle detection); see kSettleTolerance
+  bool until_settled = false;       // sliding: stop once settled (and past the last horizon)
 };
+
+// The band envelope grows when r_max rises, or r_min falls, by more than this relative amount
+// from its values at the last growth.
+inline constexpr double kSettleTolerance = 1e-9;
+// The default window, for until_settled without one: the 47.5 km band of the Appendix D spacecraft
+// stays flat from orbit 67 to past orbit 360 and then grows until orbit 660, so a window of a few
+// hundred orbits can be fooled; 500 is not, there.
+inline constexpr double kDefaultSettleWindow = 500.0;
 
 // One-line message naming the parameter and what it may be; thrown on bad input.
 class InvalidInput : public std::invalid_argument {
@@ -107,6 +129,14 @@ inline void validate(const Problem& p, const Options& o) {
   require(o.max_events > 0, "max_events", "must be > 0");
   require(finite(o.decay_floor) && o.decay_floor > 0.0 && o.decay_floor < p.r0 - p.dr, "decay_floor",
           "must be in (0, r0 - dr)");
+  require(finite(p.dry_mass) && p.dry_mass >= 0.0 && p.dry_mass < p.m0, "dry_mass",
+          "must be a finite mass with 0 <= dry_mass < m0 (0 = no dry mass)");
+  for (std::size_t i = 0; i < o.horizons.size(); ++i)
+    require(finite(o.horizons[i]) && o.horizons[i] > 0.0 && o.horizons[i] <= p.orbits &&
+                (i == 0 || o.horizons[i] > o.horizons[i - 1]),
+            "horizons", "must be increasing numbers of orbits in (0, orbits]");
+  require(finite(o.settle_window) && o.settle_window >= 0.0 && o.settle_window <= p.orbits, "settle_window",
+          "must be a number of orbits in [0, orbits] (0 = no settle detection)");
 }
 
 // Ordered band in km -> control parameters (NOTES.md section 1): dr = (b/2)/r_b, E_th = -1/(2(1+dr)).

@@ -1,6 +1,7 @@
 // orbmaint/leo/result.hpp: what one LEO run returns.
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include "orbmaint/state.hpp"
@@ -11,6 +12,7 @@ enum class Status {
   ok,                // ran to the requested number of orbits
   budget_exhausted,  // hit max_steps or max_events (the law degenerates, e.g. dr = 0 or TD <= 1)
   decayed,           // radius fell below the decay floor
+  propellant_exhausted,  // the mass reached the dry mass: no more thrust (the run coasts on)
 };
 
 inline const char* to_string(Status s) {
@@ -18,6 +20,7 @@ inline const char* to_string(Status s) {
     case Status::ok: return "ok";
     case Status::budget_exhausted: return "budget_exhausted";
     case Status::decayed: return "decayed";
+    case Status::propellant_exhausted: return "propellant_exhausted";
   }
   return "?";
 }
@@ -33,6 +36,14 @@ struct SeriesRecord {
 struct ThrustArc {
   double t_begin, t_end;
   bool slide;
+};
+
+// The run over [0, orbits] for one horizon of Options::horizons.
+struct HorizonResult {
+  double orbits = 0.0;
+  double actband = 0.0, r_min = 0.0, r_max = 0.0, fuel = 0.0;
+  long burns = 0, slides = 0;
+  Status status = Status::ok;
 };
 
 struct Result {
@@ -52,6 +63,14 @@ struct Result {
   State final_state{};
   std::vector<SeriesRecord> series;
   std::vector<ThrustArc> arcs;  // sliding law only, in time order
+  // Sliding law only. NaN where there is nothing to report.
+  double exhausted_orbit = std::numeric_limits<double>::quiet_NaN();  // when the dry mass was reached
+  std::vector<HorizonResult> horizons;                                 // one per Options::horizons
+  bool settled = false;            // the band did not grow for the settle window before the end
+  double settle_orbit = std::numeric_limits<double>::quiet_NaN();      // the last growth of the band
+  double settled_actband = std::numeric_limits<double>::quiet_NaN();   // ACTBAND when settled
+  double fuel_per_orbit = std::numeric_limits<double>::quiet_NaN();    // from settle_orbit to the end
+  double lifetime_orbits = std::numeric_limits<double>::quiet_NaN();   // dry mass reached at that rate
 };
 
 }  // namespace orbmaint::leo

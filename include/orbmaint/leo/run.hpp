@@ -2,12 +2,13 @@
 //
 // HybridRun holds everything about a run that does not depend on the integrator: the model, the
 // current mode and its log, the Result being filled in, the extrema of r, the print schedule of
-// the series and what a located crossing does to the run. The Runge-Kutta/Taylor loop
+// the series, the horizons, the settle detection and what a located crossing does to the run. The Runge-Kutta/Taylor loop
 // (sliding.hpp) and the CVODE loop (src/leo/cvode_sliding.cpp) only find the times; both hand
 // them to the same HybridRun, so the two cannot drift apart.
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 
 #include "orbmaint/leo/hybrid.hpp"
@@ -61,8 +62,10 @@ class HybridRun {
  public:
   HybridRun(const Problem& p, const Options& o)
       : p_((validate(p, o), p)), o_(o), sys_(p, o), log_(res_), t_final_(kTwoPi * p.orbits),
-        print_dt_(kTwoPi * o.print_interval), x0_(initial_state(p)) {
+        print_dt_(kTwoPi * o.print_interval), x0_(initial_state(p)),
+        settle_window_(o.until_settled && o.settle_window == 0.0 ? kDefaultSettleWindow : o.settle_window) {
     res_.r_min = res_.r_max = x0_[kR];
+    grown_at(x0_, 0.0);
     if (const Mode m0 = initial_mode(sys_.switches(x0_)); m0 != Mode::coast) log_.change(m0, 0.0);
   }
   HybridRun(const HybridRun&) = delete;
@@ -85,10 +88,44 @@ class HybridRun {
   void out_of_budget() { res_.status = Status::budget_exhausted; }
   void count_event() { ++res_.events; }
 
-  // A located extremum of r (or any state the run passes through on record: switches, the end).
-  void note_extremum(double r) {
+  // A located extremum of r at time t (or any state the run passes through on record: switches, the
+  // end). It may grow the band envelope by more than kSettleTolerance (see settled()).
+  void note_extremum(const State& x, double t) {
+    const double r = x[kR];
     res_.r_min = std::min(res_.r_min, r);
     res_.r_max = std::max(res_.r_max, r);
+    if (res_.r_max > grow_r_max_ * (1.0 + kSettleTolerance) || res_.r_min < grow_r_min_ * (1.0 - kSettleTolerance))
+      grown_at(x, t);
+  }
+
+  // Settled at t: the envelope has not grown for the settle window (never, without one).
+  bool settled(double t) const { return settle_window_ > 0.0 && t - t_grown_ >= kTwoPi * settle_window_; }
+  // The run may stop at t: until_settled asked for, settled, and every horizon answered.
+  bool done_settling(double t) const {
+    return o_.until_settled && settled(t) && next_horizon_ == o_.horizons.size();
+  }
+
+  // Horizons: the run over [0, h] for each h of Options::horizons. pass(t, state_at) is called before
+  // anything at time t goes on record (an extremum, a switch, the end of a step), so a horizon's
+  // values hold only what happened up to it; state_at(h) gives the state at h.
+  double next_horizon_time() const {
+    return next_horizon_ < o_.horizons.size() ? kTwoPi * o_.horizons[next_horizon_] : HUGE_VAL;
+  }
+  template <class StateAt>
+  void pass(double t, StateAt&& state_at) {
+    for (double th = next_horizon_time(); th <= t; th = next_horizon_time()) {
+      const State x = state_at(th);
+      HorizonResult h;
+      h.orbits = o_.horizons[next_horizon_++];
+      h.r_min = std::min(res_.r_min, x[kR]);
+      h.r_max = std::max(res_.r_max, x[kR]);
+      h.actband = h.r_max - h.r_min;
+      h.fuel = p_.m0 - x[kMass];
+      h.burns = res_.burns;
+      h.slides = res_.slides;
+      h.status = res_.status;
+      res_.horizons.push_back(h);
+    }
   }
 
   // The series is printed at k * print_interval orbits, k = 1, 2, ..., on the accurate state.
@@ -112,8 +149,13 @@ class HybridRun {
   Transition judge(int sw, const Values& g) const { return on_crossing(mode(), sw, g); }
   bool apply(Transition tr, double t) {
     if (tr == Transition::decayed) {
-      res_.status = Status::decayed;
+      // Decay after the propellant ran out is the end of that story, not a new one.
+      if (res_.status != Status::propellant_exhausted) res_.status = Status::decayed;
       return true;
+    }
+    if (tr == Transition::exhausted) {
+      res_.status = Status::propellant_exhausted;
+      res_.exhausted_orbit = t / kTwoPi;
     }
     if (tr != Transition::ignore) log_.change(target_mode(tr), t);
     return false;
@@ -122,7 +164,7 @@ class HybridRun {
   // How long the coming arc of the current mode should last, for an integrator that can use it: as
   // long as the last arc of the same kind, with a margin (they change slowly from orbit to orbit).
   double expected_arc_length() const {
-    if (mode() == Mode::coast) return 0.0;
+    if (mode() == Mode::coast || mode() == Mode::spent) return 0.0;
     for (auto a = res_.arcs.rbegin(); a != res_.arcs.rend(); ++a)
       if (a->slide == (mode() == Mode::slide)) return 1.5 * (a->t_end - a->t_begin);
     return 0.0;
@@ -131,8 +173,26 @@ class HybridRun {
   // The end at t_end with state x: the band (x counts as a point of the trajectory), the fuel, the
   // work counts; the Result is handed over.
   Result finish(const State& x, double t_end, long steps, long rhs_evals) {
-    note_extremum(x[kR]);
+    pass(t_end, [&](double) { return x; });
+    note_extremum(x, t_end);
     finish_run(res_, log_, p_, sys_, x, t_end, steps, rhs_evals);
+    // Horizons the run did not reach (it decayed or ran out of budget first) carry its end.
+    while (next_horizon_ < o_.horizons.size())
+      res_.horizons.push_back({o_.horizons[next_horizon_++], res_.actband, res_.r_min, res_.r_max, res_.fuel,
+                               res_.burns, res_.slides, res_.status});
+    if (settle_window_ > 0.0) {
+      res_.settle_orbit = t_grown_ / kTwoPi;
+      res_.settled = settled(t_end);
+      if (res_.settled) {
+        res_.settled_actband = res_.actband;
+        res_.fuel_per_orbit = (m_grown_ - x[kMass]) / ((t_end - t_grown_) / kTwoPi);
+      }
+    }
+    if (p_.dry_mass > 0.0) {
+      if (res_.status == Status::propellant_exhausted) res_.lifetime_orbits = res_.exhausted_orbit;
+      else if (res_.settled && res_.fuel_per_orbit > 0.0)
+        res_.lifetime_orbits = res_.settle_orbit + (m_grown_ - p_.dry_mass) / res_.fuel_per_orbit;
+    }
     return std::move(res_);
   }
 
@@ -145,6 +205,17 @@ class HybridRun {
   double t_final_, print_dt_;
   long next_print_ = 1;
   State x0_;
+  std::size_t next_horizon_ = 0;
+  // Settle detection: the window (orbits; 0 = none) and the envelope, time and mass at its last growth.
+  double settle_window_;
+  double grow_r_min_ = 0.0, grow_r_max_ = 0.0, t_grown_ = 0.0, m_grown_ = 0.0;
+
+  void grown_at(const State& x, double t) {
+    grow_r_min_ = res_.r_min;
+    grow_r_max_ = res_.r_max;
+    t_grown_ = t;
+    m_grown_ = x[kMass];
+  }
 };
 
 }  // namespace orbmaint::leo::detail

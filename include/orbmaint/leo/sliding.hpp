@@ -60,6 +60,7 @@ class SlidingLoop {
       scan_step();
       if (switched_) take_switch();
       else end_step();
+      if (run_.done_settling(integ_.t1())) break;
     }
     if (!stop_) x_ = integ_.x1();
     return run_.finish(x_, stop_ ? t_sw_ : integ_.t1(), integ_.steps(), integ_.rhs_evals());
@@ -107,7 +108,8 @@ class SlidingLoop {
     const Values gm = run_.sample(xm);
     if (scan_piece(ta, ga, tm, gm)) return true;
     run_.count_event();
-    run_.note_extremum(xm[kR]);
+    run_.pass(tm, [this](double t) { return state_at(t); });
+    run_.note_extremum(xm, tm);
     return scan_piece(tm, gm, tb, gb);
   }
 
@@ -139,6 +141,7 @@ class SlidingLoop {
       run_.count_event();
       const Transition tr = run_.judge(sw, gc);
       if (tr == Transition::ignore) continue;  // e.g. r at r_th with E above E_th: keep coasting
+      run_.pass(tc, [this](double t) { return state_at(t); });
       stop_ = run_.apply(tr, tc);
       switched_ = true;
       t_sw_ = tc;
@@ -182,7 +185,7 @@ class SlidingLoop {
   // is over).
   void take_switch() {
     run_.print_through(t_sw_, [this](double t) { return state_at(t); });
-    run_.note_extremum(x_sw_[kR]);
+    run_.note_extremum(x_sw_, t_sw_);
     x_ = x_sw_;
     if (stop_) return;
     restart(t_sw_, x_sw_);
@@ -192,6 +195,7 @@ class SlidingLoop {
   // A step without a switch: print up to its end; its end values start the next scan.
   void end_step() {
     run_.print_through(integ_.t1(), [this](double t) { return state_at(t); });
+    run_.pass(integ_.t1(), [this](double t) { return state_at(t); });
     g_start_ = g_end_;
     g_start_valid_ = true;
   }

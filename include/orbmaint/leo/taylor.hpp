@@ -78,8 +78,14 @@ class TaylorLeo {
     double h = h_max_;
     for (int j = used_ - 1; j <= used_; ++j) {
       const double nj = norm(j);
-      // (The step is a heuristic: single precision is plenty, and its exp and log are cheaper.)
-      if (nj > 0.0) h = std::min(h, 0.9 * std::exp(std::log(static_cast<float>(tol_ * scale / nj)) / j));
+      // (The step is a heuristic: single precision is plenty, and its exp and log are cheaper.
+      // Near a singularity of the model, such as m -> 0, the ratio can underflow a float; double
+      // precision then keeps the step from collapsing to zero.)
+      if (nj > 0.0) {
+        const double q = tol_ * scale / nj;
+        const float qf = static_cast<float>(q);
+        h = std::min(h, qf > 0.0f ? 0.9 * std::exp(std::log(qf) / j) : 0.9 * std::exp(std::log(q) / j));
+      }
     }
     h = std::min(h, t_limit - t0_);
     t1_ = (t0_ + h >= t_limit) ? t_limit : t0_ + h;
@@ -228,7 +234,7 @@ class TaylorLeo {
     Series &im = s_[kIm], &ir = s_[kIr], &kv = s_[kKv], &k = s_[kK], &t = s_[kT], &tim = s_[kTim];
     Series &kvv = s_[kKvv], &den = s_[kDen];
     for (int i = 0; i < static_cast<int>(kStateSize); ++i) put(i, 0, x0[i]);
-    const bool coast = mode_ == Mode::coast, burn = mode_ == Mode::burn, slide = mode_ == Mode::slide;
+    const bool coast = mode_ == Mode::coast || mode_ == Mode::spent, burn = mode_ == Mode::burn, slide = mode_ == Mode::slide;
 
     // Order 0: the auxiliary quantities themselves.
     put(kJr, 0, 0.0);
