@@ -162,6 +162,9 @@ enum class Transition { ignore, to_coast, to_burn, to_slide, exhausted, decayed 
 inline Transition on_crossing(Mode mode, int sw, const Values& g) {
   if (sw == kSwFloor) return Transition::decayed;
   if (sw == kSwPropellant) return Transition::exhausted;  // watched only while thrusting
+  // Whatever crossed, a thrusting mode found at or below its mass limit has run out (a fixed step can
+  // carry the state past the mass root while it lands on another switch).
+  if ((mode == Mode::burn || mode == Mode::slide) && g[kSwPropellant] <= 0.0) return Transition::exhausted;
   const bool holdable = g[kSwSaturation] >= 0.0;
   switch (mode) {
     case Mode::coast:

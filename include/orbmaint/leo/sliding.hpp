@@ -138,6 +138,8 @@ class SlidingLoop {
       double tc = cand[i].t;
       Values gc;
       const State xc = land(sw, watched(mode, sw), tc, ts, te, gc);
+      if (sw != kSwPropellant && gc[kSwPropellant] <= 0.0 && later_candidate(cand.data() + i + 1, cand.data() + n))
+        continue;  // landing moved past the mass limit: the propellant runs out first, land there instead
       run_.count_event();
       const Transition tr = run_.judge(sw, gc);
       if (tr == Transition::ignore) continue;  // e.g. r at r_th with E above E_th: keep coasting
@@ -150,6 +152,14 @@ class SlidingLoop {
       return true;
     }
     guard_.seen(mode, ge);
+    return false;
+  }
+
+  // Whether the propellant switch is among the candidates [first, last).
+  template <class Candidate>
+  static bool later_candidate(const Candidate* first, const Candidate* last) {
+    for (; first != last; ++first)
+      if (first->sw == kSwPropellant) return true;
     return false;
   }
 
