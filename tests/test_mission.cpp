@@ -58,20 +58,21 @@ TEST_CASE("without a dry mass the propellant runs out as an event, never through
   const Problem p = config111(300.0);
   double first = 0.0;
   for (IntegratorKind k : {IntegratorKind::taylor, IntegratorKind::dopri5, IntegratorKind::cvode,
-                           IntegratorKind::cvode_bdf}) {
+                           IntegratorKind::cvode_bdf, IntegratorKind::rk4}) {
     const Result r = run_trajectory(p, with(k));
+    const bool fixed = k == IntegratorKind::rk4;  // 5000 steps per orbit, far less accurate near m -> 0
     INFO(to_string(k) << ": status " << to_string(r.status) << ", exhausted at orbit " << r.exhausted_orbit
                       << ", " << r.steps << " steps");
     CHECK(r.status == Status::propellant_exhausted);
     CHECK(all_finite(r));
-    CHECK(r.steps < 100000);  // a normal run's work, not the budget
+    CHECK(r.steps < (fixed ? 5000L * 300 : 100000L));  // a normal run's work, not the budget
     // The thruster stopped at the limit: the mass left is kNoDryMassLimit of m0, to the location's accuracy.
     CHECK(std::fabs(r.final_state[kMass] - kNoDryMassLimit * p.m0) <= 1e-12);
     REQUIRE(std::isfinite(r.exhausted_orbit));
     CHECK(r.exhausted_orbit > 100.0);
     CHECK(r.exhausted_orbit < 300.0);
     if (first == 0.0) first = r.exhausted_orbit;
-    CHECK(rel(r.exhausted_orbit, first) <= 1e-6);  // the integrators agree on when
+    CHECK(rel(r.exhausted_orbit, first) <= (fixed ? 1e-5 : 1e-6));  // the integrators agree on when
     // No thrust after the event: every arc ends at or before it.
     for (const ThrustArc& a : r.arcs) CHECK(a.t_end <= r.exhausted_orbit * kTwoPi * (1 + 1e-15));
   }
