@@ -17,11 +17,15 @@ namespace {
 
 // Keys of the simulate run file beyond the shared run settings (json_values.hpp).
 const std::set<std::string> kNumberKeys = {"td",      "bbar",   "pbar",          "dr",
-                                           "eth",     "band_km", "rb_km",        "print_interval"};
+                                           "eth",     "band_km", "rb_km",        "print_interval",
+                                           "dry_mass", "settle_window"};
+// The mission keys: horizons (a list of orbits) and until_settled (true/false).
+const std::set<std::string> kMissionKeys = {"horizons", "until_settled"};
 const std::set<std::string> kStringKeys = {"name", "description"};
 const std::set<std::string> kSpacecraftKeys = {"mass_kg",      "area_m2",     "cd",          "thrust_n",
                                                "thrust_to_drag", "isp_s",     "rb_km",       "altitude_km",
-                                               "rho_b_kg_m3",  "scale_height_km", "mu_km3_s2", "g0_m_s2"};
+                                               "rho_b_kg_m3",  "scale_height_km", "mu_km3_s2", "g0_m_s2",
+                                               "dry_mass_kg", "propellant_kg"};
 const std::set<std::string> kShapeKeys = {"td", "bbar", "pbar", "beta_bar"};
 
 std::string join_keys(const std::set<std::string>& keys) {
@@ -40,6 +44,7 @@ std::set<std::string> all_keys() {
   std::set<std::string> all = kNumberKeys;
   for (const auto* group : {&kStringKeys, &kRunSettingNumbers, &kRunSettingIntegers, &kRunSettingChoices})
     all.insert(group->begin(), group->end());
+  all.insert(kMissionKeys.begin(), kMissionKeys.end());
   all.insert("spacecraft");
   return all;
 }
@@ -142,11 +147,24 @@ json spacecraft_to_nondimensional(const json& sc, const std::string& where) {
   const double d0_n = 0.5 * rho_b * vb_m_s * vb_m_s * cd * area;
   const double td = sc.contains("thrust_n") ? positive_at(sc, "thrust_n", where) / d0_n
                                             : positive_at(sc, "thrust_to_drag", where);
-  return {{"td", td},
-          {"bbar", ballistic / (rho_b * rb_m)},
-          {"pbar", vb_m_s / (g0 * isp)},
-          {"beta_bar", rb_km / scale_height},
-          {"rb_km", rb_km}};
+  json nd = {{"td", td},
+             {"bbar", ballistic / (rho_b * rb_m)},
+             {"pbar", vb_m_s / (g0 * isp)},
+             {"beta_bar", rb_km / scale_height},
+             {"rb_km", rb_km}};
+  // The propellant limit in m_b (the spacecraft's mass at the start is the unit of mass).
+  if (sc.contains("dry_mass_kg") && sc.contains("propellant_kg"))
+    throw InvalidInput(where + ".dry_mass_kg", "give at most one of dry_mass_kg and propellant_kg");
+  if (sc.contains("dry_mass_kg")) {
+    const double dry = number_at(sc, "dry_mass_kg", where);
+    if (!(dry >= 0.0 && dry < mass)) throw InvalidInput(where + ".dry_mass_kg", "must be in [0, mass_kg)");
+    nd["dry_mass"] = dry / mass;
+  } else if (sc.contains("propellant_kg")) {
+    const double prop = number_at(sc, "propellant_kg", where);
+    if (!(prop > 0.0 && prop <= mass)) throw InvalidInput(where + ".propellant_kg", "must be in (0, mass_kg]");
+    nd["dry_mass"] = (mass - prop) / mass;
+  }
+  return nd;
 }
 
 json normalise_layer(const json& layer, const std::string& where) {
@@ -156,6 +174,11 @@ json normalise_layer(const json& layer, const std::string& where) {
     if (k == "rb_km") (void)json_positive(v, name);
     else if (kNumberKeys.count(k)) (void)json_number(v, name);
     else if (kStringKeys.count(k)) (void)json_string(v, name);
+    else if (k == "until_settled") (void)json_boolean(v, name);
+    else if (k == "horizons") {
+      if (!v.is_array() || v.empty()) throw InvalidInput(name, "must be a non-empty list of numbers of orbits");
+      for (std::size_t i = 0; i < v.size(); ++i) (void)json_number(v[i], name + "[" + std::to_string(i) + "]");
+    }
   }
   leo::Problem scratch_problem;
   leo::Options scratch_options;
@@ -221,6 +244,11 @@ RunSpec resolve(const json& merged_in) {
   num(merged, "print_interval", o.print_interval);
   double rb_km = kDefaultRbKm;
   if (shape.contains("rb_km")) rb_km = json_positive(shape.at("rb_km"), "rb_km");
+  num(shape, "dry_mass", p.dry_mass);   // from the spacecraft block ...
+  num(merged, "dry_mass", p.dry_mass);  // ... unless given directly
+  num(merged, "settle_window", o.settle_window);
+  if (merged.contains("horizons")) o.horizons = merged.at("horizons").get<std::vector<double>>();
+  if (merged.contains("until_settled")) o.until_settled = merged.at("until_settled").get<bool>();
   if (merged.contains("band_km")) {
     const leo::BandControl c = leo::control_for_band_km(json_number(merged.at("band_km"), "band_km"), rb_km);
     p.dr = c.dr;
@@ -243,6 +271,10 @@ RunSpec resolve(const json& merged_in) {
     r["integrator"] = leo::to_string(o.integrator);
     if (!fixed_step) r["tol"] = o.tol;
     r["decay_floor"] = o.decay_floor;
+    if (p.dry_mass > 0.0) r["dry_mass"] = p.dry_mass;
+    if (!o.horizons.empty()) r["horizons"] = o.horizons;
+    if (o.settle_window > 0.0) r["settle_window"] = o.settle_window;
+    if (o.until_settled) r["until_settled"] = true;
   }
   if (merged.contains("band_km") || merged.contains("spacecraft")) r["rb_km"] = rb_km;
 
