@@ -1,16 +1,12 @@
 // apps/cmd_simulate.cpp: orbmaint simulate, one LEO maintenance trajectory.
 
-#include <cmath>
 #include <cstdio>
 #include <iostream>
-#include <numbers>
 #include <string>
-#include <vector>
 
 #include "commands.hpp"
 #include "config.hpp"
-#include "leo/cvode_sliding.hpp"
-#include "output_file.hpp"
+#include "leo/simulate_run.hpp"
 #include "report.hpp"
 
 namespace orbmaint::cli {
@@ -76,42 +72,17 @@ std::string mission_text(const leo::Result& r, const io::RunSpec& spec) {
 int run_simulate(const std::string& config, const std::string& legacy, const json& flags, const std::string& series,
                  const std::string& arcs, bool as_json) {
   using namespace orbmaint;
-  json merged = json::object();
-  if (!legacy.empty()) merged = io::merge_layers(merged, io::normalise_layer(io::read_legacy_input(legacy), "legacy-input"));
-  if (!config.empty()) merged = io::merge_layers(merged, io::normalise_layer(io::read_json_file(config), "config"));
-  merged = io::merge_layers(merged, io::normalise_layer(flags, "flag"));
-  if (!series.empty() && !merged.contains("print_interval")) merged["print_interval"] = 0.1;
-  io::RunSpec spec = io::resolve(merged);
-  if (!series.empty()) {
-    if (spec.options.print_interval <= 0.0) throw leo::InvalidInput("print-interval", "must be > 0 orbits with --series");
-  } else {
-    spec.options.print_interval = 0.0;  // nothing asked for: do not collect a series
-    spec.resolved.erase("print_interval");
-    spec.inputs.erase("print_interval");
-  }
-  // Both outputs are checked before the run and appear together. An existing CSV is replaced
-  // (a series is cheap to recompute, unlike a catalogue).
-  std::vector<io::OutputPath> wanted;
-  if (!series.empty()) wanted.push_back({"series", series});
-  if (!arcs.empty()) wanted.push_back({"arcs", arcs});
-  io::OutputFiles outputs(wanted, {config, legacy});
-  const leo::Result r = leo::run_trajectory(spec.problem, spec.options);
-  std::size_t n_out = 0;
-  if (!series.empty()) outputs.write(n_out++, io::series_csv(r));
-  if (!arcs.empty()) outputs.write(n_out++, io::arcs_csv(r));
-  if (n_out) outputs.commit();
-  // A spacecraft given dimensionally also gets its results in km, kg and days: m_b is its mass,
-  // r_b its base radius, t_b = sqrt(r_b^3/mu).
-  json physical = json::object();
-  if (merged.contains("spacecraft")) {
-    const json& sc = merged["spacecraft"];
-    const double rb = spec.resolved["rb_km"].get<double>(), mass = sc["mass_kg"].get<double>();
-    const double tb_s = std::sqrt(rb * rb * rb / sc.value("mu_km3_s2", 398600.4418));
-    physical = {{"actband_km", r.actband * rb},         {"r_min_km", r.r_min * rb},
-                {"r_max_km", r.r_max * rb},             {"fuel_kg", r.fuel * mass},
-                {"fkt_fuel_kg", r.fkt_fuel * mass},     {"thrust_time_days", r.thrust_time * tb_s / 86400.0},
-                {"thrust_time_orbits", r.thrust_time / (2.0 * std::numbers::pi)}};
-  }
+  leo::SimulateRequest request;
+  request.legacy = legacy;
+  request.config = config;
+  request.settings = flags;
+  request.series = !series.empty();
+  request.series_csv = series;
+  request.arcs_csv = arcs;
+  const leo::SimulateRun run = leo::run_simulation(request);
+  const io::RunSpec& spec = run.spec;
+  const leo::Result& r = run.result;
+  const json& physical = run.physical;
   if (as_json) {
     json out = io::result_to_json(r, spec.inputs, spec.resolved);
     for (const auto& [k, v] : physical.items()) out[k] = v;

@@ -186,27 +186,33 @@ class Lookup:
               verify=False, refine=False):
         """The control settings (dr, E_th) whose ACTBAND is ``band``, as ``orbmaint lookup --json``.
 
-        Give exactly one of label (e.g. "234" or 234), td/bbar/pbar (nondimensional, interpolated
-        between grid configurations), spacecraft (a simulate run file: path or dict).
+        Give exactly one of label (e.g. "234" or 234), td/bbar/pbar (nondimensional), spacecraft (a
+        simulate run file: path or dict). A grid configuration is answered from the catalogue; any
+        other spacecraft by simulating it along the ordered-band line (the GIL is released).
         band: the requested actual band, in band_units ("nondim": r_b, or "km").
-        verify: re-simulate each solution (verified_actband, verified_rel_error);
-        refine: solve for dr by simulation to 1e-9 relative (refined_* keys).
+        verify: on the grid, re-simulate each solution (verified_actband, verified_rel_error);
+        refine: on the grid, solve for dr by simulation to 1e-9 relative (refine_*, refined_* keys).
 
-        Returns the CLI's JSON object as a dict: catalogue, band (r_b), band_km, td, bbar, pbar,
-        cells and weights (the configurations used), skipped_intervals, solutions (sorted by fuel,
-        each with dr (r_b), eth (mu/r_b), band_km (ordered band, km), actband (r_b), fuel and
-        fkt_fuel (m_b), grid_dr, most_fuel_efficient), and warning when the CLI gives one.
+        Returns the CLI's JSON object as a dict (the same library function builds both): catalogue,
+        band (r_b), band_km, td, bbar, pbar, method ("catalogue" or "simulation"), orbits, cells and
+        weights (the configurations used), skipped_intervals, reachable_band (r_b) and
+        reachable_band_km, solutions (each with dr (r_b), eth (mu/r_b), band_km (ordered band, km),
+        actband (r_b), fuel and fkt_fuel (m_b), most_fuel_efficient, and grid_dr on the grid or
+        scan_dr, rel_error and the simulated radii and thrust time off it); off the grid also scan,
+        jumps and catalogue_estimates; units for a dimensional spacecraft (then also *_kg keys);
+        and warning when the CLI gives one.
         """
         return self._table.solve(float(band), label, td, bbar, pbar, _spacecraft(spacecraft), band_units,
                                  bool(verify), bool(refine))
 
     def solve_many(self, bands, *, label=None, td=None, bbar=None, pbar=None, spacecraft=None, band_units="nondim"):
-        """Every solution for each band of a NumPy array, for one configuration (as in solve()).
+        """The catalogue's answer (no simulation) for each band of a NumPy array, for one spacecraft.
 
         Returns a dict of NumPy arrays, one row per solution: index (the position in ``bands`` of
         the band it answers), dr, eth, band_km, actband, fuel, fkt_fuel, grid_dr (shape (n, 2)),
-        most_fuel_efficient; and n_solutions (one per band). Row k is solution j of
-        ``solve(band=bands[index[k]], ...)["solutions"]`` with the same numbers, in the same order.
+        most_fuel_efficient; and n_solutions (one per band). On the grid, row k is solution j of
+        ``solve(band=bands[index[k]], ...)["solutions"]``; off it, of its ``["catalogue_estimates"]``
+        (the interpolated first estimates), with the same numbers, in the same order.
         """
         return self._table.solve_many(np.ravel(np.asarray(bands, dtype=float)), label, td, bbar, pbar,
                                       _spacecraft(spacecraft), band_units)

@@ -100,18 +100,18 @@ def test_catalogue_existing_output(small_catalogue, tmp_path):
     assert os.path.getmtime(small_catalogue) == before
 
 
-def test_catalogue_runtime_failure(tmp_path):
-    """An output that is a directory: the rename fails after the work (exit 1 on the command line)."""
+def test_catalogue_output_is_a_directory(tmp_path):
+    """An output that is a directory is refused before any work (the shared output writer's check),
+    with the command line's message, and nothing is left behind."""
     small = os.path.join(DATA, "small-catalogue.json")
     target = tmp_path / "a-directory"
     target.mkdir()
-    rc, out, err = cli("catalogue", "--config", small, "--out", target, "--force", "--quiet")
-    assert rc == 1 and err.startswith("orbmaint: error: ")
-    left_by_cli = sorted(os.listdir(tmp_path))  # the checkpoint stays, to resume from
-    with pytest.raises(RuntimeError) as e:
+    expected = cli_bad_input("catalogue", "--config", small, "--out", target, "--force", "--quiet")
+    assert "is a directory" in expected
+    with pytest.raises(ValueError) as e:
         orbmaint.catalogue(small, target, force=True, progress=False)
-    assert message(e) == err[len("orbmaint: error: "):-1]
-    assert sorted(os.listdir(tmp_path)) == left_by_cli and os.listdir(target) == []
+    assert message(e) == expected
+    assert sorted(os.listdir(tmp_path)) == ["a-directory"] and os.listdir(target) == []
 
 
 def test_lookup_bad_input(small_catalogue, tmp_path):
@@ -163,6 +163,8 @@ def test_geo_bad_input_writes_nothing(tmp_path):
         assert os.listdir(out.parent) == []
     existing = tmp_path / "existing.h5"
     existing.write_text("")
-    with pytest.raises(ValueError, match=r"^out: '.*existing.h5' exists: use force=True to replace it$"):
-        orbmaint.geo(os.path.join(CONFIGS, "chouw-2013-run-a.json"), existing)
+    config = os.path.join(CONFIGS, "chouw-2013-run-a.json")
+    with pytest.raises(ValueError) as e:
+        orbmaint.geo(config, existing)
+    assert message(e) == cli_bad_input("geo", "--config", config, "--out", existing)
     assert existing.read_text() == ""

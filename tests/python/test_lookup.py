@@ -42,6 +42,8 @@ def test_between_grid_configurations(table, small_catalogue, td, bbar, pbar):
         got = table.solve(td=td, bbar=bbar, pbar=pbar, band=band)
         assert_identical(got, expected)
         assert len(got["cells"]) in (1, 2, 4, 8)
+        # (75, 24039.01513, 0.7902309754) is configuration 111 itself: answered from the catalogue.
+        assert got["method"] == ("catalogue" if td == 75.0 else "simulation")
 
 
 def test_spacecraft_file_and_dict(table, small_catalogue, tmp_path):
@@ -73,23 +75,29 @@ def test_verify_and_refine(table, small_catalogue):
     assert_identical(got, expected)
 
 
-def test_solve_many_is_solve_per_band(table):
+def test_solve_many_is_the_catalogue_answer_per_band(table):
+    """solve_many is the catalogue's answer: on the grid solve()'s solutions, off it solve()'s
+    catalogue_estimates (the interpolated seeds of the simulation), number for number."""
     bands = np.linspace(0.001, 0.02, 77)
-    for query in [{"label": "111"}, {"td": 80.0, "bbar": 30000.0, "pbar": 1.1}]:
+    for query, key, fields in [({"label": "111"}, "solutions",
+                                ["dr", "eth", "band_km", "actband", "fuel", "fkt_fuel"]),
+                               ({"td": 80.0, "bbar": 30000.0, "pbar": 1.1}, "catalogue_estimates",
+                                ["dr", "actband", "fuel"])]:
         many = table.solve_many(bands, **query)
         assert many["n_solutions"].shape == bands.shape
         assert many["dr"].shape == many["index"].shape == (int(many["n_solutions"].sum()),)
         assert many["grid_dr"].shape == (many["dr"].size, 2)
         k = 0
         for i, band in enumerate(bands):
-            sols = table.solve(band=float(band), **query)["solutions"]
+            sols = table.solve(band=float(band), **query)[key]
             assert many["n_solutions"][i] == len(sols)
             for s in sols:
                 assert many["index"][k] == i
-                for key in ["dr", "eth", "band_km", "actband", "fuel", "fkt_fuel"]:
-                    assert float(many[key][k]).hex() == s[key].hex(), key
+                for field in fields:
+                    assert float(many[field][k]).hex() == s[field].hex(), field
                 assert [float(x).hex() for x in many["grid_dr"][k]] == [x.hex() for x in s["grid_dr"]]
-                assert bool(many["most_fuel_efficient"][k]) == s["most_fuel_efficient"]
+                if "most_fuel_efficient" in s:
+                    assert bool(many["most_fuel_efficient"][k]) == s["most_fuel_efficient"]
                 k += 1
         assert k == many["dr"].size > 0
         assert 0 in many["n_solutions"]  # the largest bands have none

@@ -1,0 +1,37 @@
+// src/geo/geo_run.cpp: the GEO study run, written and summarised (see geo_run.hpp).
+
+#include "geo/geo_run.hpp"
+
+#include "output_file.hpp"
+#include "sweep.hpp"
+
+namespace orbmaint::geo {
+
+nlohmann::json run_geo(const GeoStudySpec& spec, const GeoRunRequest& r, const SweepRunner& around_sweep) {
+  io::OutputFiles outputs({{"out", r.out}}, r.inputs);
+  outputs.refuse_existing(r.force);
+  GeoResults res;
+  double dt = 0;
+  const auto sweep = [&] {
+    const double t0 = sweep::wall_seconds();
+    res = run_geo_study(spec, r.threads);
+    dt = sweep::wall_seconds() - t0;
+  };
+  if (around_sweep)
+    around_sweep(sweep);
+  else
+    sweep();
+  const GeoSelection sel = select(spec, res);
+  const std::size_t p = nominal_separation(spec);
+  const GeoHistory best = history(spec, 0, spec.separation_h[p], sel.best_ratio[p]);
+  const GeoHistory target =
+      spec.has_target ? history(spec, 0, spec.separation_h[p], sel.target_ratio[p]) : GeoHistory{};
+  outputs.write(0, encode_geo_h5(spec, res, sel, best, target));
+  outputs.commit();
+  nlohmann::json summary = geo_summary(spec, res, sel);
+  summary["seconds"] = dt;
+  summary["out"] = r.out;
+  return summary;
+}
+
+}  // namespace orbmaint::geo

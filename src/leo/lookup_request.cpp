@@ -1,0 +1,241 @@
+// src/leo/lookup_request.cpp: a lookup request answered as JSON (see lookup_request.hpp).
+
+#include "leo/lookup_request.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <utility>
+#include <vector>
+
+#include "config.hpp"
+
+namespace orbmaint::leo {
+
+using nlohmann::json;
+
+namespace {
+
+// A result's physical units: km from the catalogue's r_b; kg and days only for a spacecraft
+// given dimensionally (its mass is m_b, t_b = sqrt(r_b^3/mu)).
+struct Units {
+  double rb_km = 0;
+  bool dimensional = false;
+  double mass_kg = 0, tb_s = 0;
+};
+
+void add_units(json& js, const Units& u, double actband, double fuel, double fkt_fuel) {
+  js["actband_km"] = actband * u.rb_km;
+  if (!u.dimensional) return;
+  js["fuel_kg"] = fuel * u.mass_kg;
+  js["fkt_fuel_kg"] = fkt_fuel * u.mass_kg;
+}
+
+void add_setting(json& js, const SimulatedSetting& s, const Units& u, const std::string& prefix) {
+  js[prefix + "fuel"] = s.fuel;
+  js[prefix + "fkt_fuel"] = s.fkt_fuel;
+  js[prefix + "r_min"] = s.r_min;
+  js[prefix + "r_max"] = s.r_max;
+  js[prefix + "r_min_km"] = s.r_min * u.rb_km;
+  js[prefix + "r_max_km"] = s.r_max * u.rb_km;
+  js[prefix + "thrust_time"] = s.thrust_time;
+  js[prefix + "thrust_time_orbits"] = s.thrust_time / (2.0 * std::numbers::pi);
+  js[prefix + "burns"] = s.burns;
+  js[prefix + "slides"] = s.slides;
+  if (u.dimensional) {
+    js[prefix + "fuel_kg"] = s.fuel * u.mass_kg;
+    js[prefix + "fkt_fuel_kg"] = s.fkt_fuel * u.mass_kg;
+    js[prefix + "thrust_time_days"] = s.thrust_time * u.tb_s / 86400.0;
+  }
+}
+
+// The warning for a spacecraft file whose atmosphere, thrust angle or r_b is not the catalogue's
+// (empty when they agree).
+std::string constants_warning(const CatalogueSpec& spec, const json& sc) {
+  if (sc.is_null()) return "";
+  const double db = std::fabs(sc["beta_bar"].get<double>() / spec.base.sc.beta_bar - 1.0);
+  const double rb = sc["rb_km"].get<double>();
+  if (db <= 1e-6 && sc["alpha_deg"].get<double>() == spec.base.sc.alpha_deg &&
+      !(rb > 0.0 && std::fabs(rb / spec.rb_km - 1.0) > 1e-9))
+    return "";
+  return "the spacecraft's beta_bar " + std::to_string(sc["beta_bar"].get<double>()) + ", alpha " +
+         std::to_string(sc["alpha_deg"].get<double>()) + " deg or r_b are not the catalogue's (" +
+         std::to_string(spec.base.sc.beta_bar) + ", " + std::to_string(spec.base.sc.alpha_deg) + " deg, " +
+         std::to_string(spec.rb_km) + " km): the catalogue's are used";
+}
+
+}  // namespace
+
+LookupSpacecraft lookup_spacecraft(const LookupRequest& q) {
+  if (!std::isfinite(q.band) || !(q.band > 0.0)) throw InvalidInput(q.band_param, "must be a finite actual band > 0");
+  if (q.scan_points < 2 || q.scan_points > 1000000)
+    throw InvalidInput("scan-points", "must be an integer in [2, 1000000]");
+  LookupSpacecraft sc{q.td, q.bbar, q.pbar, false, 0, 0, nullptr};
+  const json file = q.spacecraft_file.empty() ? q.spacecraft : io::read_json_file(q.spacecraft_file, "spacecraft");
+  if (!file.is_null()) {
+    const json layer = io::normalise_layer(file, "spacecraft");
+    if (!layer.contains("spacecraft"))
+      for (const char* k : {"td", "bbar", "pbar"})
+        if (!layer.contains(k))
+          throw InvalidInput(std::string("spacecraft.") + k,
+                             "is required (give td, bbar and pbar, or a dimensional \"spacecraft\" block)");
+    const io::RunSpec run = io::resolve(layer);
+    sc.td = run.problem.sc.td;
+    sc.bbar = run.problem.sc.bbar;
+    sc.pbar = run.problem.sc.pbar;
+    sc.file_constants = {{"beta_bar", run.problem.sc.beta_bar}, {"alpha_deg", run.problem.sc.alpha_deg},
+                         {"rb_km", run.resolved.value("rb_km", 0.0)}};
+    if (layer.contains("spacecraft")) {
+      const json& block = layer["spacecraft"];
+      sc.dimensional = true;
+      sc.mass_kg = block["mass_kg"].get<double>();
+      const double mu = block.value("mu_km3_s2", 398600.4418);
+      const double rb = run.resolved["rb_km"].get<double>();
+      sc.tb_s = std::sqrt(rb * rb * rb / mu);
+    }
+  }
+  if (q.label.empty())
+    for (const auto& [v, name] : {std::pair{sc.td, "td"}, std::pair{sc.bbar, "bbar"}, std::pair{sc.pbar, "pbar"}})
+      if (!std::isfinite(v) || !(v > 0.0)) throw InvalidInput(name, "must be a finite number > 0");
+  return sc;
+}
+
+std::size_t grid_configuration(const CatalogueSpec& spec, const LookupRequest& q, LookupSpacecraft& sc) {
+  std::size_t config = spec.n_config();
+  if (!q.label.empty()) {
+    config = static_cast<std::size_t>(std::find(spec.label.begin(), spec.label.end(), q.label) - spec.label.begin());
+    if (config == spec.n_config())
+      throw InvalidInput("label", "'" + q.label + "' is not a configuration of this catalogue");
+    sc.td = spec.td[config];
+    sc.bbar = spec.bbar[config];
+    sc.pbar = spec.pbar[config];
+  } else {
+    auto same = [](double a, double b) { return std::fabs(a - b) <= 1e-12 * std::fabs(b); };
+    for (std::size_t i = 0; i < spec.n_config() && config == spec.n_config(); ++i)
+      if (same(sc.td, spec.td[i]) && same(sc.bbar, spec.bbar[i]) && same(sc.pbar, spec.pbar[i])) config = i;
+  }
+  return config;
+}
+
+json lookup(const Catalogue& cat, const LookupTable& table, const std::string& catalogue_path, const LookupRequest& q,
+            LookupSpacecraft sc) {
+  const CatalogueSpec& spec = cat.spec;
+  const Units units{spec.rb_km, sc.dimensional, sc.mass_kg, sc.tb_s};
+  const double band = q.band_in_km ? q.band / spec.rb_km : q.band;
+  const std::string warning = constants_warning(spec, sc.file_constants);
+  const std::size_t config = grid_configuration(spec, q, sc);
+  const double td = sc.td, bbar = sc.bbar, pbar = sc.pbar;
+  const bool on_grid = config < spec.n_config();
+  // Off the grid the interpolated answer is the scan's seed and is refused outside the grid.
+  const LookupAnswer ans = on_grid ? table.by_config(config, band) : table.by_parameters(td, bbar, pbar, band);
+
+  json sols = json::array(), jumps = json::array(), estimates = json::array();
+  double reach_lo = 0, reach_hi = 0;
+  json scan_info;
+  if (on_grid) {
+    // The reachable range of this configuration: its catalogue values at the ok points.
+    bool first = true;
+    for (std::size_t b = 0; b < spec.n_band(); ++b) {
+      const PointRecord& p = cat.at(config, b);
+      if (status_of(p) != kOk) continue;
+      reach_lo = first ? p[kActband] : std::min(reach_lo, p[kActband]);
+      reach_hi = first ? p[kActband] : std::max(reach_hi, p[kActband]);
+      first = false;
+    }
+    for (const LookupSolution& s : ans.solutions) {
+      json js = {{"dr", s.dr},       {"eth", s.eth},           {"band_km", s.band_km},
+                 {"actband", s.actband}, {"fuel", s.fuel},     {"fkt_fuel", s.fkt_fuel},
+                 {"grid_dr", {s.dr_lo, s.dr_hi}}, {"most_fuel_efficient", s.most_fuel_efficient}};
+      add_units(js, units, s.actband, s.fuel, s.fkt_fuel);
+      if (q.verify) {
+        const double got = simulated_band(spec, td, bbar, pbar, s.dr);
+        js["verified_actband"] = got;
+        js["verified_actband_km"] = got * spec.rb_km;
+        js["verified_rel_error"] = (got - band) / band;
+      }
+      if (q.refine) {
+        const Refinement rf = refine_by_simulation(spec, td, bbar, pbar, s, band);
+        js["refine_status"] = rf.status;
+        js["refine_converged"] = rf.converged;
+        js["refine_simulations"] = rf.simulations;
+        if (rf.bracketed || rf.converged) {
+          js["refined_dr"] = rf.dr;
+          js["refined_eth"] = rf.eth;
+          js["refined_band_km"] = rf.band_km;
+          js["refined_actband"] = rf.actband;
+          js["refined_actband_km"] = rf.actband * spec.rb_km;
+          js["refined_rel_error"] = rf.rel_error;
+          add_setting(js, rf.at, units, "refined_");
+        }
+      }
+      sols.push_back(js);
+    }
+  } else {
+    std::vector<double> seeds;
+    for (const LookupSolution& s : ans.solutions) {
+      seeds.push_back(s.dr);
+      json e = {{"dr", s.dr}, {"actband", s.actband}, {"fuel", s.fuel}, {"grid_dr", {s.dr_lo, s.dr_hi}}};
+      estimates.push_back(e);
+    }
+    const SimulatedLookup sim =
+        lookup_by_simulation(spec, td, bbar, pbar, band, seeds, static_cast<std::size_t>(q.scan_points));
+    reach_lo = sim.band_min;
+    reach_hi = sim.band_max;
+    scan_info = {{"points", sim.scan_points}, {"dr", {sim.dr_min, sim.dr_max}}, {"dr_step", sim.dr_step},
+                 {"dr_step_km", 2.0 * sim.dr_step * spec.rb_km}, {"simulations", sim.simulations},
+                 {"orbits", spec.base.orbits}};
+    for (std::size_t i = 0; i < sim.solutions.size(); ++i) {
+      const BracketedSolution& s = sim.solutions[i];
+      const std::string status =
+          s.converged ? "converged" : "not converged in " + std::to_string(s.simulations) + " simulations";
+      json js = {{"dr", s.at.dr},
+                 {"eth", s.at.eth},
+                 {"band_km", 2.0 * s.at.dr * spec.rb_km},
+                 {"actband", s.at.actband},
+                 {"rel_error", s.rel_error},
+                 {"scan_dr", {s.lo, s.hi}},
+                 {"most_fuel_efficient", i == sim.best},
+                 {"refine_status", status},
+                 {"refine_converged", s.converged},
+                 {"refine_simulations", s.simulations},
+                 {"refined_dr", s.at.dr},
+                 {"refined_actband", s.at.actband},
+                 {"refined_rel_error", s.rel_error}};
+      js["actband_km"] = s.at.actband * spec.rb_km;
+      add_setting(js, s.at, units, "");
+      sols.push_back(js);
+    }
+    for (const BracketedSolution& s : sim.jumps)
+      jumps.push_back({{"dr", s.at.dr},
+                       {"dr_width", s.hi - s.lo},
+                       {"band_below", s.band_below},
+                       {"band_above", s.band_above},
+                       {"band_below_km", s.band_below * spec.rb_km},
+                       {"band_above_km", s.band_above * spec.rb_km}});
+  }
+
+  json out = {{"catalogue", catalogue_path},
+              {"band", band},
+              {"band_km", band * spec.rb_km},
+              {"td", td},
+              {"bbar", bbar},
+              {"pbar", pbar},
+              {"method", on_grid ? "catalogue" : "simulation"},
+              {"orbits", spec.base.orbits},
+              {"cells", ans.cells},
+              {"weights", ans.weights},
+              {"skipped_intervals", ans.skipped_intervals},
+              {"reachable_band", {reach_lo, reach_hi}},
+              {"reachable_band_km", {reach_lo * spec.rb_km, reach_hi * spec.rb_km}},
+              {"solutions", sols}};
+  if (!on_grid) {
+    out["scan"] = scan_info;
+    out["jumps"] = jumps;
+    out["catalogue_estimates"] = estimates;
+  }
+  if (units.dimensional) out["units"] = {{"m_b_kg", units.mass_kg}, {"t_b_s", units.tb_s}, {"r_b_km", spec.rb_km}};
+  if (!warning.empty()) out["warning"] = warning;
+  return out;
+}
+
+}  // namespace orbmaint::leo

@@ -1,0 +1,75 @@
+// src/leo/simulate_run.cpp: the layers of a simulate run resolved and run (see simulate_run.hpp).
+
+#include "leo/simulate_run.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <vector>
+
+#include "leo/cvode_sliding.hpp"
+#include "output_file.hpp"
+#include "report.hpp"
+
+namespace orbmaint::leo {
+
+SimulateRun simulate_spec(const SimulateRequest& q) {
+  using nlohmann::json;
+  SimulateRun run;
+  json merged = json::object();
+  if (!q.legacy.empty())
+    merged = io::merge_layers(merged, io::normalise_layer(io::read_legacy_input(q.legacy), "legacy-input"));
+  if (!q.config.empty()) merged = io::merge_layers(merged, io::normalise_layer(io::read_json_file(q.config), "config"));
+  merged = io::merge_layers(merged, io::normalise_layer(q.settings, q.settings_where));
+  if (q.series && !merged.contains("print_interval")) merged["print_interval"] = 0.1;
+  run.spec = io::resolve(merged);
+  if (q.series) {
+    if (run.spec.options.print_interval <= 0.0)
+      throw InvalidInput(q.print_interval_param, "must be > 0 orbits with " + q.series_option);
+  } else {
+    run.spec.options.print_interval = 0.0;  // nothing asked for: do not collect a series
+    run.spec.resolved.erase("print_interval");
+    run.spec.inputs.erase("print_interval");
+  }
+  run.merged = std::move(merged);
+  return run;
+}
+
+namespace {
+
+// A spacecraft given dimensionally also gets its results in km, kg and days: m_b is its mass,
+// r_b its base radius, t_b = sqrt(r_b^3/mu).
+nlohmann::json physical_units(const SimulateRun& run) {
+  if (!run.merged.contains("spacecraft")) return nlohmann::json::object();
+  const nlohmann::json& sc = run.merged["spacecraft"];
+  const Result& r = run.result;
+  const double rb = run.spec.resolved["rb_km"].get<double>(), mass = sc["mass_kg"].get<double>();
+  const double tb_s = std::sqrt(rb * rb * rb / sc.value("mu_km3_s2", 398600.4418));
+  return {{"actband_km", r.actband * rb},     {"r_min_km", r.r_min * rb},
+          {"r_max_km", r.r_max * rb},         {"fuel_kg", r.fuel * mass},
+          {"fkt_fuel_kg", r.fkt_fuel * mass}, {"thrust_time_days", r.thrust_time * tb_s / 86400.0},
+          {"thrust_time_orbits", r.thrust_time / (2.0 * std::numbers::pi)}};
+}
+
+}  // namespace
+
+SimulateRun run_simulation(const SimulateRequest& q) {
+  SimulateRun run = simulate_spec(q);
+  // Both outputs are checked before the run and appear together. An existing CSV is replaced
+  // (a series is cheap to recompute, unlike a catalogue).
+  std::vector<io::OutputPath> wanted;
+  if (!q.series_csv.empty()) wanted.push_back({"series", q.series_csv});
+  if (!q.arcs_csv.empty()) wanted.push_back({"arcs", q.arcs_csv});
+  // No file, no lock and no signal handler (a Python caller keeps its own).
+  std::optional<io::OutputFiles> outputs;
+  if (!wanted.empty()) outputs.emplace(wanted, std::vector<std::string>{q.config, q.legacy});
+  run.result = run_trajectory(run.spec.problem, run.spec.options);
+  run.physical = physical_units(run);
+  std::size_t n_out = 0;
+  if (!q.series_csv.empty()) outputs->write(n_out++, io::series_csv(run.result));
+  if (!q.arcs_csv.empty()) outputs->write(n_out++, io::arcs_csv(run.result));
+  if (outputs) outputs->commit();
+  return run;
+}
+
+}  // namespace orbmaint::leo

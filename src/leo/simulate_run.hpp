@@ -1,0 +1,44 @@
+// src/leo/simulate_run.hpp: one `orbmaint simulate` run, from its layers to its result.
+//
+// The layers (legacy file < run file < the call's settings), the series' print interval and the
+// CSV outputs are handled here for the command line and the Python module alike; each front end
+// reports the result in its own way (apps/cmd_simulate.cpp prints it).
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "config.hpp"
+#include "orbmaint/leo/result.hpp"
+
+namespace orbmaint::leo {
+
+struct SimulateRequest {
+  std::string legacy, config;  // the 1994 nine-line input and a run file, lowest layers first (empty: none)
+  nlohmann::json settings = nlohmann::json::object();  // the top layer
+  std::string settings_where = "flag";                  // its name in messages ("flag", "config")
+  bool series = false;  // collect the series every print_interval orbits (0.1 unless set)
+  std::string series_csv, arcs_csv;  // files to write the series and the arcs to (empty: none)
+  // The names of print_interval and of the series switch in messages, as the front end spells them.
+  std::string print_interval_param = "print-interval", series_option = "--series";
+};
+
+struct SimulateRun {
+  nlohmann::json merged;  // the layers merged, before resolution
+  io::RunSpec spec;
+  Result result;
+  // For a spacecraft given dimensionally, its results in km, kg and days (actband_km, r_min_km,
+  // r_max_km, fuel_kg, fkt_fuel_kg, thrust_time_days, thrust_time_orbits); else empty.
+  nlohmann::json physical = nlohmann::json::object();
+};
+
+// The layers merged and resolved; without `series` no series is collected and print_interval is
+// left out of the reported settings. leo::InvalidInput for bad input.
+SimulateRun simulate_spec(const SimulateRequest& q);
+
+// simulate_spec, then the outputs checked (output_file.hpp), the trajectory, its physical units
+// and the CSV files written together.
+SimulateRun run_simulation(const SimulateRequest& q);
+
+}  // namespace orbmaint::leo
