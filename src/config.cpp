@@ -156,11 +156,11 @@ json spacecraft_to_nondimensional(const json& sc, const std::string& where) {
   if (sc.contains("dry_mass_kg") && sc.contains("propellant_kg"))
     throw InvalidInput(where + ".dry_mass_kg", "give at most one of dry_mass_kg and propellant_kg");
   if (sc.contains("dry_mass_kg")) {
-    const double dry = number_at(sc, "dry_mass_kg", where);
+    const double dry = json_number(sc.at("dry_mass_kg"), where + ".dry_mass_kg");
     if (!(dry >= 0.0 && dry < mass)) throw InvalidInput(where + ".dry_mass_kg", "must be in [0, mass_kg)");
     nd["dry_mass"] = dry / mass;
   } else if (sc.contains("propellant_kg")) {
-    const double prop = number_at(sc, "propellant_kg", where);
+    const double prop = json_number(sc.at("propellant_kg"), where + ".propellant_kg");
     if (!(prop > 0.0 && prop <= mass)) throw InvalidInput(where + ".propellant_kg", "must be in (0, mass_kg]");
     nd["dry_mass"] = (mass - prop) / mass;
   }
