@@ -1,5 +1,6 @@
 // apps/cmd_simulate.cpp: orbmaint simulate, one LEO maintenance trajectory.
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -12,30 +13,6 @@
 namespace orbmaint::cli {
 
 namespace {
-
-json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
-// The mission fields (propellant limit, horizons, settled band), only for the runs that asked for
-// them: a run without those options prints exactly what it always printed.
-void add_mission_json(json& out, const leo::Result& r, const io::RunSpec& spec) {
-  const leo::Options& o = spec.options;
-  const bool dry = spec.problem.dry_mass > 0.0;
-  if (dry || r.status == leo::Status::propellant_exhausted) out["exhausted_orbit"] = number_or_null(r.exhausted_orbit);
-  if (!o.horizons.empty()) {
-    json hs = json::array();
-    for (const leo::HorizonResult& h : r.horizons)
-      hs.push_back({{"orbits", h.orbits}, {"actband", h.actband}, {"r_min", h.r_min}, {"r_max", h.r_max},
-                    {"fuel", h.fuel}, {"burns", h.burns}, {"slides", h.slides}, {"status", leo::to_string(h.status)}});
-    out["horizons"] = hs;
-  }
-  if (o.settle_window > 0.0 || o.until_settled) {
-    out["settled"] = r.settled;
-    out["settle_orbit"] = number_or_null(r.settle_orbit);
-    out["settled_actband"] = number_or_null(r.settled_actband);
-    out["fuel_per_orbit"] = number_or_null(r.fuel_per_orbit);
-  }
-  if (dry) out["lifetime_orbits"] = number_or_null(r.lifetime_orbits);
-}
 
 std::string mission_text(const leo::Result& r, const io::RunSpec& spec) {
   const leo::Options& o = spec.options;
@@ -84,9 +61,7 @@ int run_simulate(const std::string& config, const std::string& legacy, const jso
   const leo::Result& r = run.result;
   const json& physical = run.physical;
   if (as_json) {
-    json out = io::result_to_json(r, spec.inputs, spec.resolved);
-    for (const auto& [k, v] : physical.items()) out[k] = v;
-    add_mission_json(out, r, spec);
+    json out = leo::simulate_json(run);
     if (!series.empty()) out["series"] = series;
     if (!arcs.empty()) out["arcs"] = arcs;
     std::cout << out.dump(2) << "\n";

@@ -152,8 +152,7 @@ py::dict simulate(const py::dict& settings, const std::string& config, const std
     t0 = monotonic_seconds();
     run = leo::run_simulation(q);
     t1 = monotonic_seconds();
-    out = io::result_to_json(run.result, run.spec.inputs, run.spec.resolved);
-    for (const auto& [k, v] : run.physical.items()) out[k] = v;  // as `orbmaint simulate --json`
+    out = leo::simulate_json(run);
   }
   const leo::Result& r = run.result;
   py::dict d;
@@ -363,7 +362,7 @@ std::vector<double> time_simulate(const py::dict& settings, int repeats) {
   for (int i = 0; i < repeats; ++i) {
     const double t0 = thread_cpu_seconds();
     const leo::SimulateRun run = leo::run_simulation(q);
-    const json out = io::result_to_json(run.result, run.spec.inputs, run.spec.resolved);
+    const json out = leo::simulate_json(run);
     t.push_back(thread_cpu_seconds() - t0);
   }
   return t;

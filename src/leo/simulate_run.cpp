@@ -51,6 +51,31 @@ nlohmann::json physical_units(const SimulateRun& run) {
           {"thrust_time_orbits", r.thrust_time / (2.0 * std::numbers::pi)}};
 }
 
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+// The mission fields (propellant limit, horizons, settled band), only for the runs that asked for
+// them: a run without those options prints exactly what it always printed.
+void add_mission_json(nlohmann::json& out, const Result& r, const io::RunSpec& spec) {
+  const Options& o = spec.options;
+  const bool dry = spec.problem.dry_mass > 0.0;
+  if (dry || r.status == Status::propellant_exhausted) out["exhausted_orbit"] = number_or_null(r.exhausted_orbit);
+  if (!o.horizons.empty()) {
+    nlohmann::json hs = nlohmann::json::array();
+    for (const HorizonResult& h : r.horizons)
+      hs.push_back({{"orbits", h.orbits}, {"actband", h.actband}, {"r_min", h.r_min}, {"r_max", h.r_max},
+                    {"fuel", h.fuel}, {"burns", h.burns}, {"slides", h.slides}, {"status", to_string(h.status)}});
+    out["horizons"] = hs;
+  }
+  if (o.settle_window > 0.0 || o.until_settled) {
+    out["settled"] = r.settled;
+    out["settle_orbit"] = number_or_null(r.settle_orbit);
+    out["settled_actband"] = number_or_null(r.settled_actband);
+    out["fuel_per_orbit"] = number_or_null(r.fuel_per_orbit);
+  }
+  if (dry) out["lifetime_orbits"] = number_or_null(r.lifetime_orbits);
+}
+
+
 }  // namespace
 
 SimulateRun run_simulation(const SimulateRequest& q) {
@@ -70,6 +95,13 @@ SimulateRun run_simulation(const SimulateRequest& q) {
   if (!q.arcs_csv.empty()) outputs->write(n_out++, io::arcs_csv(run.result));
   if (outputs) outputs->commit();
   return run;
+}
+
+nlohmann::json simulate_json(const SimulateRun& run) {
+  nlohmann::json out = io::result_to_json(run.result, run.spec.inputs, run.spec.resolved);
+  for (const auto& [k, v] : run.physical.items()) out[k] = v;
+  add_mission_json(out, run.result, run.spec);
+  return out;
 }
 
 }  // namespace orbmaint::leo

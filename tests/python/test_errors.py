@@ -127,7 +127,6 @@ def test_lookup_bad_input(small_catalogue, tmp_path):
     table = orbmaint.Lookup(small_catalogue)
     for query, flags in [({"label": "999", "band": 0.005}, ["--label", "999", "--band", "0.005"]),
                          ({"label": "111", "band": -1.0}, ["--label", "111", "--band", "-1"]),
-                         ({"label": "111", "band": float("nan")}, ["--label", "111", "--band", "nan"]),
                          ({"td": 1e6, "bbar": 30000.0, "pbar": 1.0, "band": 0.005},
                           ["--td", "1e6", "--bbar", "30000", "--pbar", "1", "--band", "0.005"]),
                          ({"td": -1.0, "bbar": 30000.0, "pbar": 1.0, "band": 0.005},
@@ -135,6 +134,11 @@ def test_lookup_bad_input(small_catalogue, tmp_path):
         with pytest.raises(ValueError) as e:
             table.solve(**query)
         assert message(e) == cli_bad_input("lookup", "--catalogue", small_catalogue, *flags)
+    # The command line refuses "nan" as a flag that is not a number; a float NaN gets the message of
+    # any band that is not finite and > 0, the one for -1 above.
+    with pytest.raises(ValueError) as e:
+        table.solve(label="111", band=float("nan"))
+    assert message(e) == cli_bad_input("lookup", "--catalogue", small_catalogue, "--label", "111", "--band", "-1")
     with pytest.raises(ValueError, match=r"^lookup: give exactly one of label, td/bbar/pbar, spacecraft$"):
         table.solve(label="111", td=75.0, band=0.005)
     with pytest.raises(ValueError, match=r"^lookup: give exactly one of label, td/bbar/pbar, spacecraft$"):

@@ -1,8 +1,8 @@
 // src/leo/simulate_run.hpp: one `orbmaint simulate` run, from its layers to its result.
 //
-// The layers (legacy file < run file < the call's settings), the series' print interval and the
-// CSV outputs are handled here for the command line and the Python module alike; each front end
-// reports the result in its own way (apps/cmd_simulate.cpp prints it).
+// The layers (legacy file < run file < the call's settings), the series' print interval, the CSV
+// outputs and the JSON object of the result are handled here for the command line and the Python
+// module alike (apps/cmd_simulate.cpp also prints the result as text).
 #pragma once
 
 #include <string>
@@ -40,5 +40,10 @@ SimulateRun simulate_spec(const SimulateRequest& q);
 // simulate_spec, then the outputs checked (output_file.hpp), the trajectory, its physical units
 // and the CSV files written together.
 SimulateRun run_simulation(const SimulateRequest& q);
+
+// The object `orbmaint simulate --json` prints, without the names of the CSV files: the result
+// (io::result_to_json), its physical units, and the mission fields (propellant, horizons, settled
+// band) of a run that asked for them.
+nlohmann::json simulate_json(const SimulateRun& run);
 
 }  // namespace orbmaint::leo
