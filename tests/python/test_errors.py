@@ -100,18 +100,18 @@ def test_catalogue_existing_output(small_catalogue, tmp_path):
     assert os.path.getmtime(small_catalogue) == before
 
 
-def test_catalogue_runtime_failure(tmp_path):
-    """An output that is a directory: the rename fails after the work (exit 1 on the command line)."""
+def test_catalogue_output_is_a_directory(tmp_path):
+    """An output that is a directory is refused before any work (the shared output writer's check),
+    with the command line's message, and nothing is left behind."""
     small = os.path.join(DATA, "small-catalogue.json")
     target = tmp_path / "a-directory"
     target.mkdir()
-    rc, out, err = cli("catalogue", "--config", small, "--out", target, "--force", "--quiet")
-    assert rc == 1 and err.startswith("orbmaint: error: ")
-    left_by_cli = sorted(os.listdir(tmp_path))  # the checkpoint stays, to resume from
-    with pytest.raises(RuntimeError) as e:
+    expected = cli_bad_input("catalogue", "--config", small, "--out", target, "--force", "--quiet")
+    assert "is a directory" in expected
+    with pytest.raises(ValueError) as e:
         orbmaint.catalogue(small, target, force=True, progress=False)
-    assert message(e) == err[len("orbmaint: error: "):-1]
-    assert sorted(os.listdir(tmp_path)) == left_by_cli and os.listdir(target) == []
+    assert message(e) == expected
+    assert sorted(os.listdir(tmp_path)) == ["a-directory"] and os.listdir(target) == []
 
 
 def test_lookup_bad_input(small_catalogue, tmp_path):
@@ -127,7 +127,6 @@ def test_lookup_bad_input(small_catalogue, tmp_path):
     table = orbmaint.Lookup(small_catalogue)
     for query, flags in [({"label": "999", "band": 0.005}, ["--label", "999", "--band", "0.005"]),
                          ({"label": "111", "band": -1.0}, ["--label", "111", "--band", "-1"]),
-                         ({"label": "111", "band": float("nan")}, ["--label", "111", "--band", "nan"]),
                          ({"td": 1e6, "bbar": 30000.0, "pbar": 1.0, "band": 0.005},
                           ["--td", "1e6", "--bbar", "30000", "--pbar", "1", "--band", "0.005"]),
                          ({"td": -1.0, "bbar": 30000.0, "pbar": 1.0, "band": 0.005},
@@ -135,6 +134,11 @@ def test_lookup_bad_input(small_catalogue, tmp_path):
         with pytest.raises(ValueError) as e:
             table.solve(**query)
         assert message(e) == cli_bad_input("lookup", "--catalogue", small_catalogue, *flags)
+    # The command line refuses "nan" as a flag that is not a number; a float NaN gets the message of
+    # any band that is not finite and > 0, the one for -1 above.
+    with pytest.raises(ValueError) as e:
+        table.solve(label="111", band=float("nan"))
+    assert message(e) == cli_bad_input("lookup", "--catalogue", small_catalogue, "--label", "111", "--band", "-1")
     with pytest.raises(ValueError, match=r"^lookup: give exactly one of label, td/bbar/pbar, spacecraft$"):
         table.solve(label="111", td=75.0, band=0.005)
     with pytest.raises(ValueError, match=r"^lookup: give exactly one of label, td/bbar/pbar, spacecraft$"):
@@ -163,6 +167,8 @@ def test_geo_bad_input_writes_nothing(tmp_path):
         assert os.listdir(out.parent) == []
     existing = tmp_path / "existing.h5"
     existing.write_text("")
-    with pytest.raises(ValueError, match=r"^out: '.*existing.h5' exists: use force=True to replace it$"):
-        orbmaint.geo(os.path.join(CONFIGS, "chouw-2013-run-a.json"), existing)
+    config = os.path.join(CONFIGS, "chouw-2013-run-a.json")
+    with pytest.raises(ValueError) as e:
+        orbmaint.geo(config, existing)
+    assert message(e) == cli_bad_input("geo", "--config", config, "--out", existing)
     assert existing.read_text() == ""
