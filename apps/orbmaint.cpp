@@ -84,6 +84,30 @@ json parse_horizons(const std::string& text) {
   return out;
 }
 
+// CLI11's messages for the two commonest slips, a misspelled command and a misspelled flag, name
+// neither what was typed nor what is allowed: say both.
+std::string parse_error_line(CLI::App& app, int argc, char** argv, const CLI::ParseError& e) {
+  if (argc < 2 || std::string(argv[1]).rfind("-", 0) == 0) return e.what();
+  const std::string first = argv[1];
+  std::string commands;
+  CLI::App* sub = nullptr;
+  for (CLI::App* s : app.get_subcommands([](const CLI::App*) { return true; })) {
+    commands += (commands.empty() ? "" : ", ") + s->get_name();
+    if (s->get_name() == first) sub = s;
+  }
+  if (!sub) return "'" + first + "' is not a command (allowed: " + commands + "; see orbmaint --help)";
+  if (dynamic_cast<const CLI::ExtrasError*>(&e)) {
+    for (int i = 2; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (a.rfind("--", 0) != 0) continue;
+      const std::string name = a.substr(0, a.find('='));
+      if (!sub->get_option_no_throw(name))
+        return name + ": unknown option of orbmaint " + first + " (see orbmaint " + first + " --help)";
+    }
+  }
+  return e.what();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -210,7 +234,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::Success& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "orbmaint: " << e.what() << "\n";
+    std::cerr << "orbmaint: " << parse_error_line(app, argc, argv, e) << "\n";
     return 2;
   }
 

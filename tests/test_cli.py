@@ -107,7 +107,13 @@ for text in ["nan", "inf", "abc", "", "0x10", "1e5x"]:
 bad_input(["simulate", "--td", "1e400"], "orbmaint: --td: '1e400' is out of range (numbers must be finite, |x| < 1.8e308)")
 bad_input(["simulate", "--max-steps", "1e13"], "orbmaint: flag.max_steps: must be a whole number in [1, 1e12]")
 bad_input(["simulate", "--rb-km", "-1"], "orbmaint: flag.rb_km: must be > 0")
-bad_input(["simulate", "--frobnicate", "3"], "orbmaint: The following arguments were not expected: 3 --frobnicate")
+bad_input(["simulate", "--frobnicate", "3"], "orbmaint: --frobnicate: unknown option of orbmaint simulate (see orbmaint simulate --help)")
+bad_input(["simualte", "--td", "75"],
+          "orbmaint: 'simualte' is not a command (allowed: simulate, catalogue, lookup, geo; see orbmaint --help)")
+bad_input(["simulate", "--law", "legacy", "--dry-mass", "0.5"],
+          "orbmaint: dry_mass: needs the sliding law (the legacy law has no propellant limit)")
+bad_input(["simulate", "--law", "legacy", "--horizons", "10"], "orbmaint: horizons: need the sliding law")
+bad_input(["simulate", "--law", "legacy", "--until-settled"], "orbmaint: until_settled: settle detection needs the sliding law")
 bad_input(["simulate", "--law", "smart"], "orbmaint: flag.law: must be sliding or legacy, not 'smart'")
 bad_input(["simulate", "--integrator", "euler"], "orbmaint: flag.integrator: must be dopri5, rk4, taylor, cvode or cvode-bdf, not 'euler'")
 bad_input(["simulate", "--config", f"{SRC}/tests/data/nonexistent.json"],

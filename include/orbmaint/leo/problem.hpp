@@ -158,6 +158,14 @@ inline void validate(const Problem& p, const Options& o) {
             "horizons", "must be increasing numbers of orbits in (0, orbits]");
   require(finite(o.settle_window) && o.settle_window >= 0.0 && o.settle_window <= p.orbits, "settle_window",
           "must be a number of orbits in [0, orbits] (0 = no settle detection)");
+  // The 1994 program has no propellant limit, horizons or settle detection: refuse them rather than
+  // run without them.
+  if (o.law == Law::legacy) {
+    require(p.dry_mass == 0.0, "dry_mass", "needs the sliding law (the legacy law has no propellant limit)");
+    require(o.horizons.empty(), "horizons", "need the sliding law");
+    require(o.settle_window == 0.0 && !o.until_settled, "until_settled",
+            "settle detection needs the sliding law");
+  }
 }
 
 // The cut-off energy that goes with an allowed decay dr on the ordered-band line: the energy of the
