@@ -23,9 +23,13 @@ int run_catalogue(const std::string& config, const orbmaint::leo::BuildOptions& 
   const json& status = out["status"];
   std::printf("orbmaint catalogue: %zu configurations x %zu bands = %zu points in %.2f s -> %s\n", spec.n_config(),
               spec.n_band(), out["points"].get<std::size_t>(), out["seconds"].get<double>(), opt.out.c_str());
-  std::printf("  status: %ld ok, %ld ill_conditioned, %ld budget_exhausted, %ld decayed\n", status["ok"].get<long>(),
+  std::printf("  status: %ld ok, %ld ill_conditioned, %ld budget_exhausted, %ld decayed", status["ok"].get<long>(),
               status["ill_conditioned"].get<long>(), status["budget_exhausted"].get<long>(),
               status["decayed"].get<long>());
+  // Only where it occurs, so the summary of a catalogue without it reads as before.
+  if (status["propellant_exhausted"].get<long>() > 0)
+    std::printf(", %ld propellant_exhausted", status["propellant_exhausted"].get<long>());
+  std::printf("\n");
   if (spec.error_estimate)
     std::printf("  largest err_est among ok points: %.2e (relative ACTBAND)\n", out["max_err_est_ok"].get<double>());
   return 0;

@@ -89,6 +89,16 @@ void File::add_dimension(const std::string& name, std::size_t n) {
   check(H5DSset_scale(ds.get(), name.c_str()), "making " + name + " a dimension scale");
 }
 
+void File::add_dimension(const std::string& name, const std::vector<double>& values, const std::string& units,
+                         const std::string& long_name) {
+  dims_.emplace_back(name, values.size());
+  Handle ds = make_dataset(name, H5T_IEEE_F64LE, {name});
+  check(H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), "writing " + name);
+  check(H5DSset_scale(ds.get(), name.c_str()), "making " + name + " a dimension scale");
+  set_attribute(name, "units", units);
+  set_attribute(name, "long_name", long_name);
+}
+
 void File::write_numeric(const std::string& name, const void* data, hid_t file_type, hid_t mem_type,
                          const std::vector<std::string>& dims, const std::string& units, const std::string& long_name) {
   Handle ds = make_dataset(name, file_type, dims);

@@ -49,6 +49,9 @@ class File {
 
   // A dimension: a 1-D int32 dataset 0..n-1 that is a dimension scale named `name`.
   void add_dimension(const std::string& name, std::size_t n);
+  // A dimension whose scale holds its coordinate values (float64, with units and long_name).
+  void add_dimension(const std::string& name, const std::vector<double>& values, const std::string& units,
+                     const std::string& long_name);
   // Variables along dimensions (names of earlier add_dimension calls).
   void write(const std::string& name, const std::vector<double>& data, const std::vector<std::string>& dims,
              const std::string& units, const std::string& long_name);

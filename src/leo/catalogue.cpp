@@ -1,6 +1,7 @@
 // src/leo/catalogue.cpp: see catalogue.hpp.
 #include "leo/catalogue.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -41,6 +42,61 @@ std::string label_of(std::size_t i, std::size_t j, std::size_t k, bool digits) {
   return std::to_string(i + 1) + "." + std::to_string(j + 1) + "." + std::to_string(k + 1);
 }
 
+std::string number_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// The mission keys: horizons (orbits, increasing, in (0, orbits]; `orbits` defaults to the last),
+// settle_window (orbits, in [0, orbits]), until_settled (true/false), dry_mass (m_b, in [0, m0)).
+void read_mission_settings(const json& j, const std::string& where, CatalogueSpec& s) {
+  const bool any = j.contains("horizons") || j.contains("settle_window") || j.contains("until_settled") ||
+                   j.contains("dry_mass");
+  if (any && s.options.law != Law::sliding)
+    throw InvalidInput(where + ".law", "must be sliding for horizons, settle_window, until_settled or dry_mass");
+  if (j.contains("horizons")) {
+    const json& h = j["horizons"];
+    const std::string at = where + ".horizons";
+    if (!h.is_array() || h.empty() || h.size() > 1000)
+      throw InvalidInput(at, "must be a list of 1 to 1000 increasing numbers of orbits");
+    for (std::size_t i = 0; i < h.size(); ++i) {
+      const double v = json_number(h[i], at + "[" + std::to_string(i) + "]");
+      if (!(std::isfinite(v) && v > 0.0 && (i == 0 || v > s.options.horizons.back())))
+        throw InvalidInput(at + "[" + std::to_string(i) + "]", "must be a number of orbits > 0 and above the one before");
+      s.options.horizons.push_back(v);
+    }
+    if (!j.contains("orbits")) s.base.orbits = s.options.horizons.back();
+    if (!(s.options.horizons.back() <= s.base.orbits))
+      throw InvalidInput(at, "must not go beyond orbits (" + number_text(s.base.orbits) + ")");
+  }
+  if (j.contains("settle_window")) {
+    const double w = json_number(j["settle_window"], where + ".settle_window");
+    if (!(std::isfinite(w) && w >= 0.0 && w <= s.base.orbits))
+      throw InvalidInput(where + ".settle_window", "must be a number of orbits in [0, orbits] (0 = no settle detection)");
+    s.options.settle_window = w;
+  }
+  if (j.contains("until_settled")) s.options.until_settled = io::json_boolean(j["until_settled"], where + ".until_settled");
+  if (j.contains("dry_mass")) {
+    const double d = json_number(j["dry_mass"], where + ".dry_mass");
+    if (!(std::isfinite(d) && d >= 0.0 && d < s.base.m0))
+      throw InvalidInput(where + ".dry_mass", "must be a finite mass with 0 <= dry_mass < m0 (0 = no dry mass)");
+    s.base.dry_mass = d;
+  }
+}
+
+PointStatus point_status(Status s) {
+  switch (s) {
+    case Status::budget_exhausted: return kBudgetExhausted;
+    case Status::decayed: return kDecayed;
+    case Status::propellant_exhausted: return kPropellantExhausted;
+    case Status::ok: break;
+  }
+  return kOk;
+}
+
+double relative(double a, double b) { return std::fabs(a - b) / std::fmax(std::fabs(b), 1e-300); }
+
 }  // namespace
 
 Problem CatalogueSpec::problem(std::size_t config, std::size_t band) const {
@@ -55,7 +111,7 @@ Problem CatalogueSpec::problem(std::size_t config, std::size_t band) const {
 
 CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
   std::set<std::string> allowed = {"name",   "description", "grid",  "bands", "rb_km", "trust", "bbar_per_b_kg_m2",
-                                   "pbar_times_isp_s"};
+                                   "pbar_times_isp_s", "horizons", "settle_window", "until_settled", "dry_mass"};
   for (const auto* group : {&io::kRunSettingNumbers, &io::kRunSettingIntegers, &io::kRunSettingChoices})
     allowed.insert(group->begin(), group->end());
   io::check_keys(j, where, allowed);
@@ -65,6 +121,7 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
   for (const char* k : {"name", "description"})
     if (j.contains(k)) r[k] = io::json_string(j[k], where + "." + k);
   io::read_run_settings(j, where, s.base, s.options);
+  read_mission_settings(j, where, s);
   if (j.contains("rb_km")) s.rb_km = io::json_positive(j["rb_km"], where + ".rb_km");
   double bbar_per_b = kBbarPerB, pbar_isp = kPbarTimesIsp;
   if (j.contains("bbar_per_b_kg_m2")) bbar_per_b = io::json_positive(j["bbar_per_b_kg_m2"], where + ".bbar_per_b_kg_m2");
@@ -85,6 +142,11 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
   r["max_events"] = s.options.max_events;
   r["law"] = to_string(s.options.law);
   r["integrator"] = to_string(s.options.integrator);
+  // Mission keys only when given, so a catalogue without them keeps its config_json (and file) as before.
+  if (!s.options.horizons.empty()) r["horizons"] = s.options.horizons;
+  if (j.contains("settle_window")) r["settle_window"] = s.options.settle_window;
+  if (j.contains("until_settled")) r["until_settled"] = s.options.until_settled;
+  if (j.contains("dry_mass")) r["dry_mass"] = s.base.dry_mass;
   if (j.contains("trust")) {
     const json& t = j["trust"];
     io::check_keys(t, where + ".trust", {"error_estimate", "conditioning"});
@@ -175,23 +237,47 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
   return s;
 }
 
-PointRecord compute_point(const CatalogueSpec& spec, std::size_t config, std::size_t band) {
+PointValues compute_values(const CatalogueSpec& spec, std::size_t config, std::size_t band) {
   const Problem p = spec.problem(config, band);
+  const RecordLayout layout = spec.layout();
+  const std::size_t nh = layout.horizons;
   const Result r = run_trajectory(p, spec.options);
-  PointRecord rec{};
-  rec[kActband] = r.actband;
-  rec[kRmin] = r.r_min;
-  rec[kRmax] = r.r_max;
-  rec[kFuel] = r.fuel;
-  rec[kFktFuel] = r.fkt_fuel;
-  rec[kBurns] = static_cast<double>(r.burns);
-  rec[kSlides] = static_cast<double>(r.slides);
-  rec[kThrustTime] = r.thrust_time;
-  rec[kErrEst] = std::nan("");
-  std::int32_t status = r.status == Status::budget_exhausted ? kBudgetExhausted
-                        : r.status == Status::decayed        ? kDecayed
-                                                             : kOk;
-  auto relative = [](double a, double b) { return std::fabs(a - b) / std::fmax(std::fabs(b), 1e-300); };
+  PointValues v(layout.width(), 0.0);
+  // Block 0: the whole run, as a catalogue without horizons has always stored it.
+  double* q = v.data();
+  q[kActband] = r.actband;
+  q[kRmin] = r.r_min;
+  q[kRmax] = r.r_max;
+  q[kFuel] = r.fuel;
+  q[kFktFuel] = r.fkt_fuel;
+  q[kBurns] = static_cast<double>(r.burns);
+  q[kSlides] = static_cast<double>(r.slides);
+  q[kThrustTime] = r.thrust_time;
+  q[kErrEst] = std::nan("");
+  q[kStatus] = point_status(r.status);
+  // Blocks 1..nh: the same run over [0, h]. The forced-Keplerian fuel grows linearly in time.
+  for (std::size_t h = 0; h < nh; ++h) {
+    const HorizonResult& hr = r.horizons[h];
+    double* b = v.data() + layout.horizon_offset(h);
+    b[kActband] = hr.actband;
+    b[kRmin] = hr.r_min;
+    b[kRmax] = hr.r_max;
+    b[kFuel] = hr.fuel;
+    b[kFktFuel] = r.t_end > 0.0 ? r.fkt_fuel * std::fmin(kTwoPi * hr.orbits, r.t_end) / r.t_end : 0.0;
+    b[kBurns] = static_cast<double>(hr.burns);
+    b[kSlides] = static_cast<double>(hr.slides);
+    b[kThrustTime] = r.thrust_time;
+    b[kErrEst] = std::nan("");
+    b[kStatus] = point_status(hr.status);
+  }
+  if (layout.mission) {
+    double* m = v.data() + layout.mission_offset();
+    m[kSettleOrbit] = r.settle_orbit;
+    m[kSettledActband] = r.settled_actband;
+    m[kFuelPerOrbit] = r.fuel_per_orbit;
+    m[kExhaustedOrbit] = r.exhausted_orbit;
+  }
+  // The trust figures, for the whole run and for every horizon (the extra runs give all of them).
   if (spec.error_estimate) {
     // The same run with a 100x tighter tolerance, or 4x the fixed steps (RK4 error / 256, legacy / 4).
     Options tight = spec.options;
@@ -199,23 +285,47 @@ PointRecord compute_point(const CatalogueSpec& spec, std::size_t config, std::si
     tight.steps_per_orbit = std::fmin(spec.options.steps_per_orbit * 4.0, 1e7);
     tight.max_steps *= 4;
     const Result t = run_trajectory(p, tight);
-    rec[kErrEst] = r.actband == 0.0 ? std::fabs(t.actband) : relative(r.actband, t.actband);
+    const auto err = [&](double a, double ref) { return a == 0.0 ? std::fabs(ref) : relative(a, ref); };
+    q[kErrEst] = err(r.actband, t.actband);
+    for (std::size_t h = 0; h < nh; ++h)
+      v[layout.horizon_offset(h) + kErrEst] = err(r.horizons[h].actband, t.horizons[h].actband);
   }
-  if (status == kOk && spec.conditioning) {
-    Problem q = p;
-    q.r_perturbation = 1e-12;
-    const Result c = run_trajectory(q, spec.options);
-    if (relative(c.actband, r.actband) > 1e-6 || c.status != r.status) status = kIllConditioned;
+  if (spec.conditioning) {
+    const bool any_ok = q[kStatus] == static_cast<double>(kOk) || std::any_of(r.horizons.begin(), r.horizons.end(), [](const HorizonResult& h) {
+                          return h.status == Status::ok;
+                        });
+    if (any_ok) {
+      Problem pert = p;
+      pert.r_perturbation = 1e-12;
+      const Result c = run_trajectory(pert, spec.options);
+      if (q[kStatus] == static_cast<double>(kOk) && (relative(c.actband, r.actband) > 1e-6 || c.status != r.status))
+        q[kStatus] = kIllConditioned;
+      for (std::size_t h = 0; h < nh; ++h) {
+        double& st = v[layout.horizon_offset(h) + kStatus];
+        if (st == static_cast<double>(kOk) && (relative(c.horizons[h].actband, r.horizons[h].actband) > 1e-6 ||
+                          c.horizons[h].status != r.horizons[h].status))
+          st = kIllConditioned;
+      }
+    }
   }
-  rec[kStatus] = status;
+  return v;
+}
+
+PointRecord compute_point(const CatalogueSpec& spec, std::size_t config, std::size_t band) {
+  const PointValues v = compute_values(spec, config, band);
+  PointRecord rec{};
+  std::copy(v.begin(), v.begin() + kPointFields, rec.begin());
   return rec;
 }
 
-std::string encode_catalogue(const CatalogueSpec& spec, const std::vector<PointRecord>& results) {
+std::string encode_catalogue(const CatalogueSpec& spec, const std::vector<PointValues>& results) {
   h5::File f = h5::File::create_in_memory();
-  const std::size_t nc = spec.n_config(), nb = spec.n_band();
+  const std::size_t nc = spec.n_config(), nb = spec.n_band(), n = nc * nb;
+  const RecordLayout layout = spec.layout();
+  const std::size_t nh = layout.horizons;
   f.add_dimension("config", nc);
   f.add_dimension("band", nb);
+  if (nh > 0) f.add_dimension("horizon", spec.horizons(), "orbits", "end of the run's part [0, horizon] the values are over");
   f.write("td", spec.td, {"config"}, "1", "thrust capability over initial drag T/D");
   f.write("bbar", spec.bbar, {"config"}, "1", "ballistic coefficient B/(rho_b r_b)");
   f.write("pbar", spec.pbar, {"config"}, "1", "mass-flow parameter V_b/(g0 Isp)");
@@ -240,19 +350,59 @@ std::string encode_catalogue(const CatalogueSpec& spec, const std::vector<PointR
       {kErrEst, "1", "estimated relative ACTBAND error (difference from a 100x tighter run)"},
   };
   const std::string coords = "td bbar pbar label band_km dr eth";
+  // Without horizons: [config, band] from the whole run. With them: [config, band, horizon], each
+  // horizon from its own block, except thrust_time (the whole run's, [config, band]).
+  const auto value = [&](std::size_t i, std::size_t h, std::size_t field) {
+    return results[i][(nh > 0 ? layout.horizon_offset(h) : 0) + field];
+  };
+  const std::vector<std::string> point_dims = {"config", "band"};
+  const std::vector<std::string> dims = nh > 0 ? std::vector<std::string>{"config", "band", "horizon"} : point_dims;
+  const std::size_t per_point = nh > 0 ? nh : 1;
   for (const Var& v : vars) {
-    std::vector<double> data(nc * nb);
-    for (std::size_t i = 0; i < data.size(); ++i) data[i] = results[i][v.field];
+    const bool along_horizons = nh > 0 && v.field != kThrustTime;
+    std::vector<double> data;
+    data.reserve(n * per_point);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t h = 0; h < (along_horizons ? nh : 1); ++h)
+        data.push_back(along_horizons ? value(i, h, v.field) : results[i][v.field]);
     const std::string name = kPointFieldNames[v.field];
-    f.write(name, data, {"config", "band"}, v.units, v.long_name);
+    f.write(name, data, along_horizons ? dims : point_dims, v.units,
+            nh > 0 && v.field == kThrustTime ? "total thrusting time over the whole run" : v.long_name);
     f.set_attribute(name, "coordinates", coords);
   }
-  std::vector<std::int32_t> status(nc * nb);
-  for (std::size_t i = 0; i < status.size(); ++i) status[i] = static_cast<std::int32_t>(results[i][kStatus]);
-  f.write("status", status, {"config", "band"}, "1", "point status");
-  f.set_attribute("status", "flag_values", std::vector<std::int32_t>{kOk, kIllConditioned, kBudgetExhausted, kDecayed});
-  f.set_attribute("status", "flag_meanings", kPointStatusNames);
+  std::vector<std::int32_t> status;
+  status.reserve(n * per_point);
+  bool exhausted = false;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t h = 0; h < per_point; ++h) {
+      status.push_back(static_cast<std::int32_t>(value(i, h, kStatus)));
+      exhausted = exhausted || status.back() == kPropellantExhausted;
+    }
+  f.write("status", status, dims, "1", "point status");
+  // The fifth flag only where it can occur, so a catalogue without it keeps its attributes as before.
+  if (nh > 0 || layout.mission || exhausted) {
+    f.set_attribute("status", "flag_values",
+                    std::vector<std::int32_t>{kOk, kIllConditioned, kBudgetExhausted, kDecayed, kPropellantExhausted});
+    f.set_attribute("status", "flag_meanings", kMissionStatusNames);
+  } else {
+    f.set_attribute("status", "flag_values", std::vector<std::int32_t>{kOk, kIllConditioned, kBudgetExhausted, kDecayed});
+    f.set_attribute("status", "flag_meanings", kPointStatusNames);
+  }
   f.set_attribute("status", "coordinates", coords);
+  if (layout.mission) {
+    const char* const units[kMissionFields] = {"orbits", "r_b", "m_b", "orbits"};
+    const char* const long_names[kMissionFields] = {
+        "last orbit at which the band envelope grew (NaN without settle detection)",
+        "ACTBAND once settled (NaN where not settled)",
+        "fuel per orbit over the settled part (NaN where not settled)",
+        "orbit at which the propellant ran out (NaN where it did not)"};
+    for (std::size_t k = 0; k < kMissionFields; ++k) {
+      std::vector<double> data(n);
+      for (std::size_t i = 0; i < n; ++i) data[i] = results[i][layout.mission_offset() + k];
+      f.write(kMissionFieldNames[k], data, point_dims, units[k], long_names[k]);
+      f.set_attribute(kMissionFieldNames[k], "coordinates", coords);
+    }
+  }
   f.set_attribute("/", "alpha_deg", spec.base.sc.alpha_deg);
   f.set_attribute("/", "beta_bar", spec.base.sc.beta_bar);
   f.set_attribute("/", "orbits", spec.base.orbits);
@@ -268,10 +418,24 @@ std::string encode_catalogue(const CatalogueSpec& spec, const std::vector<PointR
 
 bool plausible_point(const PointRecord& q) {
   const auto whole = [](double v) { return std::isfinite(v) && v >= 0.0 && v == std::floor(v) && v < 2e9; };
-  if (!whole(q[kStatus]) || q[kStatus] > static_cast<double>(kDecayed) || !whole(q[kBurns]) || !whole(q[kSlides])) return false;
+  if (!whole(q[kStatus]) || q[kStatus] > static_cast<double>(kPropellantExhausted) || !whole(q[kBurns]) || !whole(q[kSlides])) return false;
   for (PointField f : {kActband, kRmin, kRmax, kFuel, kFktFuel, kThrustTime})
     if (!std::isfinite(q[f])) return false;
   return !std::isinf(q[kErrEst]);  // NaN when no error estimate was asked for
+}
+
+bool plausible_values(const RecordLayout& layout, const PointValues& v) {
+  if (v.size() != layout.width()) return false;
+  for (std::size_t h = 0; h <= layout.horizons; ++h) {
+    PointRecord q;
+    const std::size_t at = h == 0 ? 0 : layout.horizon_offset(h - 1);
+    std::copy(v.begin() + static_cast<long>(at), v.begin() + static_cast<long>(at + kPointFields), q.begin());
+    if (!plausible_point(q)) return false;
+  }
+  if (layout.mission)
+    for (std::size_t k = 0; k < kMissionFields; ++k)
+      if (std::isinf(v[layout.mission_offset() + k])) return false;  // NaN where there is nothing to report
+  return true;
 }
 
 std::vector<PointRecord> build_catalogue(const CatalogueSpec& spec, const BuildOptions& opt) {
@@ -292,21 +456,20 @@ std::vector<PointRecord> build_catalogue(const CatalogueSpec& spec, const BuildO
   const std::size_t n = spec.n_config() * spec.n_band();
   const std::string config_text = spec.resolved.dump();
   const std::uint64_t fp = sweep::fingerprint(config_text + "|" + kVersion);
-  std::vector<PointRecord> results(n);
+  const RecordLayout layout = spec.layout();
+  std::vector<PointValues> results(n, PointValues(layout.width(), 0.0));
   std::vector<char> done(n, 0);
   std::unique_ptr<sweep::CheckpointLog> log;
   try {
-    log = std::make_unique<sweep::CheckpointLog>(checkpoint, fp, n, kPointFields);
+    log = std::make_unique<sweep::CheckpointLog>(checkpoint, fp, n, layout.width());
   } catch (const std::invalid_argument& e) {
     throw InvalidInput("resume", e.what());
   }
   io::sync_directory(io::directory_of(checkpoint));
   // A record that passed its checksum but does not hold a point's values is recomputed, never used.
   for (const sweep::CheckpointLog::Record& r : log->records()) {
-    PointRecord q;
-    std::copy(r.values.begin(), r.values.end(), q.begin());
-    if (!plausible_point(q)) continue;
-    results[r.index] = q;
+    if (!plausible_values(layout, r.values)) continue;
+    results[r.index] = r.values;
     done[r.index] = 1;
   }
   std::size_t n_done = 0;
@@ -316,8 +479,8 @@ std::vector<PointRecord> build_catalogue(const CatalogueSpec& spec, const BuildO
   sweep::Progress progress(n, n_done, !opt.quiet);
   const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
   const std::size_t nb = spec.n_band();
-  const bool complete = sweep::run<kPointFields>(
-      results, done, [&](std::size_t i) { return compute_point(spec, i / nb, i % nb); }, threads, opt.batch,
+  const bool complete = sweep::run_records(
+      results, done, [&](std::size_t i) { return compute_values(spec, i / nb, i % nb); }, threads, opt.batch,
       [&](const std::vector<std::size_t>& finished) {
         log->append(finished, [&](std::size_t i) { return results[i].data(); });
         n_done += finished.size();
@@ -331,7 +494,9 @@ std::vector<PointRecord> build_catalogue(const CatalogueSpec& spec, const BuildO
   log.reset();
   std::remove(checkpoint.c_str());
   io::sync_directory(io::directory_of(checkpoint));
-  return results;
+  std::vector<PointRecord> points(n);
+  for (std::size_t i = 0; i < n; ++i) std::copy(results[i].begin(), results[i].begin() + kPointFields, points[i].begin());
+  return points;
 }
 
 namespace {
@@ -389,7 +554,7 @@ std::vector<double> read_numeric(const h5::File& f, const std::string& name, con
 // line (exit 2) instead of failing inside the library or answering from bad numbers: the run file
 // it was built from, every dataset's type and shape, coordinates equal to what that run file gives,
 // status values that exist, and finite values at every ok point.
-Catalogue Catalogue::load(const std::string& path) {
+Catalogue Catalogue::load(const std::string& path, double horizon_orbits) {
   const auto fail = [&](const std::string& what) -> void { throw InvalidInput("catalogue", "'" + path + "' " + what); };
   if (::access(path.c_str(), R_OK) != 0) throw InvalidInput("catalogue", "cannot read '" + path + "'");
   std::error_code ec;
@@ -415,15 +580,40 @@ Catalogue Catalogue::load(const std::string& path) {
       const std::vector<double> got = read_numeric(f, co.name, {co.want->size()}, false, fail);
       if (got != *co.want) fail(std::string(co.name) + " does not match its config_json (a damaged file?)");
     }
+    // The horizon asked for: an index into the catalogue's horizons (a file without them has one, its orbits).
+    const std::vector<double>& hs = c.spec.horizons();
+    const std::size_t nh = hs.size();
+    if (horizon_orbits != 0.0) {
+      const std::vector<double> have = nh > 0 ? hs : std::vector<double>{c.spec.base.orbits};
+      const auto it = std::find(have.begin(), have.end(), horizon_orbits);
+      if (it == have.end()) {
+        std::string list;
+        for (double h : have) list += (list.empty() ? "" : ", ") + number_text(h);
+        throw InvalidInput("horizon", "must be one of the catalogue's horizons (" + list + " orbits)");
+      }
+      c.horizon = static_cast<std::size_t>(it - have.begin());
+    }
+    if (nh > 0 && read_numeric(f, "horizon", {nh}, false, fail) != hs)
+      fail("horizon does not match its config_json (a damaged file?)");
     c.points.assign(n, PointRecord{});
     for (std::size_t fld = 0; fld < kPointFields; ++fld) {
-      const std::vector<double> data = read_numeric(f, kPointFieldNames[fld], {nc, nb}, fld == kStatus, fail);
-      for (std::size_t i = 0; i < n; ++i) c.points[i][fld] = data[i];
+      const bool along = nh > 0 && fld != kThrustTime;
+      const std::vector<double> data = read_numeric(f, kPointFieldNames[fld], along ? std::vector<std::size_t>{nc, nb, nh}
+                                                                                    : std::vector<std::size_t>{nc, nb},
+                                                    fld == kStatus, fail);
+      for (std::size_t i = 0; i < n; ++i) c.points[i][fld] = along ? data[i * nh + c.horizon] : data[i];
+    }
+    if (c.spec.mission_values()) {
+      c.mission.assign(n, {});
+      for (std::size_t k = 0; k < kMissionFields; ++k) {
+        const std::vector<double> data = read_numeric(f, kMissionFieldNames[k], {nc, nb}, false, fail);
+        for (std::size_t i = 0; i < n; ++i) c.mission[i][k] = data[i];
+      }
     }
     for (std::size_t i = 0; i < n; ++i) {
       const PointRecord& q = c.points[i];
       const std::string at = " at configuration " + c.spec.label[i / nb] + ", band " + std::to_string(i % nb);
-      if (!(q[kStatus] >= static_cast<double>(kOk) && q[kStatus] <= static_cast<double>(kDecayed))) fail("status" + at + " is not 0..3 (" + kPointStatusNames + ")");
+      if (!(q[kStatus] >= static_cast<double>(kOk) && q[kStatus] <= static_cast<double>(kPropellantExhausted))) fail("status" + at + " is not 0..4 (" + kMissionStatusNames + ")");
       if (status_of(q) != kOk) continue;
       for (PointField fld : {kActband, kRmin, kRmax, kFuel, kFktFuel, kBurns, kSlides, kThrustTime})
         if (!std::isfinite(q[fld])) fail(std::string(kPointFieldNames[fld]) + at + " is not finite although its status is ok");

@@ -107,9 +107,10 @@ double wall_seconds();
 // points finished so far in this call, runs on thread 0 only (for a progress display). Returns
 // false if a StopOnSignal recorded a signal (the batch in flight is finished first), true when
 // every point is done.
-template <std::size_t K, class Compute, class AfterBatch, class OnPoint>
-bool run(std::vector<std::array<double, K>>& results, std::vector<char>& done, Compute&& compute, int threads,
-         std::size_t batch_size, AfterBatch&& after_batch, OnPoint&& on_point) {
+// Record: any value type (a fixed array, or a vector whose width is chosen at run time).
+template <class Record, class Compute, class AfterBatch, class OnPoint>
+bool run_records(std::vector<Record>& results, std::vector<char>& done, Compute&& compute, int threads,
+                 std::size_t batch_size, AfterBatch&& after_batch, OnPoint&& on_point) {
   std::vector<std::size_t> todo;
   for (std::size_t i = 0; i < done.size(); ++i)
     if (!done[i]) todo.push_back(i);
@@ -135,6 +136,12 @@ bool run(std::vector<std::array<double, K>>& results, std::vector<char>& done, C
     after_batch(finished);
   }
   return !StopOnSignal::received();
+}
+
+template <std::size_t K, class Compute, class AfterBatch, class OnPoint>
+bool run(std::vector<std::array<double, K>>& results, std::vector<char>& done, Compute&& compute, int threads,
+         std::size_t batch_size, AfterBatch&& after_batch, OnPoint&& on_point) {
+  return run_records(results, done, compute, threads, batch_size, after_batch, on_point);
 }
 
 template <std::size_t K, class Compute, class AfterBatch>
