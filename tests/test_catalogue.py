@@ -124,8 +124,8 @@ def bad(cfg_obj, expected, extra=()):
 
 base = json.load(open(small))
 bad({**base, "orbitz": 5}, "orbmaint: config.orbitz: unknown key (allowed: alpha_deg, bands, bbar_per_b_kg_m2, beta_bar, "
-                          "decay_floor, description, grid, integrator, law, m0, max_events, max_steps, name, orbits, "
-                          "pbar_times_isp_s, r0, rb_km, steps_per_orbit, tol, trust)")
+                          "decay_floor, description, dry_mass, grid, horizons, integrator, law, m0, max_events, max_steps, name, "
+                          "orbits, pbar_times_isp_s, r0, rb_km, settle_window, steps_per_orbit, tol, trust, until_settled)")
 bad({**base, "orbits": "many"}, "orbmaint: config.orbits: must be a number")
 bad({**base, "grid": {**base["grid"], "td": []}}, "orbmaint: config.grid.td: must not be empty")
 bad({**base, "grid": {**base["grid"], "b_kg_m2": [150, -3]}}, "orbmaint: config.grid.b_kg_m2[1]: must be > 0")
