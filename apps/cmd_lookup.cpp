@@ -47,7 +47,7 @@ int run_lookup(const LookupRequest& q) {
   request.refine = q.refine;
   // The spacecraft before the catalogue is read, so bad input is refused first.
   const leo::LookupSpacecraft sc = leo::lookup_spacecraft(request);
-  const leo::Catalogue cat = leo::Catalogue::load(q.catalogue);
+  const leo::Catalogue cat = leo::Catalogue::load(q.catalogue, q.horizon);
   const leo::LookupTable table(cat);
   const json out = leo::lookup(cat, table, q.catalogue, request, sc);
   if (q.as_json) {

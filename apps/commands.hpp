@@ -27,6 +27,7 @@ struct LookupRequest {
   double td = 0, bbar = 0, pbar = 0, band = 0, band_km = 0;
   bool has_band = false, has_band_km = false;
   long scan_points = 800;  // off-grid scan resolution (leo::kScanPoints)
+  double horizon = 0;      // the catalogue's horizon to answer from, orbits (0: its first)
   bool verify = false, refine = false, as_json = false;
 };
 

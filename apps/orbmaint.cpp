@@ -187,6 +187,9 @@ int main(int argc, char** argv) {
   look->add_flag("--refine", lq.refine, "on the grid: solve for dr by simulation until the band matches to 1e-9 "
                                         "relative (off the grid every answer is refined)");
   look->add_flag("--json", lq.as_json, "print one JSON object");
+  std::string l_horizon;
+  CLI::Option* o_lhorizon = look->add_option("--horizon", l_horizon, "answer from this horizon of a mission catalogue, "
+                                                                     "orbits (one of its horizons) [the first]");
 
   CLI::App* geo_cmd = app.add_subcommand("geo", "GEO two-burn station acquisition: split ratio x burn times map (Chouw 2013)");
   std::string geo_config, geo_out;
@@ -240,6 +243,10 @@ int main(int argc, char** argv) {
     if (geo_cmd->parsed()) return run_geo(geo_config, geo_out, geo_threads, geo_force, geo_json);
     if (look->parsed()) {
       if (o_band->count()) lq.band = flag_number("--band", l_band);
+      if (o_lhorizon->count()) {
+        lq.horizon = flag_number("--horizon", l_horizon);
+        if (!(lq.horizon > 0.0)) throw orbmaint::leo::InvalidInput("horizon", "must be a number of orbits > 0");
+      }
       if (o_band_km->count()) lq.band_km = flag_number("--band-km", l_band_km);
       if (o_ltd->count()) lq.td = flag_number("--td", l_td);
       if (o_lb->count()) lq.bbar = flag_number("--bbar", l_bbar);

@@ -140,6 +140,23 @@ p = run("catalogue", "--config", MISSION, "--out", out2, "--threads", "2", "--qu
 check(p.returncode == 0 and same_datasets(out, out2), "1 and 2 threads give identical mission files")
 p = run("lookup", "--catalogue", out, "--label", "212", "--band", "0.005")
 check(p.returncode == 0 and "configuration 212" in p.stdout, f"lookup reads a mission catalogue: {p.stderr}")
+# lookup --horizon: the band asked for is between the grid values of band 1 and 2 of configuration 212 at
+# that horizon, so every horizon has a solution there, from that horizon's ACTBAND.
+for h, orbits in enumerate(horizons):
+    row = ds["actband"].values[3, :, h]
+    want = 0.5 * (row[1] + row[2])
+    q = run("lookup", "--catalogue", out, "--label", "212", "--band", repr(float(want)), "--horizon", str(orbits),
+            "--json")
+    check(q.returncode == 0, f"lookup --horizon {orbits}: {q.stderr}")
+    if q.returncode == 0:
+        sols = json.loads(q.stdout)["solutions"]
+        lo, hi = sorted([float(ds.dr[1]), float(ds.dr[2])])
+        check(any(lo <= s_["dr"] <= hi for s_ in sols), f"lookup --horizon {orbits} answers from that horizon: {sols}")
+q = run("lookup", "--catalogue", out, "--label", "212", "--band", "0.005", "--horizon", "70")
+check(q.returncode == 2 and q.stderr == "orbmaint: horizon: must be one of the catalogue's horizons (50, 100, 200 orbits)\n",
+      f"lookup --horizon not in the catalogue: {q.stderr!r}")
+q = run("lookup", "--catalogue", plain, "--label", "212", "--band", "0.005", "--horizon", "200")
+check(q.returncode == 0, f"lookup --horizon equal to orbits on a catalogue without horizons: {q.stderr}")
 
 # --- kill -9, then --resume: identical ---------------------------------------------------------------
 big_cfg = {**cfg, "grid": {"td": [50, 75, 100, 250], "b_kg_m2": [150, 300], "isp_s": [100, 500, 1000]},

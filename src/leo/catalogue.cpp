@@ -610,6 +610,15 @@ Catalogue Catalogue::load(const std::string& path, double horizon_orbits) {
         for (std::size_t i = 0; i < n; ++i) c.mission[i][k] = data[i];
       }
     }
+    // From here on the spec is the run over [0, horizon], so a setting simulated with it (lookup
+    // --verify and --refine, off-grid lookups) answers for the horizon the points hold.
+    c.horizons = hs;
+    if (nh > 0) {
+      c.spec.base.orbits = hs[c.horizon];
+      c.spec.options.horizons.clear();
+      c.spec.options.settle_window = 0.0;
+      c.spec.options.until_settled = false;
+    }
     for (std::size_t i = 0; i < n; ++i) {
       const PointRecord& q = c.points[i];
       const std::string at = " at configuration " + c.spec.label[i / nb] + ", band " + std::to_string(i % nb);

@@ -122,9 +122,12 @@ bool plausible_point(const PointRecord& q);
 bool plausible_values(const RecordLayout& layout, const PointValues& v);
 
 // A catalogue read back into memory, at one of its horizons: `points` hold the run over [0, h]
-// (a catalogue without horizons has one, its `orbits`).
+// (a catalogue without horizons has one, its `orbits`), and `spec` is the run file's narrowed to
+// that run (orbits = h, no horizons or settle detection; the dry mass kept), so a setting
+// simulated with it answers for the same horizon.
 struct Catalogue {
   CatalogueSpec spec;
+  std::vector<double> horizons;     // the file's horizons (empty without them)
   std::vector<PointRecord> points;  // config * n_band + band, at the selected horizon
   std::size_t horizon = 0;          // index into spec.horizons() (0 without horizons)
   std::vector<std::array<double, kMissionFields>> mission;  // per point, when the file holds them
