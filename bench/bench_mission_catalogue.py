@@ -48,7 +48,8 @@ if not skip_timing:
     no_trust = {**base, "trust": {"error_estimate": False, "conditioning": False}}
     for last in [200, 500, 1000, 2000]:
         hs = [h for h in base["horizons"] if h <= last]
-        t, _ = catalogue({**no_trust, "orbits": float(last), "horizons": hs}, f"notrust-{last}")
+        t, _ = catalogue({**no_trust, "orbits": float(last), "horizons": hs, "settle_window": min(500, last)},
+                        f"notrust-{last}")
         print(f"| no trust runs | {last} | {t:.1f} | {1e6 * t / (2625 * last):.2f} |")
 
 # Accuracy on a sample of points spread over the grid (every k-th point, config-major).

@@ -190,6 +190,11 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
     throw InvalidInput(where + ".grid", "gives " + std::to_string(td.size()) + " x " + std::to_string(bb.size()) + " x " +
                                             std::to_string(pb.size()) + " configurations x " + std::to_string(v.size()) +
                                             " bands: at most 1e6 points in one catalogue");
+  // Each horizon adds a record of every point, held in memory until the file is written.
+  const double horizons = static_cast<double>(s.options.horizons.size());
+  if (horizons > 0.0 && points * (1.0 + horizons) > kMaxCatalogueRecords)
+    throw InvalidInput(where + ".horizons", "gives " + number_text(points) + " points x " + number_text(horizons) +
+                                                " horizons: at most 2e6 points x (1 + horizons) in one catalogue");
 
   s.n_td = td.size();
   s.n_b = bb.size();

@@ -65,6 +65,8 @@ struct RecordLayout {
 using PointValues = std::vector<double>;  // RecordLayout::width() doubles
 // The most (configuration, band) points one catalogue may hold (each costs up to three trajectories).
 inline constexpr double kMaxCataloguePoints = 1e6;
+// With horizons, the most points x (1 + horizons) (each a record of kPointFields doubles in memory).
+inline constexpr double kMaxCatalogueRecords = 2e6;
 
 struct CatalogueSpec {
   // Configurations, flattened T/D-major, then B, then Isp (p_bar); label = three 1-based indices.
