@@ -27,7 +27,7 @@ int run_catalogue(const std::string& config, const orbmaint::leo::BuildOptions& 
               status["ill_conditioned"].get<long>(), status["budget_exhausted"].get<long>(),
               status["decayed"].get<long>());
   // Only where it occurs, so the summary of a catalogue without it reads as before.
-  if (status["propellant_exhausted"].get<long>() > 0)
+  if (status.contains("propellant_exhausted") && status["propellant_exhausted"].get<long>() > 0)
     std::printf(", %ld propellant_exhausted", status["propellant_exhausted"].get<long>());
   std::printf("\n");
   if (spec.error_estimate)

@@ -624,10 +624,19 @@ Catalogue Catalogue::load(const std::string& path, double horizon_orbits) {
       c.spec.options.settle_window = 0.0;
       c.spec.options.until_settled = false;
     }
+    // propellant_exhausted only in a file that says it can hold it (the writer lists it in the flags then).
+    std::string status_names;
+    try {
+      status_names = f.read_string_attribute("status", "flag_meanings");
+    } catch (const std::runtime_error&) {
+    }
+    if (status_names != kMissionStatusNames) status_names = kPointStatusNames;
+    const int max_status = status_names == kMissionStatusNames ? kPropellantExhausted : kDecayed;
     for (std::size_t i = 0; i < n; ++i) {
       const PointRecord& q = c.points[i];
       const std::string at = " at configuration " + c.spec.label[i / nb] + ", band " + std::to_string(i % nb);
-      if (!(q[kStatus] >= static_cast<double>(kOk) && q[kStatus] <= static_cast<double>(kPropellantExhausted))) fail("status" + at + " is not 0..4 (" + kMissionStatusNames + ")");
+      if (!(q[kStatus] >= static_cast<double>(kOk) && q[kStatus] <= static_cast<double>(max_status)))
+        fail("status" + at + " is not 0.." + std::to_string(max_status) + " (" + status_names + ")");
       if (status_of(q) != kOk) continue;
       for (PointField fld : {kActband, kRmin, kRmax, kFuel, kFktFuel, kBurns, kSlides, kThrustTime})
         if (!std::isfinite(q[fld])) fail(std::string(kPointFieldNames[fld]) + at + " is not finite although its status is ok");
