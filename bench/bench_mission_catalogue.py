@@ -54,7 +54,7 @@ if not skip_timing:
 
 # Accuracy on a sample of points spread over the grid (every k-th point, config-major).
 if shipped is None:
-    _, shipped = catalogue({**base, "trust": {"error_estimate": False, "conditioning": False}}, "accuracy")
+    _, shipped = catalogue(base, "accuracy")
 f = h5py.File(shipped, "r")
 act, status = f["actband"][()], f["status"][()]
 nc, nb, nh = act.shape
@@ -62,6 +62,8 @@ horizons = list(f["horizon"][()])
 idx = np.linspace(0, nc * nb - 1, sample).astype(int)
 worst = np.zeros(nh)
 worst_ok = np.zeros(nh)
+n_ok = np.zeros(nh, dtype=int)
+worst_not_ok = [""] * nh
 errs = [[] for _ in range(nh)]
 for i in idx:
     c, b = divmod(int(i), nb)
@@ -77,9 +79,15 @@ for i in idx:
         worst[h] = max(worst[h], e)
         if status[c, b, h] == 0:
             worst_ok[h] = max(worst_ok[h], e)
+            n_ok[h] += 1
+        elif e > 1e-8:
+            worst_not_ok[h] += f" {f['label'][c].decode() if isinstance(f['label'][c], bytes) else f['label'][c]}/b{b}:s{status[c, b, h]}:{e:.0e}"
 print()
 print(f"ACTBAND at tol 1e-12 (catalogue) vs tol 1e-15 (simulate), {len(idx)} points")
-print("| horizon | median rel err | max (all points) | max (status ok) |")
-print("|---|---|---|---|")
+print("| horizon | median rel err | max (all points) | points ok | max (status ok) |")
+print("|---|---|---|---|---|")
 for h in range(nh):
-    print(f"| {horizons[h]:g} | {np.median(errs[h]):.1e} | {worst[h]:.1e} | {worst_ok[h]:.1e} |")
+    print(f"| {horizons[h]:g} | {np.median(errs[h]):.1e} | {worst[h]:.1e} | {n_ok[h]} | {worst_ok[h]:.1e} |")
+print("points not ok above 1e-8 (label/band:status:error):")
+for h in range(nh):
+    print(f"  {horizons[h]:g}:{worst_not_ok[h]}")
