@@ -155,6 +155,10 @@ for h, orbits in enumerate(horizons):
 q = run("lookup", "--catalogue", out, "--label", "212", "--band", "0.005", "--horizon", "70")
 check(q.returncode == 2 and q.stderr == "orbmaint: horizon: must be one of the catalogue's horizons (50, 100, 200 orbits)\n",
       f"lookup --horizon not in the catalogue: {q.stderr!r}")
+for bad_h in ["-1", "0", "abc"]:
+    q = run("lookup", "--catalogue", out, "--label", "212", "--band", "0.005", "--horizon", bad_h)
+    check(q.returncode == 2 and q.stderr.count("\n") == 1 and "horizon" in q.stderr and not q.stdout,
+          f"lookup --horizon {bad_h}: exit 2 with one line: {q.returncode} {q.stderr!r}")
 q = run("lookup", "--catalogue", plain, "--label", "212", "--band", "0.005", "--horizon", "200")
 check(q.returncode == 0, f"lookup --horizon equal to orbits on a catalogue without horizons: {q.stderr}")
 
@@ -179,6 +183,22 @@ check(not os.path.exists(killed) and os.path.exists(killed + ".checkpoint"), "ki
 p = run("catalogue", "--config", big, "--out", killed, "--resume", "--quiet")
 check(p.returncode == 0, f"resume exit {p.returncode}: {p.stderr}")
 check(same_datasets(ref, killed), "kill -9 + --resume gives the identical mission file")
+
+# A checkpoint of other horizons (another record width and resolved run file) is refused.
+other = os.path.join(tmp, "other.h5")
+proc = subprocess.Popen([BIN, "catalogue", "--config", big, "--out", other, "--quiet", "--threads", "1",
+                         "--checkpoint-every", "2"])
+deadline = time.time() + 60
+while time.time() < deadline and (not os.path.exists(other + ".checkpoint")
+                                  or os.path.getsize(other + ".checkpoint") < 40 + 2 * record):
+    time.sleep(0.005)
+proc.send_signal(signal.SIGKILL)
+proc.wait()
+check(os.path.exists(other + ".checkpoint") and not os.path.exists(other), "second kill -9 left a checkpoint")
+p = run("catalogue", "--config", write_json("big-other.json", {**big_cfg, "horizons": [50, 200]}), "--out", other,
+        "--resume", "--quiet")
+check(p.returncode == 2 and "different configuration" in p.stderr and p.stderr.count("\n") == 1,
+      f"a checkpoint of other horizons is refused: {p.stderr!r}")
 
 # --- bad values of the new keys --------------------------------------------------------------------------
 def bad(obj, expected):
