@@ -116,6 +116,13 @@ int run_lookup(const LookupRequest& q) {
     std::printf("  !! the band jumps over the request at dr %.9f (from %.9f to %.9f): no setting gives it there\n",
                 j["dr"].get<double>(), j["band_below"].get<double>(), j["band_above"].get<double>());
   if (!sols.empty()) std::printf("  (* most fuel-efficient%s)\n", any_doubt ? "; !! do not trust as printed" : "");
+  // A band can keep growing after the catalogue's last orbit: say how far the answer reaches.
+  if (cat.horizons.empty())
+    std::printf("  bands over the catalogue's %g orbits only; for a longer mission use a catalogue with horizons "
+                "(configs/thesis-1994-mission.json)\n", orbits);
+  else
+    std::printf("  bands over %g orbits (horizon %zu of %zu of this catalogue; --horizon N for another)\n", orbits,
+                cat.horizon + 1, cat.horizons.size());
   if (const std::size_t skipped = out["skipped_intervals"].get<std::size_t>())
     std::printf("  %zu grid intervals skipped: a point there is not ok\n", skipped);
   if (out.contains("warning")) std::printf("  warning: %s\n", out["warning"].get_ref<const std::string&>().c_str());
