@@ -65,13 +65,6 @@ add_library(orbmaint::io ALIAS orbmaint_io)
 set_target_properties(orbmaint_io PROPERTIES EXPORT_NAME io)
 target_include_directories(orbmaint_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>
                                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-# BEGIN unprefixed io includes
-# Until scripts/dev/namespace-io-includes.sh has rewritten the includes of the io headers to their
-# prefixed names, the unprefixed ones ("config.hpp", "leo/catalogue.hpp") resolve here. The script
-# deletes this block.
-target_include_directories(orbmaint_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/orbmaint/io>
-                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/orbmaint/io>)
-# END unprefixed io includes
 # Imported targets only, so the exported package names HDF5 and SUNDIALS instead of their paths.
 target_link_libraries(orbmaint_io PUBLIC orbmaint::core orbmaint::geo nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
                              ERFA::erfa

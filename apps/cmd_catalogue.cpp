@@ -5,8 +5,8 @@
 #include <string>
 
 #include "commands.hpp"
-#include "config.hpp"
-#include "leo/catalogue_run.hpp"
+#include "orbmaint/io/config.hpp"
+#include "orbmaint/io/leo/catalogue_run.hpp"
 
 namespace orbmaint::cli {
 

@@ -5,8 +5,8 @@
 #include <string>
 
 #include "commands.hpp"
-#include "config.hpp"
-#include "geo/geo_run.hpp"
+#include "orbmaint/io/config.hpp"
+#include "orbmaint/io/geo/geo_run.hpp"
 
 namespace orbmaint::cli {
 

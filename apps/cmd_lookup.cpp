@@ -11,7 +11,7 @@
 #include <string>
 
 #include "commands.hpp"
-#include "leo/lookup_request.hpp"
+#include "orbmaint/io/leo/lookup_request.hpp"
 
 namespace orbmaint::cli {
 
@@ -66,11 +66,12 @@ int run_lookup(const LookupRequest& q) {
     std::printf("  from configuration %s\n", cells.front().get_ref<const std::string&>().c_str());
   } else {
     const json& scan_info = out["scan"];
-    std::printf("  by simulation: %zu settings along the ordered-band line, dr %.3g ... %.6g (step %.3g, %.4f km "
-                "ordered band), %d runs of %g orbits\n",
-                scan_info["points"].get<std::size_t>(), scan_info["dr"][0].get<double>(),
-                scan_info["dr"][1].get<double>(), scan_info["dr_step"].get<double>(),
-                scan_info["dr_step_km"].get<double>(), scan_info["simulations"].get<int>(), orbits);
+    std::printf(
+        "  by simulation: %zu settings along the ordered-band line, dr %.3g ... %.6g (step %.3g, %.4f km "
+        "ordered band), %d runs of %g orbits\n",
+        scan_info["points"].get<std::size_t>(), scan_info["dr"][0].get<double>(), scan_info["dr"][1].get<double>(),
+        scan_info["dr_step"].get<double>(), scan_info["dr_step_km"].get<double>(), scan_info["simulations"].get<int>(),
+        orbits);
     std::printf("  catalogue neighbours");
     for (std::size_t i = 0; i < cells.size(); ++i)
       std::printf(" %s(w %.3g)", cells[i].get_ref<const std::string&>().c_str(), weights[i].get<double>());
@@ -78,9 +79,9 @@ int run_lookup(const LookupRequest& q) {
     std::printf(": %zu interpolated estimate%s\n", n_estimates, n_estimates == 1 ? "" : "s");
   }
   if (sols.empty())
-    std::printf("  no control setting gives that band: reachable bands %.9f ... %.9f (%.4f ... %.4f km) over %g orbits\n",
-                reach[0].get<double>(), reach[1].get<double>(), reach_km[0].get<double>(), reach_km[1].get<double>(),
-                orbits);
+    std::printf(
+        "  no control setting gives that band: reachable bands %.9f ... %.9f (%.4f ... %.4f km) over %g orbits\n",
+        reach[0].get<double>(), reach[1].get<double>(), reach_km[0].get<double>(), reach_km[1].get<double>(), orbits);
   bool any_doubt = false;
   for (const json& s : sols) {
     std::printf("  %s dr %.9f  E_th %.9f  ordered band %.4f km  fuel %.6f (FKT %.6f)",
@@ -88,7 +89,8 @@ int run_lookup(const LookupRequest& q) {
                 s["band_km"].get<double>(), s["fuel"].get<double>(), s["fkt_fuel"].get<double>());
     if (!on_grid) std::printf("  simulated %.9f (%+.1e)", s["actband"].get<double>(), s["rel_error"].get<double>());
     if (s.contains("verified_actband"))
-      std::printf("  verified %.9f (%+.1e)", s["verified_actband"].get<double>(), s["verified_rel_error"].get<double>());
+      std::printf("  verified %.9f (%+.1e)", s["verified_actband"].get<double>(),
+                  s["verified_rel_error"].get<double>());
     if (on_grid && s.contains("refined_dr"))
       std::printf("  refined dr %.12f band %.9f (%+.1e)", s["refined_dr"].get<double>(),
                   s["refined_actband"].get<double>(), s["refined_rel_error"].get<double>());
@@ -118,8 +120,10 @@ int run_lookup(const LookupRequest& q) {
   if (!sols.empty()) std::printf("  (* most fuel-efficient%s)\n", any_doubt ? "; !! do not trust as printed" : "");
   // A band can keep growing after the catalogue's last orbit: say how far the answer reaches.
   if (cat.horizons.empty())
-    std::printf("  bands over the catalogue's %g orbits only; for a longer mission use a catalogue with horizons "
-                "(configs/thesis-1994-mission.json)\n", orbits);
+    std::printf(
+        "  bands over the catalogue's %g orbits only; for a longer mission use a catalogue with horizons "
+        "(configs/thesis-1994-mission.json)\n",
+        orbits);
   else
     std::printf("  bands over %g orbits (horizon %zu of %zu of this catalogue; --horizon N for another)\n", orbits,
                 cat.horizon + 1, cat.horizons.size());

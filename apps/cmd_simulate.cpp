@@ -6,9 +6,9 @@
 #include <string>
 
 #include "commands.hpp"
-#include "config.hpp"
-#include "leo/simulate_run.hpp"
-#include "report.hpp"
+#include "orbmaint/io/config.hpp"
+#include "orbmaint/io/leo/simulate_run.hpp"
+#include "orbmaint/io/report.hpp"
 
 namespace orbmaint::cli {
 
@@ -19,7 +19,8 @@ std::string mission_text(const leo::Result& r, const io::RunSpec& spec) {
   std::string s;
   char buf[512];
   if (spec.problem.dry_mass > 0.0 || r.status == leo::Status::propellant_exhausted) {
-    if (std::isfinite(r.exhausted_orbit)) std::snprintf(buf, sizeof buf, "  propellant   exhausted at orbit %.6f\n", r.exhausted_orbit);
+    if (std::isfinite(r.exhausted_orbit))
+      std::snprintf(buf, sizeof buf, "  propellant   exhausted at orbit %.6f\n", r.exhausted_orbit);
     else std::snprintf(buf, sizeof buf, "  propellant   not exhausted\n");
     s += buf;
   }
@@ -31,10 +32,9 @@ std::string mission_text(const leo::Result& r, const io::RunSpec& spec) {
   }
   if (o.settle_window > 0.0 || o.until_settled) {
     if (r.settled)
-      std::snprintf(buf, sizeof buf, "  settled      since orbit %.4f: ACTBAND %.10f, fuel per orbit %.6e\n", r.settle_orbit,
-                    r.settled_actband, r.fuel_per_orbit);
-    else
-      std::snprintf(buf, sizeof buf, "  not settled  (the band last grew at orbit %.4f)\n", r.settle_orbit);
+      std::snprintf(buf, sizeof buf, "  settled      since orbit %.4f: ACTBAND %.10f, fuel per orbit %.6e\n",
+                    r.settle_orbit, r.settled_actband, r.fuel_per_orbit);
+    else std::snprintf(buf, sizeof buf, "  not settled  (the band last grew at orbit %.4f)\n", r.settle_orbit);
     s += buf;
   }
   if (spec.problem.dry_mass > 0.0 && std::isfinite(r.lifetime_orbits)) {
@@ -68,12 +68,12 @@ int run_simulate(const std::string& config, const std::string& legacy, const jso
   } else {
     std::cout << io::result_to_text(r, spec.resolved) << mission_text(r, spec);
     if (!physical.empty())
-      std::printf("  in physical units: band %.4f km (radius %.4f ... %.4f km), fuel %.3f kg (FKT %.3f kg), thrust "
-                  "%.4f days (%.4f orbits)\n",
-                  physical["actband_km"].get<double>(), physical["r_min_km"].get<double>(),
-                  physical["r_max_km"].get<double>(), physical["fuel_kg"].get<double>(),
-                  physical["fkt_fuel_kg"].get<double>(), physical["thrust_time_days"].get<double>(),
-                  physical["thrust_time_orbits"].get<double>());
+      std::printf(
+          "  in physical units: band %.4f km (radius %.4f ... %.4f km), fuel %.3f kg (FKT %.3f kg), thrust "
+          "%.4f days (%.4f orbits)\n",
+          physical["actband_km"].get<double>(), physical["r_min_km"].get<double>(), physical["r_max_km"].get<double>(),
+          physical["fuel_kg"].get<double>(), physical["fkt_fuel_kg"].get<double>(),
+          physical["thrust_time_days"].get<double>(), physical["thrust_time_orbits"].get<double>());
   }
   return 0;
 }

@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "leo/catalogue.hpp"
+#include "orbmaint/io/leo/catalogue.hpp"
 
 namespace orbmaint::cli {
 

@@ -22,8 +22,8 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
-#include "leo/table1.hpp"
-#include "sweep.hpp"
+#include "orbmaint/io/leo/table1.hpp"
+#include "orbmaint/io/sweep.hpp"
 #include "orbmaint/leo/problem.hpp"
 #include "orbmaint/version.hpp"
 
@@ -48,8 +48,9 @@ std::string resume_command(int argc, char** argv) {
   for (int i = 0; i < argc; ++i) {
     const std::string a = argv[i];
     has_resume = has_resume || a == "--resume";
-    const bool plain = !a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                                         "0123456789-_./=:,+@%") == std::string::npos;
+    const bool plain = !a.empty() && a.find_first_not_of(
+                                         "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                         "0123456789-_./=:,+@%") == std::string::npos;
     std::string quoted = "'";
     for (char c : a) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
     cmd += (i ? " " : "") + (plain ? a : quoted + "'");
@@ -77,7 +78,8 @@ json parse_horizons(const std::string& text) {
     const std::size_t comma = std::min(text.find(',', at), text.size());
     const std::string item = text.substr(at, comma - at);
     if (item.empty())
-      throw orbmaint::leo::InvalidInput("horizons", "must be a comma-separated list of numbers of orbits, not '" + text + "'");
+      throw orbmaint::leo::InvalidInput("horizons",
+                                        "must be a comma-separated list of numbers of orbits, not '" + text + "'");
     out.push_back(flag_number("--horizons", item));
     at = comma + 1;
   }
@@ -111,8 +113,9 @@ std::string parse_error_line(CLI::App& app, int argc, char** argv, const CLI::Pa
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"orbmaint: single-burn orbit-maintenance mapping (Gardner 1994). Nondimensional units: "
-               "length r_b, mass m_b, time t_b = sqrt(r_b^3/mu) (one orbit = 2*pi), energy mu/r_b."};
+  CLI::App app{
+      "orbmaint: single-burn orbit-maintenance mapping (Gardner 1994). Nondimensional units: "
+      "length r_b, mass m_b, time t_b = sqrt(r_b^3/mu) (one orbit = 2*pi), energy mu/r_b."};
   app.set_version_flag("--version", std::string(orbmaint::kVersion));
   app.require_subcommand(1);
 
@@ -120,8 +123,10 @@ int main(int argc, char** argv) {
   std::string config, legacy, series, arcs;
   bool as_json = false;
   std::string law, integrator;
-  sim->add_option("--config", config, "JSON run file (keys as the flags below, with _ for -; or a "
-                                      "dimensional \"spacecraft\" block)")->check(CLI::ExistingFile);
+  sim->add_option("--config", config,
+                  "JSON run file (keys as the flags below, with _ for -; or a "
+                  "dimensional \"spacecraft\" block)")
+      ->check(CLI::ExistingFile);
   sim->add_option("--legacy-input", legacy, "the 1994 input file of Appendix D (nine lines: value, then name)")
       ->check(CLI::ExistingFile);
   std::vector<NumberFlag> numbers = {
@@ -134,8 +139,9 @@ int main(int argc, char** argv) {
       {"--m0", "m0", "initial mass, m_b [1]"},
       {"--dr", "dr", "allowed decay before thrusting, r_th = r0 - dr (r_b) [0.001035681]"},
       {"--eth", "eth", "thrust cut-off specific energy E_th (mu/r_b, < 0) [-0.499492695]"},
-      {"--band-km", "band_km", "ordered band (the control setting, not the achieved ACTBAND), km: sets "
-                               "dr = (ordered band/2)/r_b and E_th = -1/(2(1+dr))"},
+      {"--band-km", "band_km",
+       "ordered band (the control setting, not the achieved ACTBAND), km: sets "
+       "dr = (ordered band/2)/r_b and E_th = -1/(2(1+dr))"},
       {"--rb-km", "rb_km", "base radius r_b for the ordered band --band-km, km [6638.137]"},
       {"--orbits", "orbits", "length of run, orbits (2*pi t_b each) [50]"},
       {"--tol", "tol", "dopri5/taylor/cvode relative and absolute tolerance [1e-12]"},
@@ -143,31 +149,37 @@ int main(int argc, char** argv) {
       {"--print-interval", "print_interval", "series record interval, orbits [0.1 with --series]"},
       {"--decay-floor", "decay_floor", "sliding: stop with status decayed below this radius, r_b [0.985]"},
       {"--dry-mass", "dry_mass", "sliding: mass with the propellant spent, m_b, 0 <= dry mass < m0 [0: none]"},
-      {"--settle-window", "settle_window", "sliding: the band is settled after this many orbits without growth [0: off]"},
+      {"--settle-window", "settle_window",
+       "sliding: the band is settled after this many orbits without growth [0: off]"},
   };
   for (NumberFlag& n : numbers) n.opt = sim->add_option(n.flag, n.text, n.help);
   std::string sim_label;
-  CLI::Option* o_sim_label =
-      sim->add_option("--label", sim_label, "a Table 1 configuration by its three 1-based indices (T/D, B, Isp): "
-                                            "234 = T/D 75, B 150 kg/m^2, Isp 1000 s; sets td, bbar, pbar");
+  CLI::Option* o_sim_label = sim->add_option("--label", sim_label,
+                                             "a Table 1 configuration by its three 1-based indices (T/D, B, Isp): "
+                                             "234 = T/D 75, B 150 kg/m^2, Isp 1000 s; sets td, bbar, pbar");
   std::string max_steps, max_events;
   CLI::Option* o_steps =
       sim->add_option("--max-steps", max_steps, "budget of integration steps, a whole number in [1, 1e12] [1e8]");
   CLI::Option* o_events =
       sim->add_option("--max-events", max_events, "budget of located events, a whole number in [1, 1e12] [1e6]");
-  CLI::Option* o_law = sim->add_option("--law", law, "control law: sliding (continuous-time limit, default) or "
-                                                     "legacy (the 1994 program step by step)");
-  CLI::Option* o_int = sim->add_option("--integrator", integrator, "sliding-law integrator: taylor (adaptive "
-                                                                   "Taylor series, default), dopri5 (adaptive Runge-Kutta 5(4)), rk4 (fixed step), cvode (SUNDIALS Adams) or cvode-bdf");
+  CLI::Option* o_law = sim->add_option("--law", law,
+                                       "control law: sliding (continuous-time limit, default) or "
+                                       "legacy (the 1994 program step by step)");
+  CLI::Option* o_int = sim->add_option("--integrator", integrator,
+                                       "sliding-law integrator: taylor (adaptive "
+                                       "Taylor series, default), dopri5 (adaptive Runge-Kutta 5(4)), rk4 (fixed step), "
+                                       "cvode (SUNDIALS Adams) or cvode-bdf");
   sim->add_option("--series", series, "write the time series (ORBPAR+ORBEL+ORBETC columns) to this CSV file");
   sim->add_option("--arcs", arcs, "write the thrusting arcs (orbit_begin, orbit_end, burn|slide) to this CSV file");
   sim->add_flag("--json", as_json, "print one JSON object instead of the text summary");
   std::string horizons;
   bool until_settled = false;
-  CLI::Option* o_hor = sim->add_option("--horizons", horizons, "sliding: also report the run over [0, h] for "
-                                                               "each h of this comma list (orbits, increasing, <= --orbits)");
-  CLI::Option* o_until = sim->add_flag("--until-settled", until_settled, "sliding: stop once the band has settled "
-                                                                         "(window 500 orbits unless --settle-window) or at --orbits");
+  CLI::Option* o_hor = sim->add_option("--horizons", horizons,
+                                       "sliding: also report the run over [0, h] for "
+                                       "each h of this comma list (orbits, increasing, <= --orbits)");
+  CLI::Option* o_until = sim->add_flag("--until-settled", until_settled,
+                                       "sliding: stop once the band has settled "
+                                       "(window 500 orbits unless --settle-window) or at --orbits");
 
   CLI::App* cat = app.add_subcommand("catalogue", "Compute the band maps of a configuration grid into HDF5");
   std::string cat_config;
@@ -176,54 +188,69 @@ int main(int argc, char** argv) {
   cat->add_option("--config", cat_config, "catalogue run file (JSON: grid, bands, alpha_deg, orbits, law, ...)")
       ->required()
       ->check(CLI::ExistingFile);
-  cat->add_option("--out", build.out, "output HDF5 file (written beside, renamed into place when complete)")->required();
+  cat->add_option("--out", build.out, "output HDF5 file (written beside, renamed into place when complete)")
+      ->required();
   cat->add_option("--threads", build.threads, "OpenMP threads [all cores]")->check(CLI::Range(1, 1024));
-  cat->add_flag("--resume", build.resume, "continue from the checkpoint OUT.checkpoint (an existing OUT is replaced only with a checkpoint or --force)");
+  cat->add_flag(
+      "--resume", build.resume,
+      "continue from the checkpoint OUT.checkpoint (an existing OUT is replaced only with a checkpoint or --force)");
   cat->add_flag("--force", build.force, "replace an existing output (and discard its checkpoint)");
   cat->add_flag("--quiet", build.quiet, "no progress bar");
-  cat->add_option("--checkpoint-every", build.batch, "points per checkpoint batch [1000]")->check(CLI::Range(1, 1000000));
+  cat->add_option("--checkpoint-every", build.batch, "points per checkpoint batch [1000]")
+      ->check(CLI::Range(1, 1000000));
   cat->add_flag("--json", cat_json, "print the summary as JSON");
 
   CLI::App* look = app.add_subcommand(
-      "lookup", "Control settings (dr, E_th) that give a requested actual band (ACTBAND): from the catalogue for a "
-                "grid configuration, by simulating the spacecraft for any other");
-  look->footer("Exit status: 0 an answer (also when no setting gives the band: then `solutions` is empty and the "
-               "reachable band range is printed), 2 bad input (one line on stderr naming the parameter), 1 any "
-               "other failure.");
+      "lookup",
+      "Control settings (dr, E_th) that give a requested actual band (ACTBAND): from the catalogue for a "
+      "grid configuration, by simulating the spacecraft for any other");
+  look->footer(
+      "Exit status: 0 an answer (also when no setting gives the band: then `solutions` is empty and the "
+      "reachable band range is printed), 2 bad input (one line on stderr naming the parameter), 1 any "
+      "other failure.");
   LookupRequest lq;
   std::string l_td, l_bbar, l_pbar, l_band, l_band_km;
   look->add_option("--catalogue", lq.catalogue, "catalogue HDF5 file from orbmaint catalogue")->required();
-  CLI::Option* o_label = look->add_option("--label", lq.label, "configuration label, e.g. 234 (Table 1 indices of "
-                                                                "T/D, B, Isp)");
+  CLI::Option* o_label = look->add_option("--label", lq.label,
+                                          "configuration label, e.g. 234 (Table 1 indices of "
+                                          "T/D, B, Isp)");
   CLI::Option* o_ltd = look->add_option("--td", l_td, "T/D (with --bbar and --pbar; off the grid: simulated)");
   CLI::Option* o_lb = look->add_option("--bbar", l_bbar, "nondimensional ballistic coefficient");
   CLI::Option* o_lp = look->add_option("--pbar", l_pbar, "nondimensional mass-flow parameter");
-  CLI::Option* o_lsc = look->add_option("--spacecraft", lq.spacecraft, "a simulate run file (dimensional spacecraft "
-                                                                        "block: results also in km, kg, days; or td/bbar/pbar)")
+  CLI::Option* o_lsc = look->add_option("--spacecraft", lq.spacecraft,
+                                        "a simulate run file (dimensional spacecraft "
+                                        "block: results also in km, kg, days; or td/bbar/pbar)")
                            ->check(CLI::ExistingFile);
   CLI::Option* o_band = look->add_option("--band", l_band, "requested actual band (ACTBAND), in --band-units");
-  CLI::Option* o_band_km = look->add_option("--band-km", l_band_km, "requested actual band (ACTBAND), km "
-                                                                      "(with the catalogue's r_b)");
+  CLI::Option* o_band_km = look->add_option("--band-km", l_band_km,
+                                            "requested actual band (ACTBAND), km "
+                                            "(with the catalogue's r_b)");
   o_band->excludes(o_band_km);
   look->add_option("--band-units", lq.band_units, "units of --band: nondim (r_b, default) or km");
   look->add_option("--scan-points", lq.scan_points, "off the grid: settings scanned along the ordered-band line [800]");
   look->add_flag("--verify", lq.verify, "on the grid: re-simulate each solution and report the achieved band");
-  look->add_flag("--refine", lq.refine, "on the grid: solve for dr by simulation until the band matches to 1e-9 "
-                                        "relative (off the grid every answer is refined)");
+  look->add_flag("--refine", lq.refine,
+                 "on the grid: solve for dr by simulation until the band matches to 1e-9 "
+                 "relative (off the grid every answer is refined)");
   look->add_flag("--json", lq.as_json, "print one JSON object");
   std::string l_horizon;
-  CLI::Option* o_lhorizon = look->add_option("--horizon", l_horizon, "answer from this horizon of a mission catalogue, "
-                                                                     "orbits (one of its horizons) [the first]");
+  CLI::Option* o_lhorizon = look->add_option("--horizon", l_horizon,
+                                             "answer from this horizon of a mission catalogue, "
+                                             "orbits (one of its horizons) [the first]");
 
-  CLI::App* geo_cmd = app.add_subcommand("geo", "GEO two-burn station acquisition: split ratio x burn times map (Chouw 2013)");
+  CLI::App* geo_cmd =
+      app.add_subcommand("geo", "GEO two-burn station acquisition: split ratio x burn times map (Chouw 2013)");
   std::string geo_config, geo_out;
   int geo_threads = 0;
   bool geo_force = false, geo_json = false;
-  geo_cmd->add_option("--config", geo_config, "GEO study run file (JSON: elements with angle units, epoch, first_burn, "
-                                               "separation_h, ratio, target_longitude_deg, ...)")
+  geo_cmd
+      ->add_option("--config", geo_config,
+                   "GEO study run file (JSON: elements with angle units, epoch, first_burn, "
+                   "separation_h, ratio, target_longitude_deg, ...)")
       ->required()
       ->check(CLI::ExistingFile);
-  geo_cmd->add_option("--out", geo_out, "output HDF5 file (written beside, renamed into place when complete)")->required();
+  geo_cmd->add_option("--out", geo_out, "output HDF5 file (written beside, renamed into place when complete)")
+      ->required();
   geo_cmd->add_option("--threads", geo_threads, "OpenMP threads [all cores]")->check(CLI::Range(1, 1024));
   geo_cmd->add_flag("--force", geo_force, "replace an existing output");
   geo_cmd->add_flag("--json", geo_json, "print the summary as one JSON object");
@@ -253,7 +280,8 @@ int main(int argc, char** argv) {
       if (o_sim_label->count()) {
         for (const char* k : {"td", "bbar", "pbar"})
           if (flags.contains(k))
-            throw orbmaint::leo::InvalidInput("label", std::string("conflicts with --") + k + ": give one or the other");
+            throw orbmaint::leo::InvalidInput("label",
+                                              std::string("conflicts with --") + k + ": give one or the other");
         const orbmaint::leo::Table1Configuration c = orbmaint::leo::table1_configuration(sim_label, "label");
         flags["td"] = c.td;
         flags["bbar"] = c.bbar;
@@ -277,12 +305,14 @@ int main(int argc, char** argv) {
       if (o_lp->count()) lq.pbar = flag_number("--pbar", l_pbar);
       const int ways = (o_label->count() ? 1 : 0) + (o_lsc->count() ? 1 : 0) +
                        ((o_ltd->count() || o_lb->count() || o_lp->count()) ? 1 : 0);
-      if (ways != 1) throw orbmaint::leo::InvalidInput("lookup", "give exactly one of --label, --td/--bbar/--pbar, --spacecraft");
+      if (ways != 1)
+        throw orbmaint::leo::InvalidInput("lookup", "give exactly one of --label, --td/--bbar/--pbar, --spacecraft");
       if (!o_label->count() && !o_lsc->count() && !(o_ltd->count() && o_lb->count() && o_lp->count()))
         throw orbmaint::leo::InvalidInput("lookup", "--td, --bbar and --pbar go together");
       lq.has_band = o_band->count() > 0;
       lq.has_band_km = o_band_km->count() > 0;
-      if (!lq.has_band && !lq.has_band_km) throw orbmaint::leo::InvalidInput("band", "is required: --band or --band-km");
+      if (!lq.has_band && !lq.has_band_km)
+        throw orbmaint::leo::InvalidInput("band", "is required: --band or --band-km");
       return run_lookup(lq);
     }
   } catch (const orbmaint::leo::InvalidInput& e) {

@@ -28,9 +28,9 @@
 #include <string>
 #include <vector>
 
-#include "config.hpp"
-#include "leo/catalogue.hpp"
-#include "leo/cvode_sliding.hpp"
+#include "orbmaint/io/config.hpp"
+#include "orbmaint/io/leo/catalogue.hpp"
+#include "orbmaint/io/leo/cvode_sliding.hpp"
 
 using namespace orbmaint;
 using namespace orbmaint::leo;
@@ -77,20 +77,23 @@ std::vector<Method> methods(bool quick) {
     o.steps_per_orbit = n;
     m.push_back({"rk4+events", std::to_string(static_cast<int>(n)) + " steps/orbit", o});
   }
-  for (double tol : quick ? std::vector<double>{1e-10, 1e-12} : std::vector<double>{1e-8, 1e-9, 1e-10, 1e-11, 1e-12, 1e-13}) {
+  for (double tol :
+       quick ? std::vector<double>{1e-10, 1e-12} : std::vector<double>{1e-8, 1e-9, 1e-10, 1e-11, 1e-12, 1e-13}) {
     Options o;
     o.integrator = IntegratorKind::dopri5;
     o.tol = tol;
     m.push_back({"dopri5", tol_setting(tol), o});
   }
-  for (double tol : quick ? std::vector<double>{1e-10} : std::vector<double>{1e-8, 1e-9, 1e-10, 1e-11, 3e-12, 1e-12, 1e-14}) {
+  for (double tol :
+       quick ? std::vector<double>{1e-10} : std::vector<double>{1e-8, 1e-9, 1e-10, 1e-11, 3e-12, 1e-12, 1e-14}) {
     Options o;
     o.integrator = IntegratorKind::taylor;
     o.tol = tol;
     m.push_back({"taylor", tol_setting(tol), o});
   }
   for (IntegratorKind k : {IntegratorKind::cvode, IntegratorKind::cvode_bdf})
-    for (double tol : quick ? std::vector<double>{1e-10, 1e-14} : std::vector<double>{1e-8, 1e-10, 1e-12, 1e-13, 1e-14}) {
+    for (double tol :
+         quick ? std::vector<double>{1e-10, 1e-14} : std::vector<double>{1e-8, 1e-10, 1e-12, 1e-13, 1e-14}) {
       Options o;
       o.integrator = k;
       o.tol = tol;
@@ -109,8 +112,10 @@ std::vector<ProblemCase> problems(bool quick) {
     double td, b, isp;
   };
   const std::vector<C> configs = quick ? std::vector<C>{{"234", 75, 150, 1000}}
-                                       : std::vector<C>{{"111", 50, 50, 100},   {"234", 75, 150, 1000},
-                                                        {"155", 50, 500, 3000}, {"513", 500, 50, 500},
+                                       : std::vector<C>{{"111", 50, 50, 100},
+                                                        {"234", 75, 150, 1000},
+                                                        {"155", 50, 500, 3000},
+                                                        {"513", 500, 50, 500},
                                                         {"554", 500, 500, 1000}};
   std::vector<ProblemCase> out;
   for (const C& c : configs)
@@ -201,7 +206,8 @@ int main(int argc, char** argv) {
     dpo.integrator = IntegratorKind::dopri5;
     dpo.tol = 1e-14;
     const Result dp = run_trajectory(pc.p, dpo);
-    std::fprintf(stderr, "config %s band %4.1f km alpha %2.0f: reference ACTBAND %.12f (dopri5 tol 1e-14 differs by %.1e)\n",
+    std::fprintf(stderr,
+                 "config %s band %4.1f km alpha %2.0f: reference ACTBAND %.12f (dopri5 tol 1e-14 differs by %.1e)\n",
                  pc.config.c_str(), pc.band_km, pc.alpha_deg, ref.actband, rel(dp.actband, ref.actband));
     for (const Method& m : ms) {
       Result r;
@@ -220,7 +226,8 @@ int main(int argc, char** argv) {
   out.close();
 
   // Markdown summary: medians over the problems.
-  std::printf("| method | setting | median us/traj | median ACTBAND rel err | max ACTBAND rel err |\n|---|---|---|---|---|\n");
+  std::printf(
+      "| method | setting | median us/traj | median ACTBAND rel err | max ACTBAND rel err |\n|---|---|---|---|---|\n");
   for (const Method& m : ms) {
     auto v = rows[{m.name, m.setting}];
     std::vector<double> t, e;
@@ -265,8 +272,10 @@ int main(int argc, char** argv) {
   for (const auto& [name, n] : winners) std::printf("  cheapest method: %s on %d problems\n", name.c_str(), n);
   std::printf("  median best time %.0f us/trajectory; CVODE Adams at 1e-8 %.0f us (%zu problems)\n", med(best_us),
               med(cvode_us), cvode_us.size());
-  std::printf("  median speed-up over CVODE Adams %.2fx; over the 1994 algorithm (5000 steps/orbit, which never reaches 1e-8) %.1fx\n",
-              med(vs_cvode), med(vs_legacy));
+  std::printf(
+      "  median speed-up over CVODE Adams %.2fx; over the 1994 algorithm (5000 steps/orbit, which never reaches 1e-8) "
+      "%.1fx\n",
+      med(vs_cvode), med(vs_legacy));
 
   if (!catalogue.empty()) {
     const CatalogueSpec spec = read_catalogue_spec(io::read_json_file(catalogue), "catalogue");
@@ -291,10 +300,11 @@ int main(int argc, char** argv) {
     const CatalogueRun ref = run_catalogue(spec, with(IntegratorKind::taylor, 1e-15), nullptr);
     const CatalogueRun self = run_catalogue(spec, with(IntegratorKind::taylor, 1e-14), &ref.actband);
     const CatalogueRun indep = run_catalogue(spec, with(IntegratorKind::dopri5, 1e-14), &ref.actband);
-    std::printf("\nWhole catalogue (%zu points, %d threads). Reference: taylor tol 1e-15 (%.2f s); taylor tol 1e-14 "
-                "differs from it by median %.1e, max %.1e; dopri5 tol 1e-14 (independent) by median %.1e, max %.1e.\n\n",
-                spec.n_config() * spec.n_band(), omp_get_max_threads(), ref.seconds, self.median_err, self.max_err,
-                indep.median_err, indep.max_err);
+    std::printf(
+        "\nWhole catalogue (%zu points, %d threads). Reference: taylor tol 1e-15 (%.2f s); taylor tol 1e-14 "
+        "differs from it by median %.1e, max %.1e; dopri5 tol 1e-14 (independent) by median %.1e, max %.1e.\n\n",
+        spec.n_config() * spec.n_band(), omp_get_max_threads(), ref.seconds, self.median_err, self.max_err,
+        indep.median_err, indep.max_err);
     std::printf("| method | setting | wall s | median rel err | max rel err (dr > 0) |\n|---|---|---|---|---|\n");
     const int threads = omp_get_max_threads();
     const Method* fastest_ok = nullptr;
@@ -326,9 +336,10 @@ int main(int argc, char** argv) {
       }
       std::sort(t1.begin(), t1.end());
       std::sort(tn.begin(), tn.end());
-      std::printf("\nFastest setting within 1e-8 everywhere: %s %s. Median of 5 (alternating): 1 thread %.3f s, "
-                  "%d threads %.3f s, speed-up %.2fx\n",
-                  fastest_ok->name.c_str(), fastest_ok->setting.c_str(), t1[2], threads, tn[2], t1[2] / tn[2]);
+      std::printf(
+          "\nFastest setting within 1e-8 everywhere: %s %s. Median of 5 (alternating): 1 thread %.3f s, "
+          "%d threads %.3f s, speed-up %.2fx\n",
+          fastest_ok->name.c_str(), fastest_ok->setting.c_str(), t1[2], threads, tn[2], t1[2] / tn[2]);
     }
   }
   return 0;

@@ -21,8 +21,8 @@
 #include <string>
 #include <vector>
 
-#include "leo/lookup.hpp"
-#include "leo/table1.hpp"
+#include "orbmaint/io/leo/lookup.hpp"
+#include "orbmaint/io/leo/table1.hpp"
 
 namespace {
 
@@ -44,8 +44,8 @@ struct Craft {
 };
 
 // Between Table 1's values (near the geometric means of neighbours), spread over its corners.
-const std::vector<Craft> kCrafts = {{60, 60, 160},   {90, 110, 700},  {160, 210, 350}, {350, 390, 1700},
-                                    {60, 390, 1700}, {350, 60, 160},  {90, 390, 160},  {160, 110, 1700}};
+const std::vector<Craft> kCrafts = {{60, 60, 160},   {90, 110, 700}, {160, 210, 350}, {350, 390, 1700},
+                                    {60, 390, 1700}, {350, 60, 160}, {90, 390, 160},  {160, 110, 1700}};
 
 // CPU time of this thread: on a shared machine the wall time also counts other processes' turns.
 double thread_cpu_seconds() {
@@ -71,7 +71,8 @@ int rate(const char* path, long n) {
     const auto t0 = std::chrono::steady_clock::now();
     for (long i = 0; i < n; ++i) {
       const double band = 0.002 + 0.01 * static_cast<double>(i % 1000) / 1000.0;
-      found += static_cast<long>(table.by_label(labels[static_cast<std::size_t>(i) % labels.size()], band).solutions.size());
+      found +=
+          static_cast<long>(table.by_label(labels[static_cast<std::size_t>(i) % labels.size()], band).solutions.size());
     }
     rates.push_back(static_cast<double>(n) / seconds_since(t0));
   }
@@ -98,7 +99,8 @@ int offgrid(const char* path, int rounds) {
       const auto t0 = std::chrono::steady_clock::now();
       const double c0 = thread_cpu_seconds();
       std::vector<double> seeds;
-      for (const LookupSolution& s : table.by_parameters(c.td, c.bbar(), c.pbar(), 0.0086).solutions) seeds.push_back(s.dr);
+      for (const LookupSolution& s : table.by_parameters(c.td, c.bbar(), c.pbar(), 0.0086).solutions)
+        seeds.push_back(s.dr);
       last = lookup_by_simulation(cat.spec, c.td, c.bbar(), c.pbar(), 0.0086, seeds);
       cpu.push_back(thread_cpu_seconds() - c0);
       t.push_back(seconds_since(t0));
@@ -128,7 +130,8 @@ int resolution(const char* path, std::size_t dense) {
   const std::vector<std::size_t> coarse = {100, 200, 400, 800, 1600};
   std::vector<long> missed(coarse.size(), 0), missed_refined(coarse.size(), 0), extra_sims(coarse.size(), 0);
   long total = 0;
-  std::printf("reference: %zu settings per spacecraft; 60 bands between the 1st and 99th percentile of its band\n", dense);
+  std::printf("reference: %zu settings per spacecraft; 60 bands between the 1st and 99th percentile of its band\n",
+              dense);
   for (const Craft& c : kCrafts) {
     const std::vector<SimulatedSetting> ref = scan_band_line(cat.spec, c.td, c.bbar(), c.pbar(), {}, dense);
     std::vector<double> a;

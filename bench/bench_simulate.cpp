@@ -84,8 +84,9 @@ int main(int argc, char** argv) {
     methods.push_back({"legacy 1994", "5000 steps/orbit", o});
   }
 
-  std::printf("| alpha | method | setting | steps | rhs evals | us/traj (median of %d) | ACTBAND rel err | fuel rel err |\n",
-              repeats);
+  std::printf(
+      "| alpha | method | setting | steps | rhs evals | us/traj (median of %d) | ACTBAND rel err | fuel rel err |\n",
+      repeats);
   std::printf("|---|---|---|---|---|---|---|---|\n");
   for (double alpha : {70.0, 0.0}) {
     Problem p;
@@ -101,7 +102,9 @@ int main(int argc, char** argv) {
     dpo.integrator = IntegratorKind::dopri5;
     dpo.tol = 1e-14;
     const Result half = simulate(p, co), dp = simulate(p, dpo);
-    std::fprintf(stderr, "alpha %g: reference ACTBAND %.15f; RK4 at half the steps differs by %.1e, dopri5 tol 1e-14 by %.1e (relative)\n",
+    std::fprintf(stderr,
+                 "alpha %g: reference ACTBAND %.15f; RK4 at half the steps differs by %.1e, dopri5 tol 1e-14 by %.1e "
+                 "(relative)\n",
                  alpha, ref.actband, rel(half.actband, ref.actband), rel(dp.actband, ref.actband));
     for (const Method& m : methods) {
       Result r;

@@ -9,10 +9,10 @@
 // Errors: leo::InvalidInput (bad input, exit status 2 on the command line) becomes ValueError
 // with the same one-line message; any other C++ exception becomes RuntimeError.
 #include <chrono>
-#include <ctime>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <ctime>
 #include <functional>
 #include <memory>
 #include <string>
@@ -22,13 +22,13 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include "config.hpp"
-#include "geo/geo_run.hpp"
-#include "leo/catalogue_run.hpp"
-#include "leo/lookup_request.hpp"
-#include "leo/simulate_run.hpp"
+#include "orbmaint/io/config.hpp"
+#include "orbmaint/io/geo/geo_run.hpp"
+#include "orbmaint/io/leo/catalogue_run.hpp"
+#include "orbmaint/io/leo/lookup_request.hpp"
+#include "orbmaint/io/leo/simulate_run.hpp"
+#include "orbmaint/io/report.hpp"
 #include "orbmaint/version.hpp"
-#include "report.hpp"
 
 namespace py = pybind11;
 using nlohmann::json;
@@ -163,13 +163,13 @@ py::dict simulate(const py::dict& settings, const std::string& config, const std
     py::dict cols;
     // The columns of --series, in its order.
     const std::pair<const char*, double leo::SeriesRecord::*> columns[] = {
-        {"orbit", &leo::SeriesRecord::orbit},     {"radius", &leo::SeriesRecord::radius},
+        {"orbit", &leo::SeriesRecord::orbit},       {"radius", &leo::SeriesRecord::radius},
         {"velocity", &leo::SeriesRecord::velocity}, {"fuel", &leo::SeriesRecord::fuel},
-        {"energy", &leo::SeriesRecord::energy},   {"sma", &leo::SeriesRecord::sma},
-        {"ecc", &leo::SeriesRecord::ecc},         {"apogee", &leo::SeriesRecord::apogee},
-        {"perigee", &leo::SeriesRecord::perigee}, {"period", &leo::SeriesRecord::period},
-        {"drag", &leo::SeriesRecord::drag},       {"gamma_deg", &leo::SeriesRecord::gamma_deg},
-        {"thrust", &leo::SeriesRecord::thrust},   {"fkt_fuel", &leo::SeriesRecord::fkt_fuel}};
+        {"energy", &leo::SeriesRecord::energy},     {"sma", &leo::SeriesRecord::sma},
+        {"ecc", &leo::SeriesRecord::ecc},           {"apogee", &leo::SeriesRecord::apogee},
+        {"perigee", &leo::SeriesRecord::perigee},   {"period", &leo::SeriesRecord::period},
+        {"drag", &leo::SeriesRecord::drag},         {"gamma_deg", &leo::SeriesRecord::gamma_deg},
+        {"thrust", &leo::SeriesRecord::thrust},     {"fkt_fuel", &leo::SeriesRecord::fkt_fuel}};
     for (const auto& [name, field] : columns) {
       py::array_t<double> a(static_cast<py::ssize_t>(n));
       double* p = a.mutable_data();
@@ -222,7 +222,8 @@ py::object catalogue(py::handle config, const std::string& out, const py::object
 class Lookup {
  public:
   explicit Lookup(const std::string& path)
-      : path_(path), cat_(std::make_unique<orbmaint::leo::Catalogue>(orbmaint::leo::Catalogue::load(path))),
+      : path_(path),
+        cat_(std::make_unique<orbmaint::leo::Catalogue>(orbmaint::leo::Catalogue::load(path))),
         table_(std::make_unique<orbmaint::leo::LookupTable>(*cat_)) {}
 
   const std::string& path() const { return path_; }
@@ -255,8 +256,9 @@ class Lookup {
     {
       py::gil_scoped_release nogil;
       for (std::size_t i = 0; i < nd.size(); ++i) {
-        const leo::LookupAnswer ans = config < cat_->spec.n_config() ? table_->by_config(config, nd[i])
-                                                                     : table_->by_parameters(sc.td, sc.bbar, sc.pbar, nd[i]);
+        const leo::LookupAnswer ans = config < cat_->spec.n_config()
+                                          ? table_->by_config(config, nd[i])
+                                          : table_->by_parameters(sc.td, sc.bbar, sc.pbar, nd[i]);
         count[i] = static_cast<std::int64_t>(ans.solutions.size());
         for (const leo::LookupSolution& s : ans.solutions) {
           index.push_back(static_cast<std::int64_t>(i));
@@ -299,9 +301,8 @@ class Lookup {
 
 // One of label, td/bbar/pbar, spacecraft, as the CLI insists, in the Python names.
 orbmaint::leo::LookupRequest make_request(double band, const py::object& label, const py::object& td,
-                                          const py::object& bbar, const py::object& pbar,
-                                          const py::object& spacecraft, const std::string& band_units, bool verify,
-                                          bool refine) {
+                                          const py::object& bbar, const py::object& pbar, const py::object& spacecraft,
+                                          const std::string& band_units, bool verify, bool refine) {
   const bool any_parameter = !td.is_none() || !bbar.is_none() || !pbar.is_none();
   const int ways = (label.is_none() ? 0 : 1) + (spacecraft.is_none() ? 0 : 1) + (any_parameter ? 1 : 0);
   if (ways != 1) throw InvalidInput("lookup", "give exactly one of label, td/bbar/pbar, spacecraft");
@@ -414,35 +415,38 @@ PYBIND11_MODULE(_orbmaint, m) {
   py::class_<Lookup>(m, "Lookup")
       .def(py::init<const std::string&>(), py::arg("path"))
       .def_property_readonly("path", &Lookup::path)
-      .def_property_readonly("labels", [](const Lookup& l) {
-        py::list out;
-        for (const std::string& s : l.spec().label) out.append(s);
-        return out;
-      })
+      .def_property_readonly("labels",
+                             [](const Lookup& l) {
+                               py::list out;
+                               for (const std::string& s : l.spec().label) out.append(s);
+                               return out;
+                             })
       .def_property_readonly("rb_km", [](const Lookup& l) { return l.spec().rb_km; })
-      .def("solve",
-           [](const Lookup& l, double band, const py::object& label, const py::object& td, const py::object& bbar,
-              const py::object& pbar, const py::object& spacecraft, const std::string& band_units, bool verify,
-              bool refine) {
-             const orbmaint::leo::LookupRequest q =
-                 make_request(band, label, td, bbar, pbar, spacecraft, band_units, verify, refine);
-             json out;
-             {
-               py::gil_scoped_release nogil;  // off the grid, verify and refine simulate
-               out = l.solve(q);
-             }
-             return to_python(out);
-           },
-           py::arg("band"), py::arg("label"), py::arg("td"), py::arg("bbar"), py::arg("pbar"), py::arg("spacecraft"),
-           py::arg("band_units"), py::arg("verify"), py::arg("refine"))
-      .def("solve_many",
-           [](const Lookup& l, const py::array_t<double, py::array::c_style | py::array::forcecast>& bands,
-              const py::object& label, const py::object& td, const py::object& bbar, const py::object& pbar,
-              const py::object& spacecraft, const std::string& band_units) {
-             return l.solve_many(make_request(1.0, label, td, bbar, pbar, spacecraft, band_units, false, false), bands);
-           },
-           py::arg("bands"), py::arg("label"), py::arg("td"), py::arg("bbar"), py::arg("pbar"), py::arg("spacecraft"),
-           py::arg("band_units"));
+      .def(
+          "solve",
+          [](const Lookup& l, double band, const py::object& label, const py::object& td, const py::object& bbar,
+             const py::object& pbar, const py::object& spacecraft, const std::string& band_units, bool verify,
+             bool refine) {
+            const orbmaint::leo::LookupRequest q =
+                make_request(band, label, td, bbar, pbar, spacecraft, band_units, verify, refine);
+            json out;
+            {
+              py::gil_scoped_release nogil;  // off the grid, verify and refine simulate
+              out = l.solve(q);
+            }
+            return to_python(out);
+          },
+          py::arg("band"), py::arg("label"), py::arg("td"), py::arg("bbar"), py::arg("pbar"), py::arg("spacecraft"),
+          py::arg("band_units"), py::arg("verify"), py::arg("refine"))
+      .def(
+          "solve_many",
+          [](const Lookup& l, const py::array_t<double, py::array::c_style | py::array::forcecast>& bands,
+             const py::object& label, const py::object& td, const py::object& bbar, const py::object& pbar,
+             const py::object& spacecraft, const std::string& band_units) {
+            return l.solve_many(make_request(1.0, label, td, bbar, pbar, spacecraft, band_units, false, false), bands);
+          },
+          py::arg("bands"), py::arg("label"), py::arg("td"), py::arg("bbar"), py::arg("pbar"), py::arg("spacecraft"),
+          py::arg("band_units"));
 
   m.def("_time_simulate", &time_simulate, py::arg("settings"), py::arg("repeats"));
   m.def("_time_solve", &time_solve, py::arg("table"), py::arg("label"), py::arg("band"), py::arg("blocks"),

@@ -1,5 +1,5 @@
 // src/config.cpp: configuration layers (see config.hpp).
-#include "config.hpp"
+#include "orbmaint/io/config.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -16,16 +16,14 @@ using leo::InvalidInput;
 namespace {
 
 // Keys of the simulate run file beyond the shared run settings (json_values.hpp).
-const std::set<std::string> kNumberKeys = {"td",      "bbar",   "pbar",          "dr",
-                                           "eth",     "band_km", "rb_km",        "print_interval",
-                                           "dry_mass", "settle_window"};
+const std::set<std::string> kNumberKeys = {"td",      "bbar",  "pbar",           "dr",       "eth",
+                                           "band_km", "rb_km", "print_interval", "dry_mass", "settle_window"};
 // The mission keys: horizons (a list of orbits) and until_settled (true/false).
 const std::set<std::string> kMissionKeys = {"horizons", "until_settled"};
 const std::set<std::string> kStringKeys = {"name", "description"};
-const std::set<std::string> kSpacecraftKeys = {"mass_kg",      "area_m2",     "cd",          "thrust_n",
-                                               "thrust_to_drag", "isp_s",     "rb_km",       "altitude_km",
-                                               "rho_b_kg_m3",  "scale_height_km", "mu_km3_s2", "g0_m_s2",
-                                               "dry_mass_kg", "propellant_kg"};
+const std::set<std::string> kSpacecraftKeys = {"mass_kg",   "area_m2", "cd",          "thrust_n",     "thrust_to_drag",
+                                               "isp_s",     "rb_km",   "altitude_km", "rho_b_kg_m3",  "scale_height_km",
+                                               "mu_km3_s2", "g0_m_s2", "dry_mass_kg", "propellant_kg"};
 const std::set<std::string> kShapeKeys = {"td", "bbar", "pbar", "beta_bar"};
 
 std::string join_keys(const std::set<std::string>& keys) {
@@ -54,7 +52,8 @@ std::set<std::string> all_keys() {
 std::string read_text_file(const std::string& path, const std::string& param) {
   // Only regular files: a device or a pipe could be read forever or block.
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw InvalidInput(param, "cannot open '" + path + "' (not a regular file)");
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw InvalidInput(param, "cannot open '" + path + "' (not a regular file)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InvalidInput(param, "cannot open '" + path + "'");
   std::string text;
@@ -77,11 +76,10 @@ json read_legacy_input(const std::string& path) {
     const char* names[2];
     const char* key;
   };
-  static const Field fields[9] = {{{"R0BAR", "ROBAR"}, "r0"},        {{"M0BAR", "MOBAR"}, "m0"},
-                                  {{"FORBIT", "FORBIT"}, "orbits"},  {{"STEP", "STEP"}, "step"},
-                                  {{"PRNT", "PRNT"}, "print_interval"}, {{"BETABAR", "BETABAR"}, "beta_bar"},
-                                  {{"TDBAR", "TDBAR"}, "td"},        {{"BBAR", "BBAR"}, "bbar"},
-                                  {{"PBAR", "PBAR"}, "pbar"}};
+  static const Field fields[9] = {
+      {{"R0BAR", "ROBAR"}, "r0"}, {{"M0BAR", "MOBAR"}, "m0"},           {{"FORBIT", "FORBIT"}, "orbits"},
+      {{"STEP", "STEP"}, "step"}, {{"PRNT", "PRNT"}, "print_interval"}, {{"BETABAR", "BETABAR"}, "beta_bar"},
+      {{"TDBAR", "TDBAR"}, "td"}, {{"BBAR", "BBAR"}, "bbar"},           {{"PBAR", "PBAR"}, "pbar"}};
   std::istringstream in(read_text_file(path, "legacy-input"));
   json layer = json::object();
   std::string line;
@@ -107,7 +105,8 @@ json read_legacy_input(const std::string& path) {
       used = 0;
     }
     if (used != value.size() || !std::isfinite(v))
-      throw InvalidInput("legacy-input", std::string(f.names[0]) + " in '" + path + "' is not a number: '" + value + "'");
+      throw InvalidInput("legacy-input",
+                         std::string(f.names[0]) + " in '" + path + "' is not a number: '" + value + "'");
     if (std::string(f.key) == "step") {
       if (!(v > 0.0)) throw InvalidInput("legacy-input", "STEP in '" + path + "' must be > 0");
       layer["steps_per_orbit"] = 1.0 / v;
@@ -116,14 +115,16 @@ json read_legacy_input(const std::string& path) {
     }
     ++n;
   }
-  if (n != 9) throw InvalidInput("legacy-input", "'" + path + "' has " + std::to_string(n) + " value lines, expected 9");
+  if (n != 9)
+    throw InvalidInput("legacy-input", "'" + path + "' has " + std::to_string(n) + " value lines, expected 9");
   return layer;
 }
 
 json spacecraft_to_nondimensional(const json& sc, const std::string& where) {
   if (!sc.is_object()) throw InvalidInput(where, "must be an object");
   for (const auto& [k, v] : sc.items())
-    if (!kSpacecraftKeys.count(k)) throw InvalidInput(where + "." + k, "unknown key (allowed: " + join_keys(kSpacecraftKeys) + ")");
+    if (!kSpacecraftKeys.count(k))
+      throw InvalidInput(where + "." + k, "unknown key (allowed: " + join_keys(kSpacecraftKeys) + ")");
   const double mass = positive_at(sc, "mass_kg", where);
   const double area = positive_at(sc, "area_m2", where);
   const double cd = positive_at(sc, "cd", where);
@@ -134,8 +135,8 @@ json spacecraft_to_nondimensional(const json& sc, const std::string& where) {
   const double g0 = sc.contains("g0_m_s2") ? positive_at(sc, "g0_m_s2", where) : 9.80665;
   if (sc.contains("rb_km") == sc.contains("altitude_km"))
     throw InvalidInput(where + ".rb_km", "give exactly one of rb_km and altitude_km");
-  const double rb_km = sc.contains("rb_km") ? positive_at(sc, "rb_km", where)
-                                            : 6378.137 + positive_at(sc, "altitude_km", where);
+  const double rb_km =
+      sc.contains("rb_km") ? positive_at(sc, "rb_km", where) : 6378.137 + positive_at(sc, "altitude_km", where);
   if (sc.contains("thrust_n") == sc.contains("thrust_to_drag"))
     throw InvalidInput(where + ".thrust_n", "give exactly one of thrust_n and thrust_to_drag");
 
@@ -145,8 +146,8 @@ json spacecraft_to_nondimensional(const json& sc, const std::string& where) {
   const double vb_m_s = std::sqrt(mu / rb_km) * 1e3;
   const double ballistic = mass / (cd * area);
   const double d0_n = 0.5 * rho_b * vb_m_s * vb_m_s * cd * area;
-  const double td = sc.contains("thrust_n") ? positive_at(sc, "thrust_n", where) / d0_n
-                                            : positive_at(sc, "thrust_to_drag", where);
+  const double td =
+      sc.contains("thrust_n") ? positive_at(sc, "thrust_n", where) / d0_n : positive_at(sc, "thrust_to_drag", where);
   json nd = {{"td", td},
              {"bbar", ballistic / (rho_b * rb_m)},
              {"pbar", vb_m_s / (g0 * isp)},
@@ -262,10 +263,21 @@ RunSpec resolve(const json& merged_in) {
   // Every number the run used, nondimensional.
   const bool fixed_step = o.law == leo::Law::legacy || !leo::uses_tolerance(o.integrator);
   json& r = spec.resolved;
-  r = {{"td", p.sc.td},     {"bbar", p.sc.bbar},   {"pbar", p.sc.pbar}, {"beta_bar", p.sc.beta_bar},
-       {"alpha_deg", p.sc.alpha_deg}, {"r0", p.r0}, {"m0", p.m0},      {"dr", p.dr},
-       {"eth", p.eth},      {"r_th", p.r0 - p.dr}, {"orbits", p.orbits}, {"law", leo::to_string(o.law)},
-       {"print_interval", o.print_interval}, {"max_steps", o.max_steps}, {"max_events", o.max_events}};
+  r = {{"td", p.sc.td},
+       {"bbar", p.sc.bbar},
+       {"pbar", p.sc.pbar},
+       {"beta_bar", p.sc.beta_bar},
+       {"alpha_deg", p.sc.alpha_deg},
+       {"r0", p.r0},
+       {"m0", p.m0},
+       {"dr", p.dr},
+       {"eth", p.eth},
+       {"r_th", p.r0 - p.dr},
+       {"orbits", p.orbits},
+       {"law", leo::to_string(o.law)},
+       {"print_interval", o.print_interval},
+       {"max_steps", o.max_steps},
+       {"max_events", o.max_events}};
   if (fixed_step) r["steps_per_orbit"] = o.steps_per_orbit;
   if (o.law == leo::Law::sliding) {
     r["integrator"] = leo::to_string(o.integrator);

@@ -73,7 +73,8 @@ json parse_json_object(const std::string& text, const std::string& param, const 
         ParsePosition::Frame& f = pos.frames.back();
         f.key = key;
         if (!f.keys.insert(key).second)
-          throw InvalidInput(pos.path(param), "appears twice in one object of " + source + " (each key may be given once)");
+          throw InvalidInput(pos.path(param),
+                             "appears twice in one object of " + source + " (each key may be given once)");
         break;
       }
       case json::parse_event_t::object_end:
@@ -81,20 +82,20 @@ json parse_json_object(const std::string& text, const std::string& param, const 
         pos.frames.pop_back();
         pos.value_done();
         break;
-      case json::parse_event_t::value:
-        pos.value_done();
-        break;
+      case json::parse_event_t::value: pos.value_done(); break;
     }
     return true;
   };
   // The parser would take a NUL byte for the end of the text and ignore whatever follows it.
   if (const auto nul = text.find('\0'); nul != std::string::npos)
-    throw InvalidInput(param, source + " holds a NUL byte (byte " + std::to_string(nul + 1) + "): a run file is JSON text");
+    throw InvalidInput(param,
+                       source + " holds a NUL byte (byte " + std::to_string(nul + 1) + "): a run file is JSON text");
   json j;
   try {
     j = json::parse(text, track);
   } catch (const json::out_of_range&) {
-    throw InvalidInput(pos.path(param), "a number in " + source + " is out of range (numbers must be finite doubles, |x| < 1.8e308)");
+    throw InvalidInput(pos.path(param),
+                       "a number in " + source + " is out of range (numbers must be finite doubles, |x| < 1.8e308)");
   } catch (const json::parse_error& e) {
     if (pos.top_closed)
       throw InvalidInput(param, source + " has text after its JSON object (byte " + std::to_string(e.byte) +
@@ -103,7 +104,8 @@ json parse_json_object(const std::string& text, const std::string& param, const 
   }
   if (!j.is_object()) {
     const std::string type = j.type_name();
-    throw InvalidInput(param, source + " must hold a JSON object {...}, not " + (type == "array" ? "an " : "a ") + type);
+    throw InvalidInput(param,
+                       source + " must hold a JSON object {...}, not " + (type == "array" ? "an " : "a ") + type);
   }
   return j;
 }
@@ -172,7 +174,8 @@ std::vector<double> json_values(const json& v, const std::string& where) {
     for (std::size_t i = 0; i < v.size(); ++i) out.push_back(json_number(v[i], where + "[" + std::to_string(i) + "]"));
   } else if (v.is_object()) {
     for (const auto& [k, x] : v.items())
-      if (k != "start" && k != "stop" && k != "step") throw InvalidInput(where + "." + k, "unknown key (allowed: start, stop, step)");
+      if (k != "start" && k != "stop" && k != "step")
+        throw InvalidInput(where + "." + k, "unknown key (allowed: start, stop, step)");
     for (const char* k : {"start", "stop", "step"})
       if (!v.contains(k)) throw InvalidInput(where + "." + k, "is required in a range");
     const double a = json_number(v["start"], where + ".start"), b = json_number(v["stop"], where + ".stop");
@@ -181,7 +184,8 @@ std::vector<double> json_values(const json& v, const std::string& where) {
     const double count = std::round(std::fabs(b - a) / s);
     if (!std::isfinite(count) || std::fabs(count * s - std::fabs(b - a)) > 1e-9 * std::fmax(1.0, std::fabs(b - a)))
       throw InvalidInput(where + ".step", "must divide stop - start into whole steps");
-    if (count + 1 > kMaxGridValues) throw InvalidInput(where + ".step", "gives more than a million values (at most 1e6)");
+    if (count + 1 > kMaxGridValues)
+      throw InvalidInput(where + ".step", "gives more than a million values (at most 1e6)");
     const long n = static_cast<long>(count) + 1;
     for (long k = 0; k < n; ++k) out.push_back(n == 1 ? a : a + (b - a) * static_cast<double>(k) / (n - 1));
   } else {
@@ -203,12 +207,13 @@ void read_run_settings(const json& obj, const std::string& where, leo::Problem& 
   num("tol", o.tol);
   num("steps_per_orbit", o.steps_per_orbit);
   num("decay_floor", o.decay_floor);
-  if (obj.contains("max_steps")) o.max_steps = json_integer(obj.at("max_steps"), key_path(where, "max_steps"), 1, leo::kMaxBudget);
+  if (obj.contains("max_steps"))
+    o.max_steps = json_integer(obj.at("max_steps"), key_path(where, "max_steps"), 1, leo::kMaxBudget);
   if (obj.contains("max_events"))
     o.max_events = json_integer(obj.at("max_events"), key_path(where, "max_events"), 1, leo::kMaxBudget);
   if (obj.contains("law"))
     o.law = json_choice(obj.at("law"), key_path(where, "law"), {"sliding", "legacy"}) == "sliding" ? leo::Law::sliding
-                                                                                                    : leo::Law::legacy;
+                                                                                                   : leo::Law::legacy;
   if (obj.contains("integrator")) {
     const std::string name = json_choice(obj.at("integrator"), key_path(where, "integrator"),
                                          {"dopri5", "rk4", "taylor", "cvode", "cvode-bdf"});

@@ -47,8 +47,8 @@ inline constexpr double kMaxGridValues = 1e6;
 std::vector<double> json_values(const nlohmann::json& v, const std::string& where);
 
 // The run settings shared by the simulate and catalogue run files, with their JSON types.
-inline const std::set<std::string> kRunSettingNumbers = {"alpha_deg", "beta_bar",        "r0",         "m0",
-                                                         "orbits",    "tol",             "decay_floor", "steps_per_orbit"};
+inline const std::set<std::string> kRunSettingNumbers = {"alpha_deg", "beta_bar", "r0",          "m0",
+                                                         "orbits",    "tol",      "decay_floor", "steps_per_orbit"};
 inline const std::set<std::string> kRunSettingIntegers = {"max_steps", "max_events"};
 inline const std::set<std::string> kRunSettingChoices = {"law", "integrator"};
 

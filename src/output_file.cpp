@@ -1,5 +1,5 @@
 // src/output_file.cpp: see output_file.hpp.
-#include "output_file.hpp"
+#include "orbmaint/io/output_file.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -7,8 +7,8 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <csignal>
 #include <climits>
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <set>
@@ -48,7 +48,8 @@ struct Cleanup {
 };
 Cleanup g_cleanup[kMaxCleanup];
 volatile std::sig_atomic_t g_cleanup_count = 0;
-struct sigaction g_before_int {}, g_before_term {};
+struct sigaction g_before_int {
+}, g_before_term{};
 
 extern "C" void remove_outputs_and_die(int sig) {
   for (int i = 0; i < g_cleanup_count; ++i) {
@@ -142,12 +143,14 @@ OutputFiles::OutputFiles(const std::vector<OutputPath>& outputs, const std::vect
           ::close(e.lock_fd);
           e.lock_fd = -1;
           if (busy)
-            throw InvalidInput(e.out.param, "'" + e.out.path + "' is being written by another orbmaint process (lock '" +
-                                                e.lock + "')");
+            throw InvalidInput(
+                e.out.param,
+                "'" + e.out.path + "' is being written by another orbmaint process (lock '" + e.lock + "')");
           throw InvalidInput(e.out.param, "cannot lock '" + e.lock + "': " + why);
         }
         // The holder before us may have removed the file we locked: then lock the new one.
-        struct stat held {}, now {};
+        struct stat held {
+        }, now{};
         if (::fstat(e.lock_fd, &held) == 0 && ::stat(e.lock.c_str(), &now) == 0 && same_inode(held, now)) break;
         ::close(e.lock_fd);
         e.lock_fd = -1;
@@ -158,7 +161,8 @@ OutputFiles::OutputFiles(const std::vector<OutputPath>& outputs, const std::vect
     throw;
   }
   if (g_cleanup_count == 0 && entries_.size() <= static_cast<std::size_t>(kMaxCleanup)) {
-    for (std::size_t k = 0; k < entries_.size(); ++k) g_cleanup[k] = {entries_[k].tmp.c_str(), entries_[k].lock.c_str(), 0};
+    for (std::size_t k = 0; k < entries_.size(); ++k)
+      g_cleanup[k] = {entries_[k].tmp.c_str(), entries_[k].lock.c_str(), 0};
     g_cleanup_count = static_cast<int>(entries_.size());
     registered_ = true;
     struct sigaction sa {};

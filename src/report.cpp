@@ -1,5 +1,5 @@
 // src/report.cpp: see report.hpp.
-#include "report.hpp"
+#include "orbmaint/io/report.hpp"
 
 #include <cstdio>
 #include <sstream>
@@ -7,15 +7,24 @@
 namespace orbmaint::io {
 
 nlohmann::json result_to_json(const leo::Result& r, const nlohmann::json& inputs, const nlohmann::json& resolved) {
-  return {{"actband", r.actband},         {"r_min", r.r_min},
-          {"r_max", r.r_max},             {"fuel", r.fuel},
-          {"fkt_fuel", r.fkt_fuel},       {"fuel_over_fkt", r.fkt_fuel > 0 ? r.fuel / r.fkt_fuel : 0.0},
-          {"burns", r.burns},             {"slides", r.slides},
-          {"thrust_time", r.thrust_time}, {"slide_time", r.slide_time},
-          {"t_end", r.t_end},             {"orbits_done", r.t_end / kTwoPi},
-          {"steps", r.steps},             {"rhs_evals", r.rhs_evals},
-          {"events", r.events},           {"status", leo::to_string(r.status)},
-          {"inputs", inputs},             {"resolved", resolved}};
+  return {{"actband", r.actband},
+          {"r_min", r.r_min},
+          {"r_max", r.r_max},
+          {"fuel", r.fuel},
+          {"fkt_fuel", r.fkt_fuel},
+          {"fuel_over_fkt", r.fkt_fuel > 0 ? r.fuel / r.fkt_fuel : 0.0},
+          {"burns", r.burns},
+          {"slides", r.slides},
+          {"thrust_time", r.thrust_time},
+          {"slide_time", r.slide_time},
+          {"t_end", r.t_end},
+          {"orbits_done", r.t_end / kTwoPi},
+          {"steps", r.steps},
+          {"rhs_evals", r.rhs_evals},
+          {"events", r.events},
+          {"status", leo::to_string(r.status)},
+          {"inputs", inputs},
+          {"resolved", resolved}};
 }
 
 std::string result_to_text(const leo::Result& r, const nlohmann::json& in) {
@@ -33,8 +42,8 @@ std::string result_to_text(const leo::Result& r, const nlohmann::json& in) {
                 in.at("td").get<double>(), in.at("bbar").get<double>(), in.at("pbar").get<double>(),
                 in.at("alpha_deg").get<double>(), in.at("orbits").get<double>(), in.at("dr").get<double>(),
                 in.at("eth").get<double>(), in.at("r_th").get<double>(), r.actband, r.r_min, r.r_max, r.fuel,
-                r.fkt_fuel, r.fkt_fuel > 0 ? r.fuel / r.fkt_fuel : 0.0, r.burns, r.slides, r.thrust_time,
-                r.slide_time, r.steps, r.rhs_evals, r.events, leo::to_string(r.status), r.t_end, r.t_end / kTwoPi);
+                r.fkt_fuel, r.fkt_fuel > 0 ? r.fuel / r.fkt_fuel : 0.0, r.burns, r.slides, r.thrust_time, r.slide_time,
+                r.steps, r.rhs_evals, r.events, leo::to_string(r.status), r.t_end, r.t_end / kTwoPi);
   return buf;
 }
 
@@ -57,7 +66,8 @@ std::string arcs_csv(const leo::Result& r) {
   s << "orbit_begin,orbit_end,mode\n";
   char line[128];
   for (const leo::ThrustArc& a : r.arcs) {
-    std::snprintf(line, sizeof line, "%.17g,%.17g,%s\n", a.t_begin / kTwoPi, a.t_end / kTwoPi, a.slide ? "slide" : "burn");
+    std::snprintf(line, sizeof line, "%.17g,%.17g,%s\n", a.t_begin / kTwoPi, a.t_end / kTwoPi,
+                  a.slide ? "slide" : "burn");
     s << line;
   }
   return s.str();

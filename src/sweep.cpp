@@ -1,5 +1,5 @@
 // src/sweep.cpp: checkpoint log, signal stop and progress display (see sweep.hpp).
-#include "sweep.hpp"
+#include "orbmaint/io/sweep.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -56,7 +56,8 @@ bool write_all(int fd, const char* p, std::size_t n) {
 
 std::atomic<int> g_signal{0};
 static_assert(std::atomic<int>::is_always_lock_free);
-struct sigaction g_before_int {}, g_before_term {};
+struct sigaction g_before_int {
+}, g_before_term{};
 
 extern "C" void record_signal(int sig) {
   g_signal.store(sig);
@@ -111,7 +112,8 @@ CheckpointLog::CheckpointLog(const std::string& path, std::uint64_t fp, std::uin
       if (bytes.size() >= 8 && std::memcmp(bytes.data(), kOldMagic, 7) == 0 && bytes[7] != kMagic[7])
         throw std::invalid_argument("checkpoint '" + path + "' is in an older format (" + bytes.substr(0, 8) +
                                     ") this version cannot resume: remove it, or run with --force instead of --resume");
-      throw std::invalid_argument("checkpoint '" + path + "' belongs to a different configuration; "
+      throw std::invalid_argument("checkpoint '" + path +
+                                  "' belongs to a different configuration; "
                                   "remove it, or run with --force instead of --resume");
     }
     // The longest prefix of whole records with correct checksums; the rest is cut off.
@@ -185,7 +187,10 @@ StopOnSignal::~StopOnSignal() {
 int StopOnSignal::received() { return g_signal.load(); }
 
 Interrupted::Interrupted(int signal, std::size_t done, std::size_t total, const std::string& checkpoint)
-    : std::runtime_error(std::string("interrupted by ") + (signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : "a signal") +
+    : std::runtime_error(std::string("interrupted by ") +
+                         (signal == SIGINT    ? "SIGINT"
+                          : signal == SIGTERM ? "SIGTERM"
+                                              : "a signal") +
                          ": " + std::to_string(done) + " of " + std::to_string(total) + " points are saved in '" +
                          checkpoint + "'"),
       signal_(signal) {}

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "leo/cvode_sliding.hpp"
+#include "orbmaint/io/leo/cvode_sliding.hpp"
 #include "orbmaint/leo/simulate.hpp"
 
 using namespace orbmaint::leo;

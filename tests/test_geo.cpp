@@ -14,8 +14,8 @@ constexpr double kEps = 2.220446049250313e-16;
 
 // A near-geostationary orbit like the document's Run A (degrees read as degrees).
 StateRV run_a_state() {
-  return elements_to_state({42086.0, 3.1444358e-5, 0.112549692 * kDeg, -0.691284657 * kDeg, 3.1385711011 * kDeg,
-                            -0.182442757 * kDeg});
+  return elements_to_state(
+      {42086.0, 3.1444358e-5, 0.112549692 * kDeg, -0.691284657 * kDeg, 3.1385711011 * kDeg, -0.182442757 * kDeg});
 }
 
 double period(double a) { return 2.0 * kPi * std::sqrt(a * a * a / kMuEarth); }
@@ -89,7 +89,8 @@ TEST_CASE("the document's RK4 agrees with Kepler to its truncation error (16x pe
   const double e80 = (rk4_propagate(s0, 0.0, t, 80.0).r - exact.r).norm();
   const double e40 = (rk4_propagate(s0, 0.0, t, 40.0).r - exact.r).norm();
   const double e10 = (rk4_propagate(s0, 0.0, t, 10.0).r - exact.r).norm();
-  INFO("RK4 position errors after 2 days: h=160 s " << e160 << " km, 80 s " << e80 << ", 40 s " << e40 << ", 10 s " << e10);
+  INFO("RK4 position errors after 2 days: h=160 s " << e160 << " km, 80 s " << e80 << ", 40 s " << e40 << ", 10 s "
+                                                    << e10);
   CHECK(e160 / e80 == Approx(16.0).epsilon(0.1));
   CHECK(e80 / e40 == Approx(16.0).epsilon(0.1));
   CHECK(e10 < 1e-6);  // km: the 10 s step of the document is far below any effect studied
@@ -181,7 +182,8 @@ TEST_CASE("erfa time model: TT and UT1 and the rotations agree with ERFA taken a
   CHECK_THROWS_AS(time_scales(julian_date(1950, 1, 1, 0, 0, 0.0), 0.0), std::domain_error);
 }
 
-TEST_CASE("erfa time model: longitudes differ from the document's by UT1 - UTC and nutation only", "[geo][time][erfa]") {
+TEST_CASE("erfa time model: longitudes differ from the document's by UT1 - UTC and nutation only",
+          "[geo][time][erfa]") {
   // Over Run A's three days: lon_document - lon_erfa = dut1 x (sidereal/solar rate) x 15"/s, plus the
   // difference of the equations of the equinoxes (IAU 2000A against the document's four terms), plus
   // the precession term by which IAU 2006 GMST differs from the 1982 expression (-0.019" in 2012,
@@ -197,7 +199,7 @@ TEST_CASE("erfa time model: longitudes differ from the document's by UT1 - UTC a
     const double jd = jd0 + k / 24.0;
     const double lon_doc = longitude_of_earth_fixed(inertial_to_earth_fixed(doc, jd) * r);
     const double lon_erfa = longitude_of_earth_fixed(inertial_to_earth_fixed(erfa, jd) * r);
-    CHECK(lon_doc == longitude_deg(r, jd));  // the document model is the study's chain itself
+    CHECK(lon_doc == longitude_deg(r, jd));                 // the document model is the study's chain itself
     const double tt_b = jd - 2400000.5 + 66.184 / 86400.0;  // TAI - UTC = 34 s in March 2012
     const Nutation n = nutation(jd);
     const double ee_doc_arcsec = n.dpsi_arcsec * std::cos(n.eps_deg * kDeg);

@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "config.hpp"
-#include "leo/cvode_sliding.hpp"
-#include "leo/lookup.hpp"
+#include "orbmaint/io/config.hpp"
+#include "orbmaint/io/leo/cvode_sliding.hpp"
+#include "orbmaint/io/leo/lookup.hpp"
 
 using namespace orbmaint::leo;
 
@@ -103,7 +103,8 @@ namespace {
 // The small test catalogue (configurations around 234, ordered bands 0 ... 40 km, 20 orbits,
 // tol 1e-10), computed in memory without its trust runs.
 Catalogue small_catalogue() {
-  nlohmann::json j = orbmaint::io::read_json_file(std::string(ORBMAINT_SOURCE_DIR) + "/tests/data/small-catalogue.json");
+  nlohmann::json j =
+      orbmaint::io::read_json_file(std::string(ORBMAINT_SOURCE_DIR) + "/tests/data/small-catalogue.json");
   j["trust"] = {{"error_estimate", false}, {"conditioning", false}};
   Catalogue c;
   c.spec = read_catalogue_spec(j, "config");

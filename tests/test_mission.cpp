@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "leo/cvode_sliding.hpp"
+#include "orbmaint/io/leo/cvode_sliding.hpp"
 #include "orbmaint/leo/simulate.hpp"
 
 using namespace orbmaint;
@@ -61,8 +61,8 @@ TEST_CASE("without a dry mass the propellant runs out as an event, never through
                            IntegratorKind::cvode_bdf, IntegratorKind::rk4}) {
     const Result r = run_trajectory(p, with(k));
     const bool fixed = k == IntegratorKind::rk4;  // 5000 steps per orbit, far less accurate near m -> 0
-    INFO(to_string(k) << ": status " << to_string(r.status) << ", exhausted at orbit " << r.exhausted_orbit
-                      << ", " << r.steps << " steps");
+    INFO(to_string(k) << ": status " << to_string(r.status) << ", exhausted at orbit " << r.exhausted_orbit << ", "
+                      << r.steps << " steps");
     CHECK(r.status == Status::propellant_exhausted);
     CHECK(all_finite(r));
     CHECK(r.steps < (fixed ? 5000L * 300 : 100000L));  // a normal run's work, not the budget
@@ -124,8 +124,7 @@ TEST_CASE("bad dry masses, horizons and settle windows are refused by name", "[m
     }
   }
   const Problem p;  // 50 orbits
-  for (const std::vector<double>& h :
-       {std::vector<double>{100.0, 50.0}, {0.0, 10.0}, {-5.0}, {10.0, 10.0}, {60.0}}) {
+  for (const std::vector<double>& h : {std::vector<double>{100.0, 50.0}, {0.0, 10.0}, {-5.0}, {10.0, 10.0}, {60.0}}) {
     Options bad;
     bad.horizons = h;
     CHECK_THROWS_AS(validate(p, bad), InvalidInput);

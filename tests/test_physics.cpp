@@ -162,7 +162,8 @@ TEST_CASE("root location lands on known roots, post side, including the bracket 
   auto is_up_strict = [](double g) { return g > 0.0; };
   auto g = [](double t) { return std::sin(t); };
   SECTION("interior roots: sin falls through pi and rises through 2 pi") {
-    const Bracket down = locate_root(g, [](double v) { return v <= 0.0; }, 2.5, g(2.5), 3.5, g(3.5));
+    const Bracket down = locate_root(
+        g, [](double v) { return v <= 0.0; }, 2.5, g(2.5), 3.5, g(3.5));
     CHECK(std::fabs(down.post - kPi) <= 8 * kEps * kPi);
     CHECK(g(down.post) <= 0.0);
     CHECK(g(down.pre) > 0.0);
@@ -181,22 +182,26 @@ TEST_CASE("root location lands on known roots, post side, including the bracket 
     // g = 0 on the whole post side: the secant always lands on the end, so the search falls back
     // to bisection, at most two trials per halving of the bracket (3 down to 8 ulps: 51 halvings).
     auto plateau = [](double t) { return t < 1.0 ? 1.0 - t : 0.0; };
-    const Bracket p = locate_root(plateau, [](double v) { return v <= 0.0; }, 0.0, 1.0, 3.0, 0.0);
+    const Bracket p = locate_root(
+        plateau, [](double v) { return v <= 0.0; }, 0.0, 1.0, 3.0, 0.0);
     CHECK(p.post >= 1.0);
     CHECK(p.post - 1.0 <= 8 * kEps);
     CHECK(p.iterations <= 2 * 51 + 2);
     // A root of a function quantised to 1e-16 steps (as E - E_th is near its root): zero on a
     // stretch 1e-11 wide, whose end is wanted to 8 ulps.
     auto noisy = [](double t) { return std::round((2.0 - t) * 1e-5 / 1e-16) * 1e-16; };
-    const Bracket n = locate_root(noisy, [](double v) { return v <= 0.0; }, 1.5, noisy(1.5), 2.5, noisy(2.5));
+    const Bracket n = locate_root(
+        noisy, [](double v) { return v <= 0.0; }, 1.5, noisy(1.5), 2.5, noisy(2.5));
     CHECK(noisy(n.post) <= 0.0);
     CHECK(noisy(n.pre) > 0.0);
     CHECK(n.post - n.pre <= 8 * kEps * 2.0);
     CHECK(n.iterations <= 2 * 51 + 2);
-    const Bracket s = locate_root(g, [](double v) { return v <= 0.0; }, 2.5, g(2.5), 3.5, g(3.5));
+    const Bracket s = locate_root(
+        g, [](double v) { return v <= 0.0; }, 2.5, g(2.5), 3.5, g(3.5));
     CHECK(s.iterations <= 6);  // a smooth root: the secant converges, one probe closes the bracket
     // A width tolerance ends the search early.
-    const Bracket w = locate_root(g, [](double v) { return v <= 0.0; }, 2.5, g(2.5), 3.5, g(3.5), 1e-9);
+    const Bracket w = locate_root(
+        g, [](double v) { return v <= 0.0; }, 2.5, g(2.5), 3.5, g(3.5), 1e-9);
     CHECK(w.post - w.pre <= 1e-9);
     CHECK(std::fabs(w.post - kPi) <= 1e-9);
     CHECK(w.iterations <= s.iterations);
@@ -219,7 +224,9 @@ TEST_CASE("root location lands on known roots, post side, including the bracket 
           const double ga = integ.dense(integ.t0())[1], gb = integ.x1()[1];
           if (ga > 0.0 && gb <= 0.0) {
             auto rd = [&](double t) { return integ.dense(t)[1]; };
-            t_root = locate_root(rd, [](double v) { return v <= 0.0; }, integ.t0(), ga, integ.t1(), gb).post;
+            t_root = locate_root(
+                         rd, [](double v) { return v <= 0.0; }, integ.t0(), ga, integ.t1(), gb)
+                         .post;
             return;
           }
         }

@@ -33,7 +33,7 @@ double rel(double a, double b) { return std::fabs(a - b) / std::fabs(b); }
 TEST_CASE("RK4 with events and adaptive Dormand-Prince agree on ACTBAND and fuel to 1e-9", "[sliding]") {
   for (double alpha : {70.0, 0.0}) {
     const Problem p = sample(alpha);
-    const Result rk = run(p, IntegratorKind::rk4, 4000);   // RK4 error at 4000 steps/orbit ~1e-13 here
+    const Result rk = run(p, IntegratorKind::rk4, 4000);  // RK4 error at 4000 steps/orbit ~1e-13 here
     const Result dp = run(p, IntegratorKind::dopri5, 1e-14);
     INFO("alpha " << alpha << ": ACTBAND rk4 " << rk.actband << " dopri5 " << dp.actband << ", fuel rk4 " << rk.fuel
                   << " dopri5 " << dp.fuel);
@@ -96,7 +96,8 @@ TEST_CASE("Taylor coefficients reproduce the equations of motion", "[sliding][ta
   }
 }
 
-TEST_CASE("a full Taylor step matches a fine RK4 solution in every mode, so every order is right", "[sliding][taylor]") {
+TEST_CASE("a full Taylor step matches a fine RK4 solution in every mode, so every order is right",
+          "[sliding][taylor]") {
   // At h of a quarter orbit the high-order terms matter (c_j h^j ~ 1e-12 at j ~ 15); an error in
   // any recurrence would show far above the 1e-11 allowed here. RK4 at 2^14 steps over the same
   // interval is accurate to ~1e-14 (16x per halving, test_physics).
@@ -153,7 +154,8 @@ TEST_CASE("a step hint lowers the Taylor order, not the accuracy", "[sliding][ta
     Rk4 rk(hinted.t1() / 4096);
     rk.start(f, 0.0, x0);
     while (rk.t1() < hinted.t1()) rk.step(f, hinted.t1());
-    for (std::size_t i = 0; i < kStateSize; ++i) CHECK(std::fabs(hinted.x1()[i] - rk.x1()[i]) <= 1e-12 * (1 + std::fabs(x0[i])));
+    for (std::size_t i = 0; i < kStateSize; ++i)
+      CHECK(std::fabs(hinted.x1()[i] - rk.x1()[i]) <= 1e-12 * (1 + std::fabs(x0[i])));
     // The next step has no hint: the full order again.
     const long before = hinted.rhs_evals();
     hinted.step(f, 10.0);
@@ -212,7 +214,8 @@ TEST_CASE("the 1994 step-wise law approaches the sliding law at first order as S
       o.steps_per_orbit = n;
       const Result lg = simulate(p, o);
       const double err = rel(lg.actband, exact.actband);
-      INFO("alpha " << alpha << ", " << n << " steps/orbit: legacy ACTBAND " << lg.actband << " relative error " << err);
+      INFO("alpha " << alpha << ", " << n << " steps/orbit: legacy ACTBAND " << lg.actband << " relative error "
+                    << err);
       CHECK(err * n <= 2.0);
       if (n == 500.0) err_coarse = err;
       if (n == 100000.0) CHECK(err < err_coarse / 30.0);

@@ -121,8 +121,7 @@ class Dopri5 {
         rc_[1][i] = dy;
         rc_[2][i] = bspl;
         rc_[3][i] = dy - h * k_[6][i] - bspl;
-        rc_[4][i] = h * (d1 * k_[0][i] + d3 * k_[2][i] + d4 * k_[3][i] + d5 * k_[4][i] + d6 * k_[5][i] +
-                         d7 * k_[6][i]);
+        rc_[4][i] = h * (d1 * k_[0][i] + d3 * k_[2][i] + d4 * k_[3][i] + d5 * k_[4][i] + d6 * k_[5][i] + d7 * k_[6][i]);
       }
       dense_ready_ = true;
     }

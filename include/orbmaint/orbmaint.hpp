@@ -2,12 +2,12 @@
 #pragma once
 
 #include "orbmaint/dopri5.hpp"
+#include "orbmaint/leo/hybrid.hpp"
 #include "orbmaint/leo/legacy.hpp"
 #include "orbmaint/leo/model.hpp"
 #include "orbmaint/leo/problem.hpp"
 #include "orbmaint/leo/result.hpp"
 #include "orbmaint/leo/simulate.hpp"
-#include "orbmaint/leo/hybrid.hpp"
 #include "orbmaint/leo/sliding.hpp"
 #include "orbmaint/leo/taylor.hpp"
 #include "orbmaint/rk4.hpp"

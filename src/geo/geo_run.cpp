@@ -1,9 +1,9 @@
 // src/geo/geo_run.cpp: the GEO study run, written and summarised (see geo_run.hpp).
 
-#include "geo/geo_run.hpp"
+#include "orbmaint/io/geo/geo_run.hpp"
 
-#include "output_file.hpp"
-#include "sweep.hpp"
+#include "orbmaint/io/output_file.hpp"
+#include "orbmaint/io/sweep.hpp"
 
 namespace orbmaint::geo {
 
@@ -17,10 +17,8 @@ nlohmann::json run_geo(const GeoStudySpec& spec, const GeoRunRequest& r, const S
     res = run_geo_study(spec, r.threads);
     dt = sweep::wall_seconds() - t0;
   };
-  if (around_sweep)
-    around_sweep(sweep);
-  else
-    sweep();
+  if (around_sweep) around_sweep(sweep);
+  else sweep();
   const GeoSelection sel = select(spec, res);
   const std::size_t p = nominal_separation(spec);
   const GeoHistory best = history(spec, 0, spec.separation_h[p], sel.best_ratio[p]);

@@ -1,5 +1,5 @@
 // src/geo/study.cpp: see study.hpp.
-#include "geo/study.hpp"
+#include "orbmaint/io/geo/study.hpp"
 
 #include <omp.h>
 
@@ -12,9 +12,9 @@
 
 #include "h5file.hpp"
 #include "json_values.hpp"
+#include "orbmaint/io/sweep.hpp"
 #include "orbmaint/leo/problem.hpp"
 #include "orbmaint/version.hpp"
-#include "sweep.hpp"
 
 namespace orbmaint::geo {
 
@@ -27,11 +27,11 @@ double number(const json& v, const std::string& where) { return io::json_number(
 std::vector<double> range(const json& v, const std::string& where) { return io::json_values(v, where); }
 
 // Limits on what one study may ask for, checked before any work (each names itself in the message).
-constexpr double kMaxCases = 1e7;            // start x separation x split cases (5 doubles each, twice)
-constexpr double kMaxHistorySamples = 1e6;   // samples of one history
-constexpr double kMaxRk4Steps = 1e10;        // RK4 steps of the whole sweep
-constexpr double kMaxHours = 1e6;            // any duration, hours (114 years)
-constexpr double kMinStepS = 1e-3;           // any step, s: far above the spacing of doubles near 1e10 s
+constexpr double kMaxCases = 1e7;           // start x separation x split cases (5 doubles each, twice)
+constexpr double kMaxHistorySamples = 1e6;  // samples of one history
+constexpr double kMaxRk4Steps = 1e10;       // RK4 steps of the whole sweep
+constexpr double kMaxHours = 1e6;           // any duration, hours (114 years)
+constexpr double kMinStepS = 1e-3;          // any step, s: far above the spacing of doubles near 1e10 s
 
 std::string count_text(double n) {
   char buf[32];
@@ -52,7 +52,9 @@ double parse_epoch(const json& v, const std::string& where) {
   const double sec = std::stod(m[6]);
   const bool leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
   static const int month_days[12] = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
-  const auto bad = [&](const std::string& why) { throw InvalidInput(where, "'" + s + "' is not a valid date-time: " + why); };
+  const auto bad = [&](const std::string& why) {
+    throw InvalidInput(where, "'" + s + "' is not a valid date-time: " + why);
+  };
   if (y < 1901 || y > 2099) bad("the year must be in 1901..2099");
   if (mo < 1 || mo > 12) bad("the month must be 01..12");
   const int days = month_days[mo - 1] + (mo == 2 && leap ? 1 : 0);
@@ -85,7 +87,8 @@ std::string iso_of(double jd) {
 // An angle given as <name>_deg or <name>_rad (exactly one), in radians.
 double angle(const json& el, const std::string& name, const std::string& where) {
   const bool d = el.contains(name + "_deg"), r = el.contains(name + "_rad");
-  if (d == r) throw InvalidInput(where + "." + name + "_deg", "give exactly one of " + name + "_deg and " + name + "_rad");
+  if (d == r)
+    throw InvalidInput(where + "." + name + "_deg", "give exactly one of " + name + "_deg and " + name + "_rad");
   return d ? number(el[name + "_deg"], where + "." + name + "_deg") * kDeg
            : number(el[name + "_rad"], where + "." + name + "_rad");
 }
@@ -103,12 +106,15 @@ EarthOrientation read_earth_orientation(const json& j, const std::string& where,
   resolved["time_model"] = name_of(m.time_model);
   resolved["frame"] = name_of(m.frame);
   if (m.time_model == TimeModel::document) {
-    if (m.frame != Frame::tod) throw InvalidInput(where + ".frame", "gcrs needs time_model erfa (the document's chain is true-of-date)");
-    if (j.contains("dut1_s")) throw InvalidInput(where + ".dut1_s", "only with time_model erfa (the document's chain takes UT1 = UTC)");
+    if (m.frame != Frame::tod)
+      throw InvalidInput(where + ".frame", "gcrs needs time_model erfa (the document's chain is true-of-date)");
+    if (j.contains("dut1_s"))
+      throw InvalidInput(where + ".dut1_s", "only with time_model erfa (the document's chain takes UT1 = UTC)");
     return m;
   }
   const std::string dw = where + ".dut1_s";
-  if (!j.contains("dut1_s")) throw InvalidInput(dw, "is required with time_model erfa (UT1 - UTC in seconds, |dut1_s| <= 0.9)");
+  if (!j.contains("dut1_s"))
+    throw InvalidInput(dw, "is required with time_model erfa (UT1 - UTC in seconds, |dut1_s| <= 0.9)");
   const json& d = j["dut1_s"];
   if (!d.is_number() || !std::isfinite(d.get<double>()) || !(std::fabs(d.get<double>()) <= 0.9))
     throw InvalidInput(dw, "must be a finite number of seconds with |dut1_s| <= 0.9 (UT1 - UTC)");
@@ -125,9 +131,10 @@ EarthOrientation read_earth_orientation(const json& j, const std::string& where,
 }  // namespace
 
 GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
-  io::check_keys(j, where, {"name", "description", "decoding", "elements", "epoch", "first_burn", "separation_h", "ratio",
-                            "propagate_after_h", "target_longitude_deg", "propagator", "rk4_step_s", "dv_reference",
-                            "nominal_separation_h", "history_step_s", "time_model", "frame", "dut1_s"});
+  io::check_keys(j, where,
+                 {"name", "description", "decoding", "elements", "epoch", "first_burn", "separation_h", "ratio",
+                  "propagate_after_h", "target_longitude_deg", "propagator", "rk4_step_s", "dv_reference",
+                  "nominal_separation_h", "history_step_s", "time_model", "frame", "dut1_s"});
   GeoStudySpec g;
   json& r = g.resolved;
   for (const char* k : {"name", "description", "decoding"})
@@ -143,7 +150,8 @@ GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
   if (!j.contains("elements")) throw InvalidInput(where + ".elements", "is required (an object)");
   const json& el = j["elements"];
   const std::string ew = where + ".elements";
-  io::check_keys(el, ew, {"a_km", "e", "i_deg", "i_rad", "raan_deg", "raan_rad", "argp_deg", "argp_rad", "nu_deg", "nu_rad"});
+  io::check_keys(el, ew,
+                 {"a_km", "e", "i_deg", "i_rad", "raan_deg", "raan_rad", "argp_deg", "argp_rad", "nu_deg", "nu_rad"});
   if (!el.contains("a_km")) throw InvalidInput(ew + ".a_km", "is required");
   if (!el.contains("e")) throw InvalidInput(ew + ".e", "is required");
   g.elements.a = number(el["a_km"], ew + ".a_km");
@@ -154,8 +162,8 @@ GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
   // from it the burns can leave the ellipse (and D0 V/3 means nothing).
   const double geo_a = geo_radius(g.settings.mu);
   if (std::fabs(g.elements.a / geo_a - 1.0) > 0.1)
-    throw InvalidInput(ew + ".a_km", "must be within 10% of the geostationary radius " + std::to_string(geo_a).substr(0, 8) +
-                                         " km (near-GEO drift theory)");
+    throw InvalidInput(ew + ".a_km", "must be within 10% of the geostationary radius " +
+                                         std::to_string(geo_a).substr(0, 8) + " km (near-GEO drift theory)");
   if (g.elements.e > 0.1) throw InvalidInput(ew + ".e", "must be at most 0.1 (near-GEO drift theory)");
   g.elements.i = angle(el, "i", ew);
   g.elements.raan = angle(el, "raan", ew);
@@ -163,8 +171,8 @@ GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
   g.elements.nu = angle(el, "nu", ew);
   if (g.elements.a * (1.0 - g.elements.e) <= 6378.137)
     throw InvalidInput(ew + ".a_km", "perigee a(1 - e) must be above the Earth's radius (6378.137 km)");
-  r["elements"] = {{"a_km", g.elements.a}, {"e", g.elements.e}, {"i_rad", g.elements.i}, {"raan_rad", g.elements.raan},
-                   {"argp_rad", g.elements.argp}, {"nu_rad", g.elements.nu}};
+  r["elements"] = {{"a_km", g.elements.a},        {"e", g.elements.e},           {"i_rad", g.elements.i},
+                   {"raan_rad", g.elements.raan}, {"argp_rad", g.elements.argp}, {"nu_rad", g.elements.nu}};
 
   if (!j.contains("epoch")) throw InvalidInput(where + ".epoch", "is required");
   g.settings.jd0 = parse_epoch(j["epoch"], where + ".epoch");
@@ -186,29 +194,35 @@ GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
     const double a = parse_epoch(fb["start"], where + ".first_burn.start");
     const double b = fb.contains("stop") ? parse_epoch(fb["stop"], where + ".first_burn.stop") : a;
     const double step_h = fb.contains("step_h") ? hours(fb["step_h"], where + ".first_burn.step_h", false) : 1.0;
-    const std::vector<double> hours_after = range({{"start", 0.0}, {"stop", (b - a) * 24.0}, {"step", step_h}}, where + ".first_burn");
+    const std::vector<double> hours_after =
+        range({{"start", 0.0}, {"stop", (b - a) * 24.0}, {"step", step_h}}, where + ".first_burn");
     for (double hh : hours_after) start_jd.push_back(a + hh / 24.0);
   } else {
     throw InvalidInput(where + ".first_burn", "must be a date-time or {start, stop, step_h}");
   }
   for (double jd : start_jd) {
     const double t = (jd - g.settings.jd0) * 86400.0;
-    if (!(t >= 0.0)) throw InvalidInput(where + ".first_burn", "is before the epoch: the epoch must not be after the burn");
+    if (!(t >= 0.0))
+      throw InvalidInput(where + ".first_burn", "is before the epoch: the epoch must not be after the burn");
     g.start_s.push_back(std::round(t * 1e6) / 1e6);  // microsecond grid: JD arithmetic noise removed
     g.start_iso.push_back(iso_of(jd));
   }
   r["first_burn"] = g.start_iso;
 
-  g.separation_h = j.contains("separation_h") ? range(j["separation_h"], where + ".separation_h") : std::vector<double>{12.0};
+  g.separation_h =
+      j.contains("separation_h") ? range(j["separation_h"], where + ".separation_h") : std::vector<double>{12.0};
   for (double s : g.separation_h)
     if (!(s > 0.0) || s > kMaxHours) throw InvalidInput(where + ".separation_h", "must be in (0, 1e6] hours");
-  g.ratio = j.contains("ratio") ? range(j["ratio"], where + ".ratio") : range({{"start", 0.0}, {"stop", 1.0}, {"step", 0.01}}, "ratio");
+  g.ratio = j.contains("ratio") ? range(j["ratio"], where + ".ratio")
+                                : range({{"start", 0.0}, {"stop", 1.0}, {"step", 0.01}}, "ratio");
   for (double x : g.ratio)
-    if (!(x >= -1e-12 && x <= 1.0 + 1e-12)) throw InvalidInput(where + ".ratio", "must lie within 0..1 (share of the delta-V in burn 1)");
+    if (!(x >= -1e-12 && x <= 1.0 + 1e-12))
+      throw InvalidInput(where + ".ratio", "must lie within 0..1 (share of the delta-V in burn 1)");
   r["separation_h"] = g.separation_h;
   r["ratio"] = g.ratio;
   g.settings.t_after =
-      3600.0 * (j.contains("propagate_after_h") ? hours(j["propagate_after_h"], where + ".propagate_after_h", true) : 24.0);
+      3600.0 *
+      (j.contains("propagate_after_h") ? hours(j["propagate_after_h"], where + ".propagate_after_h", true) : 24.0);
   r["propagate_after_h"] = g.settings.t_after / 3600.0;
   if (j.contains("target_longitude_deg")) {
     g.has_target = true;
@@ -217,15 +231,17 @@ GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
       throw InvalidInput(where + ".target_longitude_deg", "must be in (-180, 180] degrees east");
     r["target_longitude_deg"] = g.target_lon_deg;
   }
-  const std::string prop = j.contains("propagator") ? io::json_choice(j["propagator"], where + ".propagator", {"kepler", "rk4"}) : "kepler";
+  const std::string prop =
+      j.contains("propagator") ? io::json_choice(j["propagator"], where + ".propagator", {"kepler", "rk4"}) : "kepler";
   g.settings.propagator = prop == "kepler" ? Propagator::kepler : Propagator::rk4;
   r["propagator"] = prop;
   if (j.contains("rk4_step_s")) g.settings.rk4_step = number(j["rk4_step_s"], where + ".rk4_step_s");
   if (!(g.settings.rk4_step >= kMinStepS && g.settings.rk4_step <= 3600.0))
     throw InvalidInput(where + ".rk4_step_s", "must be in [0.001, 3600] s");
   r["rk4_step_s"] = g.settings.rk4_step;
-  const std::string dvr =
-      j.contains("dv_reference") ? io::json_choice(j["dv_reference"], where + ".dv_reference", {"v_burn", "v_geo"}) : "v_burn";
+  const std::string dvr = j.contains("dv_reference")
+                              ? io::json_choice(j["dv_reference"], where + ".dv_reference", {"v_burn", "v_geo"})
+                              : "v_burn";
   g.settings.dv_reference = dvr == "v_burn" ? DvReference::v_burn : DvReference::v_geo;
   r["dv_reference"] = dvr;
   if (j.contains("nominal_separation_h"))
@@ -246,15 +262,17 @@ GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
   const double nominal_s = g.separation_h[nominal_separation(g)] * 3600.0;
   const double samples = std::ceil(nominal_s / g.history_step_s) + std::ceil(after_s / g.history_step_s) + 1.0;
   if (samples > kMaxHistorySamples)
-    throw InvalidInput(where + ".history_step_s", "gives " + count_text(samples) +
-                                                      " history samples over separation + propagate_after_h: at most 1e6");
+    throw InvalidInput(
+        where + ".history_step_s",
+        "gives " + count_text(samples) + " history samples over separation + propagate_after_h: at most 1e6");
   if (g.settings.propagator == Propagator::rk4) {
     const double h = g.settings.rk4_step;
     double steps = 0.0;
     for (double t1 : g.start_s) steps += std::ceil(t1 / h) + 1.0;
     for (double sep : g.separation_h) steps += ns * nr * (std::ceil(sep * 3600.0 / h) + std::ceil(after_s / h) + 2.0);
     if (steps > kMaxRk4Steps)
-      throw InvalidInput(where + ".rk4_step_s", "gives " + count_text(steps) + " RK4 steps over the study: at most 1e10");
+      throw InvalidInput(where + ".rk4_step_s",
+                         "gives " + count_text(steps) + " RK4 steps over the study: at most 1e10");
   }
   return g;
 }
@@ -296,10 +314,12 @@ GeoResults run_geo_study(const GeoStudySpec& g, int threads) {
       out, done,
       [&](std::size_t i) {
         const std::size_t s = i / (np * nr), p = (i / nr) % np, k = i % nr;
-        const TwoBurnOutcome o = run_two_burn(at_t1[s], g.start_s[s], g.separation_h[p] * 3600.0, g.ratio[k], dv[s], cfg);
+        const TwoBurnOutcome o =
+            run_two_burn(at_t1[s], g.start_s[s], g.separation_h[p] * 3600.0, g.ratio[k], dv[s], cfg);
         return std::array<double, 5>{o.ecc, o.drift_deg_day, o.lon_deg, o.dv1_m_s, o.dv2_m_s};
       },
-      threads > 0 ? threads : omp_get_max_threads(), std::max<std::size_t>(n, 1), [](const std::vector<std::size_t>&) {});
+      threads > 0 ? threads : omp_get_max_threads(), std::max<std::size_t>(n, 1),
+      [](const std::vector<std::size_t>&) {});
   for (std::size_t i = 0; i < n; ++i) {
     res.ecc[i] = out[i][0];
     res.drift[i] = out[i][1];
@@ -344,13 +364,14 @@ GeoSelection select(const GeoStudySpec& g, const GeoResults& res) {
 std::size_t nominal_separation(const GeoStudySpec& g) {
   std::size_t nominal = 0;
   for (std::size_t p = 0; p < g.separation_h.size(); ++p)
-    if (std::fabs(g.separation_h[p] - g.nominal_separation_h) < std::fabs(g.separation_h[nominal] - g.nominal_separation_h))
+    if (std::fabs(g.separation_h[p] - g.nominal_separation_h) <
+        std::fabs(g.separation_h[nominal] - g.nominal_separation_h))
       nominal = p;
   return nominal;
 }
 
 std::string encode_geo_h5(const GeoStudySpec& g, const GeoResults& res, const GeoSelection& sel, const GeoHistory& best,
-                         const GeoHistory& target) {
+                          const GeoHistory& target) {
   h5::File f = h5::File::create_in_memory();
   f.add_dimension("start", g.start_s.size());
   f.add_dimension("separation", g.separation_h.size());
@@ -379,12 +400,13 @@ std::string encode_geo_h5(const GeoStudySpec& g, const GeoResults& res, const Ge
   }
   const std::vector<std::string> d2 = {"start", "separation"};
   const std::string coords2 = "start_h start_utc separation_h";
-  for (const V& v : {V{"best_ratio", &sel.best_ratio, "1", "split with the minimum final eccentricity"},
-                     V{"best_ecc", &sel.best_ecc, "1", "minimum final eccentricity over the splits"},
-                     V{"best_drift", &sel.best_drift, "deg/day", "final drift of the minimum-eccentricity split"},
-                     V{"target_ratio", &sel.target_ratio, "1", "split whose final longitude is closest to the target"},
-                     V{"target_ecc", &sel.target_ecc, "1", "final eccentricity of the target-longitude split"},
-                     V{"target_longitude", &sel.target_lon, "degrees_east", "final longitude of the target-longitude split"}}) {
+  for (const V& v :
+       {V{"best_ratio", &sel.best_ratio, "1", "split with the minimum final eccentricity"},
+        V{"best_ecc", &sel.best_ecc, "1", "minimum final eccentricity over the splits"},
+        V{"best_drift", &sel.best_drift, "deg/day", "final drift of the minimum-eccentricity split"},
+        V{"target_ratio", &sel.target_ratio, "1", "split whose final longitude is closest to the target"},
+        V{"target_ecc", &sel.target_ecc, "1", "final eccentricity of the target-longitude split"},
+        V{"target_longitude", &sel.target_lon, "degrees_east", "final longitude of the target-longitude split"}}) {
     f.write(v.name, *v.data, d2, v.units, v.long_name);
     f.set_attribute(v.name, "coordinates", coords2);
   }
@@ -429,25 +451,28 @@ json geo_summary(const GeoStudySpec& g, const GeoResults& res, const GeoSelectio
       rmin = std::fmin(rmin, x[s * np + p]);
       rmax = std::fmax(rmax, x[s * np + p]);
     }
-    json js = {{"first_burn_utc", g.start_iso[s]},
-               {"dv_total_m_s", res.dv_total_m_s[s]},
-               {"min_ecc", {{"ratio", sel.best_ratio[i]}, {"ecc", sel.best_ecc[i]}, {"drift_deg_day", sel.best_drift[i]}}},
-               {"nominal_separation_h", g.separation_h[nominal]}};
+    json js = {
+        {"first_burn_utc", g.start_iso[s]},
+        {"dv_total_m_s", res.dv_total_m_s[s]},
+        {"min_ecc", {{"ratio", sel.best_ratio[i]}, {"ecc", sel.best_ecc[i]}, {"drift_deg_day", sel.best_drift[i]}}},
+        {"nominal_separation_h", g.separation_h[nominal]}};
     if (g.has_target)
       js["target"] = {{"ratio", sel.target_ratio[i]}, {"ecc", sel.target_ecc[i]}, {"longitude_deg", sel.target_lon[i]}};
-    js["over_separations"] = {{"ecc_min", e[s * np + pmin]}, {"separation_h_at_min", g.separation_h[pmin]},
-                              {"ratio_min", rmin}, {"ratio_max", rmax}};
+    js["over_separations"] = {{"ecc_min", e[s * np + pmin]},
+                              {"separation_h_at_min", g.separation_h[pmin]},
+                              {"ratio_min", rmin},
+                              {"ratio_max", rmax}};
     starts.push_back(js);
   }
   json summary = {{"epoch_utc", g.epoch_iso},
-          {"time_model", name_of(g.earth.time_model)},
-          {"frame", name_of(g.earth.frame)},
-          {"initial_drift_deg_day", drift_deg_per_day(drift_rate(g.elements.a, g.settings.mu))},
-          {"geo_radius_km", geo_radius(g.settings.mu)},
-          {"points", res.ecc.size()},
-          {"selection", g.has_target ? "target longitude" : "minimum eccentricity"},
-          {"starts", starts},
-          {"inputs", g.resolved}};
+                  {"time_model", name_of(g.earth.time_model)},
+                  {"frame", name_of(g.earth.frame)},
+                  {"initial_drift_deg_day", drift_deg_per_day(drift_rate(g.elements.a, g.settings.mu))},
+                  {"geo_radius_km", geo_radius(g.settings.mu)},
+                  {"points", res.ecc.size()},
+                  {"selection", g.has_target ? "target longitude" : "minimum eccentricity"},
+                  {"starts", starts},
+                  {"inputs", g.resolved}};
   if (g.earth.time_model == TimeModel::erfa) summary["dut1_s"] = g.earth.dut1_s;
   return summary;
 }

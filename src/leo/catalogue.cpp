@@ -1,12 +1,12 @@
 // src/leo/catalogue.cpp: see catalogue.hpp.
-#include "leo/catalogue.hpp"
+#include "orbmaint/io/leo/catalogue.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <memory>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <set>
 #include <stdexcept>
 
@@ -14,11 +14,11 @@
 #include <unistd.h>
 
 #include "h5file.hpp"
-#include "output_file.hpp"
 #include "json_values.hpp"
-#include "leo/cvode_sliding.hpp"
+#include "orbmaint/io/leo/cvode_sliding.hpp"
+#include "orbmaint/io/output_file.hpp"
+#include "orbmaint/io/sweep.hpp"
 #include "orbmaint/version.hpp"
-#include "sweep.hpp"
 
 namespace orbmaint::leo {
 
@@ -51,8 +51,8 @@ std::string number_text(double v) {
 // The mission keys: horizons (orbits, increasing, in (0, orbits]; `orbits` defaults to the last),
 // settle_window (orbits, in [0, orbits]), until_settled (true/false), dry_mass (m_b, in [0, m0)).
 void read_mission_settings(const json& j, const std::string& where, CatalogueSpec& s) {
-  const bool any = j.contains("horizons") || j.contains("settle_window") || j.contains("until_settled") ||
-                   j.contains("dry_mass");
+  const bool any =
+      j.contains("horizons") || j.contains("settle_window") || j.contains("until_settled") || j.contains("dry_mass");
   if (any && s.options.law != Law::sliding)
     throw InvalidInput(where + ".law", "must be sliding for horizons, settle_window, until_settled or dry_mass");
   if (j.contains("horizons")) {
@@ -63,7 +63,8 @@ void read_mission_settings(const json& j, const std::string& where, CatalogueSpe
     for (std::size_t i = 0; i < h.size(); ++i) {
       const double v = json_number(h[i], at + "[" + std::to_string(i) + "]");
       if (!(std::isfinite(v) && v > 0.0 && (i == 0 || v > s.options.horizons.back())))
-        throw InvalidInput(at + "[" + std::to_string(i) + "]", "must be a number of orbits > 0 and above the one before");
+        throw InvalidInput(at + "[" + std::to_string(i) + "]",
+                           "must be a number of orbits > 0 and above the one before");
       s.options.horizons.push_back(v);
     }
     if (!j.contains("orbits")) s.base.orbits = s.options.horizons.back();
@@ -73,10 +74,12 @@ void read_mission_settings(const json& j, const std::string& where, CatalogueSpe
   if (j.contains("settle_window")) {
     const double w = json_number(j["settle_window"], where + ".settle_window");
     if (!(std::isfinite(w) && w >= 0.0 && w <= s.base.orbits))
-      throw InvalidInput(where + ".settle_window", "must be a number of orbits in [0, orbits] (0 = no settle detection)");
+      throw InvalidInput(where + ".settle_window",
+                         "must be a number of orbits in [0, orbits] (0 = no settle detection)");
     s.options.settle_window = w;
   }
-  if (j.contains("until_settled")) s.options.until_settled = io::json_boolean(j["until_settled"], where + ".until_settled");
+  if (j.contains("until_settled"))
+    s.options.until_settled = io::json_boolean(j["until_settled"], where + ".until_settled");
   if (j.contains("dry_mass")) {
     const double d = json_number(j["dry_mass"], where + ".dry_mass");
     if (!(std::isfinite(d) && d >= 0.0 && d < s.base.m0))
@@ -110,8 +113,9 @@ Problem CatalogueSpec::problem(std::size_t config, std::size_t band) const {
 }
 
 CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
-  std::set<std::string> allowed = {"name",   "description", "grid",  "bands", "rb_km", "trust", "bbar_per_b_kg_m2",
-                                   "pbar_times_isp_s", "horizons", "settle_window", "until_settled", "dry_mass"};
+  std::set<std::string> allowed = {
+      "name",     "description",   "grid",          "bands",   "rb_km", "trust", "bbar_per_b_kg_m2", "pbar_times_isp_s",
+      "horizons", "settle_window", "until_settled", "dry_mass"};
   for (const auto* group : {&io::kRunSettingNumbers, &io::kRunSettingIntegers, &io::kRunSettingChoices})
     allowed.insert(group->begin(), group->end());
   io::check_keys(j, where, allowed);
@@ -124,7 +128,8 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
   read_mission_settings(j, where, s);
   if (j.contains("rb_km")) s.rb_km = io::json_positive(j["rb_km"], where + ".rb_km");
   double bbar_per_b = kBbarPerB, pbar_isp = kPbarTimesIsp;
-  if (j.contains("bbar_per_b_kg_m2")) bbar_per_b = io::json_positive(j["bbar_per_b_kg_m2"], where + ".bbar_per_b_kg_m2");
+  if (j.contains("bbar_per_b_kg_m2"))
+    bbar_per_b = io::json_positive(j["bbar_per_b_kg_m2"], where + ".bbar_per_b_kg_m2");
   if (j.contains("pbar_times_isp_s")) pbar_isp = io::json_positive(j["pbar_times_isp_s"], where + ".pbar_times_isp_s");
   // The resolved file lists every setting, in the order and form the catalogue has always stored.
   r["rb_km"] = s.rb_km;
@@ -150,7 +155,8 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
   if (j.contains("trust")) {
     const json& t = j["trust"];
     io::check_keys(t, where + ".trust", {"error_estimate", "conditioning"});
-    if (t.contains("error_estimate")) s.error_estimate = io::json_boolean(t["error_estimate"], where + ".trust.error_estimate");
+    if (t.contains("error_estimate"))
+      s.error_estimate = io::json_boolean(t["error_estimate"], where + ".trust.error_estimate");
     if (t.contains("conditioning")) s.conditioning = io::json_boolean(t["conditioning"], where + ".trust.conditioning");
   }
   r["trust"] = {{"error_estimate", s.error_estimate}, {"conditioning", s.conditioning}};
@@ -187,9 +193,9 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
   const double points = static_cast<double>(td.size()) * static_cast<double>(bb.size()) *
                         static_cast<double>(pb.size()) * static_cast<double>(v.size());
   if (points > kMaxCataloguePoints)
-    throw InvalidInput(where + ".grid", "gives " + std::to_string(td.size()) + " x " + std::to_string(bb.size()) + " x " +
-                                            std::to_string(pb.size()) + " configurations x " + std::to_string(v.size()) +
-                                            " bands: at most 1e6 points in one catalogue");
+    throw InvalidInput(where + ".grid", "gives " + std::to_string(td.size()) + " x " + std::to_string(bb.size()) +
+                                            " x " + std::to_string(pb.size()) + " configurations x " +
+                                            std::to_string(v.size()) + " bands: at most 1e6 points in one catalogue");
   // Each horizon adds a record of every point, held in memory until the file is written.
   const double horizons = static_cast<double>(s.options.horizons.size());
   if (horizons > 0.0 && points * (1.0 + horizons) > kMaxCatalogueRecords)
@@ -228,8 +234,8 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
     try {
       validate(s.problem(c, 0), s.options);
     } catch (const InvalidInput& e) {
-      throw InvalidInput(where + "." + e.param(), std::string(e.what()).substr(e.param().size() + 2) +
-                                                      " (configuration " + s.label[c] + ")");
+      throw InvalidInput(where + "." + e.param(),
+                         std::string(e.what()).substr(e.param().size() + 2) + " (configuration " + s.label[c] + ")");
     }
   }
   for (std::size_t b = 0; b < s.n_band(); ++b) {
@@ -296,9 +302,9 @@ PointValues compute_values(const CatalogueSpec& spec, std::size_t config, std::s
       v[layout.horizon_offset(h) + kErrEst] = err(r.horizons[h].actband, t.horizons[h].actband);
   }
   if (spec.conditioning) {
-    const bool any_ok = q[kStatus] == static_cast<double>(kOk) || std::any_of(r.horizons.begin(), r.horizons.end(), [](const HorizonResult& h) {
-                          return h.status == Status::ok;
-                        });
+    const bool any_ok = q[kStatus] == static_cast<double>(kOk) ||
+                        std::any_of(r.horizons.begin(), r.horizons.end(),
+                                    [](const HorizonResult& h) { return h.status == Status::ok; });
     if (any_ok) {
       Problem pert = p;
       pert.r_perturbation = 1e-12;
@@ -308,7 +314,7 @@ PointValues compute_values(const CatalogueSpec& spec, std::size_t config, std::s
       for (std::size_t h = 0; h < nh; ++h) {
         double& st = v[layout.horizon_offset(h) + kStatus];
         if (st == static_cast<double>(kOk) && (relative(c.horizons[h].actband, r.horizons[h].actband) > 1e-6 ||
-                          c.horizons[h].status != r.horizons[h].status))
+                                               c.horizons[h].status != r.horizons[h].status))
           st = kIllConditioned;
       }
     }
@@ -330,7 +336,8 @@ std::string encode_catalogue(const CatalogueSpec& spec, const std::vector<PointV
   const std::size_t nh = layout.horizons;
   f.add_dimension("config", nc);
   f.add_dimension("band", nb);
-  if (nh > 0) f.add_dimension("horizon", spec.horizons(), "orbits", "end of the run's part [0, horizon] the values are over");
+  if (nh > 0)
+    f.add_dimension("horizon", spec.horizons(), "orbits", "end of the run's part [0, horizon] the values are over");
   f.write("td", spec.td, {"config"}, "1", "thrust capability over initial drag T/D");
   f.write("bbar", spec.bbar, {"config"}, "1", "ballistic coefficient B/(rho_b r_b)");
   f.write("pbar", spec.pbar, {"config"}, "1", "mass-flow parameter V_b/(g0 Isp)");
@@ -390,7 +397,8 @@ std::string encode_catalogue(const CatalogueSpec& spec, const std::vector<PointV
                     std::vector<std::int32_t>{kOk, kIllConditioned, kBudgetExhausted, kDecayed, kPropellantExhausted});
     f.set_attribute("status", "flag_meanings", kMissionStatusNames);
   } else {
-    f.set_attribute("status", "flag_values", std::vector<std::int32_t>{kOk, kIllConditioned, kBudgetExhausted, kDecayed});
+    f.set_attribute("status", "flag_values",
+                    std::vector<std::int32_t>{kOk, kIllConditioned, kBudgetExhausted, kDecayed});
     f.set_attribute("status", "flag_meanings", kPointStatusNames);
   }
   f.set_attribute("status", "coordinates", coords);
@@ -398,8 +406,7 @@ std::string encode_catalogue(const CatalogueSpec& spec, const std::vector<PointV
     const char* const units[kMissionFields] = {"orbits", "r_b", "m_b", "orbits"};
     const char* const long_names[kMissionFields] = {
         "last orbit at which the band envelope grew (NaN without settle detection)",
-        "ACTBAND once settled (NaN where not settled)",
-        "fuel per orbit over the settled part (NaN where not settled)",
+        "ACTBAND once settled (NaN where not settled)", "fuel per orbit over the settled part (NaN where not settled)",
         "orbit at which the propellant ran out (NaN where it did not)"};
     for (std::size_t k = 0; k < kMissionFields; ++k) {
       std::vector<double> data(n);
@@ -414,8 +421,8 @@ std::string encode_catalogue(const CatalogueSpec& spec, const std::vector<PointV
   f.set_attribute("/", "r_b_km", spec.rb_km);
   f.set_attribute("/", "law", to_string(spec.options.law));
   f.set_attribute("/", "integrator", to_string(spec.options.integrator));
-  f.set_attribute("/", "tolerance", uses_tolerance(spec.options.integrator) ? spec.options.tol
-                                                                             : 1.0 / spec.options.steps_per_orbit);
+  f.set_attribute("/", "tolerance",
+                  uses_tolerance(spec.options.integrator) ? spec.options.tol : 1.0 / spec.options.steps_per_orbit);
   f.set_attribute("/", "orbmaint_version", kVersion);
   f.set_attribute("/", "config_json", spec.resolved.dump());
   return f.image();
@@ -423,7 +430,9 @@ std::string encode_catalogue(const CatalogueSpec& spec, const std::vector<PointV
 
 bool plausible_point(const PointRecord& q) {
   const auto whole = [](double v) { return std::isfinite(v) && v >= 0.0 && v == std::floor(v) && v < 2e9; };
-  if (!whole(q[kStatus]) || q[kStatus] > static_cast<double>(kPropellantExhausted) || !whole(q[kBurns]) || !whole(q[kSlides])) return false;
+  if (!whole(q[kStatus]) || q[kStatus] > static_cast<double>(kPropellantExhausted) || !whole(q[kBurns]) ||
+      !whole(q[kSlides]))
+    return false;
   for (PointField f : {kActband, kRmin, kRmax, kFuel, kFktFuel, kThrustTime})
     if (!std::isfinite(q[f])) return false;
   return !std::isinf(q[kErrEst]);  // NaN when no error estimate was asked for
@@ -500,7 +509,8 @@ std::vector<PointRecord> build_catalogue(const CatalogueSpec& spec, const BuildO
   std::remove(checkpoint.c_str());
   io::sync_directory(io::directory_of(checkpoint));
   std::vector<PointRecord> points(n);
-  for (std::size_t i = 0; i < n; ++i) std::copy(results[i].begin(), results[i].begin() + kPointFields, points[i].begin());
+  for (std::size_t i = 0; i < n; ++i)
+    std::copy(results[i].begin(), results[i].begin() + kPointFields, points[i].begin());
   return points;
 }
 
@@ -603,9 +613,9 @@ Catalogue Catalogue::load(const std::string& path, double horizon_orbits) {
     c.points.assign(n, PointRecord{});
     for (std::size_t fld = 0; fld < kPointFields; ++fld) {
       const bool along = nh > 0 && fld != kThrustTime;
-      const std::vector<double> data = read_numeric(f, kPointFieldNames[fld], along ? std::vector<std::size_t>{nc, nb, nh}
-                                                                                    : std::vector<std::size_t>{nc, nb},
-                                                    fld == kStatus, fail);
+      const std::vector<double> data = read_numeric(
+          f, kPointFieldNames[fld], along ? std::vector<std::size_t>{nc, nb, nh} : std::vector<std::size_t>{nc, nb},
+          fld == kStatus, fail);
       for (std::size_t i = 0; i < n; ++i) c.points[i][fld] = along ? data[i * nh + c.horizon] : data[i];
     }
     if (c.spec.mission_values()) {
@@ -639,7 +649,8 @@ Catalogue Catalogue::load(const std::string& path, double horizon_orbits) {
         fail("status" + at + " is not 0.." + std::to_string(max_status) + " (" + status_names + ")");
       if (status_of(q) != kOk) continue;
       for (PointField fld : {kActband, kRmin, kRmax, kFuel, kFktFuel, kBurns, kSlides, kThrustTime})
-        if (!std::isfinite(q[fld])) fail(std::string(kPointFieldNames[fld]) + at + " is not finite although its status is ok");
+        if (!std::isfinite(q[fld]))
+          fail(std::string(kPointFieldNames[fld]) + at + " is not finite although its status is ok");
     }
     return c;
   } catch (const std::runtime_error& e) {  // an HDF5 call failed on a damaged file

@@ -1,11 +1,11 @@
 // src/leo/catalogue_run.cpp: a catalogue built and summarised (see catalogue_run.hpp).
 
-#include "leo/catalogue_run.hpp"
+#include "orbmaint/io/leo/catalogue_run.hpp"
 
 #include <stdexcept>
 #include <vector>
 
-#include "sweep.hpp"
+#include "orbmaint/io/sweep.hpp"
 
 namespace orbmaint::leo {
 
@@ -22,12 +22,13 @@ nlohmann::json run_catalogue(const CatalogueSpec& spec, const BuildOptions& opt)
     ++counts[status];
     if (status == kOk && q[kErrEst] > worst_err) worst_err = q[kErrEst];
   }
-  json status = {{"ok", counts[0]}, {"ill_conditioned", counts[1]}, {"budget_exhausted", counts[2]},
-                 {"decayed", counts[3]}};
+  json status = {
+      {"ok", counts[0]}, {"ill_conditioned", counts[1]}, {"budget_exhausted", counts[2]}, {"decayed", counts[3]}};
   // Where it can occur, so the summary of a catalogue without it reads as before.
   if (counts[4] > 0 || spec.layout().horizons > 0 || spec.layout().mission) status["propellant_exhausted"] = counts[4];
-  return {{"out", opt.out}, {"configs", spec.n_config()}, {"bands", spec.n_band()}, {"points", points.size()},
-          {"seconds", dt}, {"max_err_est_ok", spec.error_estimate ? json(worst_err) : json(nullptr)},
+  return {{"out", opt.out},         {"configs", spec.n_config()},
+          {"bands", spec.n_band()}, {"points", points.size()},
+          {"seconds", dt},          {"max_err_est_ok", spec.error_estimate ? json(worst_err) : json(nullptr)},
           {"status", status}};
 }
 

@@ -6,7 +6,7 @@
 // cvode_watches (run.hpp: why CVODE guards a switch differently from the Runge-Kutta loop). The
 // mode, the result, the extrema, the series and the transitions are the shared HybridRun's; the
 // right-hand side is the very same HybridLeo::rhs the Runge-Kutta steppers call.
-#include "leo/cvode_sliding.hpp"
+#include "orbmaint/io/leo/cvode_sliding.hpp"
 
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>

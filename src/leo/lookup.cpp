@@ -1,7 +1,7 @@
 // src/leo/lookup.cpp: see lookup.hpp.
-#include "leo/lookup.hpp"
+#include "orbmaint/io/leo/lookup.hpp"
 
-#include "leo/cvode_sliding.hpp"
+#include "orbmaint/io/leo/cvode_sliding.hpp"
 #include "orbmaint/root.hpp"
 
 #include <algorithm>
@@ -184,7 +184,8 @@ LookupAnswer LookupTable::by_parameters(double td, double bbar, double pbar, dou
                  wp = (corner & 4) ? sp.w_hi : 1 - sp.w_hi;
     const double w = wt * wb * wp;
     if (w == 0.0) continue;
-    const std::size_t a = (corner & 1) ? st.hi : st.lo, b = (corner & 2) ? sb.hi : sb.lo, p = (corner & 4) ? sp.hi : sp.lo;
+    const std::size_t a = (corner & 1) ? st.hi : st.lo, b = (corner & 2) ? sb.hi : sb.lo,
+                      p = (corner & 4) ? sp.hi : sp.lo;
     const std::size_t config = (a * s.n_b + b) * s.n_p + p;
     const Row& r = rows_[config];
     for (std::size_t k = 0; k < nb; ++k) {
@@ -283,7 +284,8 @@ std::vector<SimulatedSetting> scan_band_line(const CatalogueSpec& spec, double t
                                              const std::vector<double>& seeds, std::size_t points) {
   const double dr_max = *std::max_element(spec.dr.begin(), spec.dr.end());
   std::vector<double> drs;
-  for (std::size_t k = 1; k <= points; ++k) drs.push_back(dr_max * static_cast<double>(k) / static_cast<double>(points));
+  for (std::size_t k = 1; k <= points; ++k)
+    drs.push_back(dr_max * static_cast<double>(k) / static_cast<double>(points));
   for (double d : seeds)
     if (d > 0.0 && d <= dr_max) drs.push_back(d);
   std::sort(drs.begin(), drs.end());
@@ -389,7 +391,8 @@ Refinement refine_by_simulation(const CatalogueSpec& spec, double td, double bba
   // keep the solution nearest the estimate.
   std::vector<double> grid = spec.dr;
   std::sort(grid.begin(), grid.end());
-  const std::size_t k = static_cast<std::size_t>(std::lower_bound(grid.begin(), grid.end(), estimate.dr_lo) - grid.begin());
+  const std::size_t k =
+      static_cast<std::size_t>(std::lower_bound(grid.begin(), grid.end(), estimate.dr_lo) - grid.begin());
   const double lo = grid[k == 0 ? 0 : k - 1], hi = grid[std::min(grid.size() - 1, k + 2)];
   std::vector<SimulatedSetting> scan;
   const int steps = 16 * static_cast<int>(std::min(grid.size() - 1, k + 2) - (k == 0 ? 0 : k - 1));
@@ -406,8 +409,9 @@ Refinement refine_by_simulation(const CatalogueSpec& spec, double td, double bba
     take(*best);
     out.status = "converged (searched the neighbouring grid intervals)";
   } else if (out.bracketed) {
-    out.status = "not converged: the band jumps over the request in the grid interval and no neighbouring "
-                 "interval holds a solution";
+    out.status =
+        "not converged: the band jumps over the request in the grid interval and no neighbouring "
+        "interval holds a solution";
   } else {
     out.status = "no solution by simulation in the grid interval or its neighbours";
   }

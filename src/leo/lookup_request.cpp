@@ -1,6 +1,6 @@
 // src/leo/lookup_request.cpp: a lookup request answered as JSON (see lookup_request.hpp).
 
-#include "leo/lookup_request.hpp"
+#include "orbmaint/io/leo/lookup_request.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "config.hpp"
+#include "orbmaint/io/config.hpp"
 
 namespace orbmaint::leo {
 
@@ -83,7 +83,8 @@ LookupSpacecraft lookup_spacecraft(const LookupRequest& q) {
     sc.td = run.problem.sc.td;
     sc.bbar = run.problem.sc.bbar;
     sc.pbar = run.problem.sc.pbar;
-    sc.file_constants = {{"beta_bar", run.problem.sc.beta_bar}, {"alpha_deg", run.problem.sc.alpha_deg},
+    sc.file_constants = {{"beta_bar", run.problem.sc.beta_bar},
+                         {"alpha_deg", run.problem.sc.alpha_deg},
                          {"rb_km", run.resolved.value("rb_km", 0.0)}};
     if (layer.contains("spacecraft")) {
       const json& block = layer["spacecraft"];
@@ -143,9 +144,14 @@ json lookup(const Catalogue& cat, const LookupTable& table, const std::string& c
       first = false;
     }
     for (const LookupSolution& s : ans.solutions) {
-      json js = {{"dr", s.dr},       {"eth", s.eth},           {"band_km", s.band_km},
-                 {"actband", s.actband}, {"fuel", s.fuel},     {"fkt_fuel", s.fkt_fuel},
-                 {"grid_dr", {s.dr_lo, s.dr_hi}}, {"most_fuel_efficient", s.most_fuel_efficient}};
+      json js = {{"dr", s.dr},
+                 {"eth", s.eth},
+                 {"band_km", s.band_km},
+                 {"actband", s.actband},
+                 {"fuel", s.fuel},
+                 {"fkt_fuel", s.fkt_fuel},
+                 {"grid_dr", {s.dr_lo, s.dr_hi}},
+                 {"most_fuel_efficient", s.most_fuel_efficient}};
       add_units(js, units, s.actband, s.fuel, s.fkt_fuel);
       if (q.verify) {
         const double got = simulated_band(spec, td, bbar, pbar, s.dr);
@@ -181,9 +187,9 @@ json lookup(const Catalogue& cat, const LookupTable& table, const std::string& c
         lookup_by_simulation(spec, td, bbar, pbar, band, seeds, static_cast<std::size_t>(q.scan_points));
     reach_lo = sim.band_min;
     reach_hi = sim.band_max;
-    scan_info = {{"points", sim.scan_points}, {"dr", {sim.dr_min, sim.dr_max}}, {"dr_step", sim.dr_step},
-                 {"dr_step_km", 2.0 * sim.dr_step * spec.rb_km}, {"simulations", sim.simulations},
-                 {"orbits", spec.base.orbits}};
+    scan_info = {{"points", sim.scan_points},      {"dr", {sim.dr_min, sim.dr_max}},
+                 {"dr_step", sim.dr_step},         {"dr_step_km", 2.0 * sim.dr_step * spec.rb_km},
+                 {"simulations", sim.simulations}, {"orbits", spec.base.orbits}};
     for (std::size_t i = 0; i < sim.solutions.size(); ++i) {
       const BracketedSolution& s = sim.solutions[i];
       const std::string status =

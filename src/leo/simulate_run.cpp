@@ -1,15 +1,15 @@
 // src/leo/simulate_run.cpp: the layers of a simulate run resolved and run (see simulate_run.hpp).
 
-#include "leo/simulate_run.hpp"
+#include "orbmaint/io/leo/simulate_run.hpp"
 
 #include <cmath>
 #include <numbers>
 #include <optional>
 #include <vector>
 
-#include "leo/cvode_sliding.hpp"
-#include "output_file.hpp"
-#include "report.hpp"
+#include "orbmaint/io/leo/cvode_sliding.hpp"
+#include "orbmaint/io/output_file.hpp"
+#include "orbmaint/io/report.hpp"
 
 namespace orbmaint::leo {
 
@@ -45,9 +45,12 @@ nlohmann::json physical_units(const SimulateRun& run) {
   const Result& r = run.result;
   const double rb = run.spec.resolved["rb_km"].get<double>(), mass = sc["mass_kg"].get<double>();
   const double tb_s = std::sqrt(rb * rb * rb / sc.value("mu_km3_s2", 398600.4418));
-  return {{"actband_km", r.actband * rb},     {"r_min_km", r.r_min * rb},
-          {"r_max_km", r.r_max * rb},         {"fuel_kg", r.fuel * mass},
-          {"fkt_fuel_kg", r.fkt_fuel * mass}, {"thrust_time_days", r.thrust_time * tb_s / 86400.0},
+  return {{"actband_km", r.actband * rb},
+          {"r_min_km", r.r_min * rb},
+          {"r_max_km", r.r_max * rb},
+          {"fuel_kg", r.fuel * mass},
+          {"fkt_fuel_kg", r.fkt_fuel * mass},
+          {"thrust_time_days", r.thrust_time * tb_s / 86400.0},
           {"thrust_time_orbits", r.thrust_time / (2.0 * std::numbers::pi)}};
 }
 
@@ -62,8 +65,14 @@ void add_mission_json(nlohmann::json& out, const Result& r, const io::RunSpec& s
   if (!o.horizons.empty()) {
     nlohmann::json hs = nlohmann::json::array();
     for (const HorizonResult& h : r.horizons)
-      hs.push_back({{"orbits", h.orbits}, {"actband", h.actband}, {"r_min", h.r_min}, {"r_max", h.r_max},
-                    {"fuel", h.fuel}, {"burns", h.burns}, {"slides", h.slides}, {"status", to_string(h.status)}});
+      hs.push_back({{"orbits", h.orbits},
+                    {"actband", h.actband},
+                    {"r_min", h.r_min},
+                    {"r_max", h.r_max},
+                    {"fuel", h.fuel},
+                    {"burns", h.burns},
+                    {"slides", h.slides},
+                    {"status", to_string(h.status)}});
     out["horizons"] = hs;
   }
   if (o.settle_window > 0.0 || o.until_settled) {
@@ -74,7 +83,6 @@ void add_mission_json(nlohmann::json& out, const Result& r, const io::RunSpec& s
   }
   if (dry) out["lifetime_orbits"] = number_or_null(r.lifetime_orbits);
 }
-
 
 }  // namespace
 

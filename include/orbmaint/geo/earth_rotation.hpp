@@ -49,7 +49,8 @@ inline Nutation nutation(double jd) {
   Nutation n{};
   n.dpsi_arcsec = -17.20 * std::sin(om) - 1.32 * std::sin(2 * l) - 0.23 * std::sin(2 * lp) + 0.21 * std::sin(2 * om);
   n.deps_arcsec = 9.20 * std::cos(om) + 0.57 * std::cos(2 * l) + 0.10 * std::cos(2 * lp) - 0.09 * std::cos(2 * om);
-  const double eps0 = 23.0 + 26.0 / 60.0 + 21.448 / 3600.0 + (-46.815 * t - 0.00059 * t * t + 0.001813 * t * t * t) / 3600.0;
+  const double eps0 =
+      23.0 + 26.0 / 60.0 + 21.448 / 3600.0 + (-46.815 * t - 0.00059 * t * t + 0.001813 * t * t * t) / 3600.0;
   n.eps_deg = eps0 + n.deps_arcsec / 3600.0;
   return n;
 }

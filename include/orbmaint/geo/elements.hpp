@@ -15,7 +15,7 @@
 
 namespace orbmaint::geo {
 
-inline constexpr double kMuEarth = 398600.4418;        // km^3/s^2
+inline constexpr double kMuEarth = 398600.4418;         // km^3/s^2
 inline constexpr double kOmegaEarth = 7.2921158553e-5;  // rad/s, sidereal rotation rate
 inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr double kDeg = kPi / 180.0;
@@ -53,9 +53,7 @@ inline double semi_major_axis(const StateRV& s, double mu = kMuEarth) {
   return 1.0 / (2.0 / s.r.norm() - s.v.dot(s.v) / mu);
 }
 
-inline double specific_energy(const StateRV& s, double mu = kMuEarth) {
-  return 0.5 * s.v.dot(s.v) - mu / s.r.norm();
-}
+inline double specific_energy(const StateRV& s, double mu = kMuEarth) { return 0.5 * s.v.dot(s.v) - mu / s.r.norm(); }
 
 // Back to elements (for round trips); raan, argp, nu in [0, 2 pi).
 inline Elements state_to_elements(const StateRV& s, double mu = kMuEarth) {

@@ -39,7 +39,8 @@ StateRV rk4_propagate(StateRV s, double t0, double t1, double h, OnStep&& on_ste
 }
 
 inline StateRV rk4_propagate(const StateRV& s, double t0, double t1, double h, double mu = kMuEarth) {
-  return rk4_propagate(s, t0, t1, h, [](double, const StateRV&) {}, mu);
+  return rk4_propagate(
+      s, t0, t1, h, [](double, const StateRV&) {}, mu);
 }
 
 }  // namespace orbmaint::geo

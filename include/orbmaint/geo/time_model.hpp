@@ -50,7 +50,8 @@ inline TimeScales time_scales(double jd_utc, double dut1_s) {
   TimeScales t{};
   double tai_a = 0.0, tai_b = 0.0;
   if (eraUtctai(utc_a, utc_b, &tai_a, &tai_b) != 0 || eraUtcut1(utc_a, utc_b, dut1_s, &t.ut1_a, &t.ut1_b) != 0)
-    throw std::domain_error("outside ERFA's leap-second table (UTC from 1960 to a few years after the table's last leap second)");
+    throw std::domain_error(
+        "outside ERFA's leap-second table (UTC from 1960 to a few years after the table's last leap second)");
   eraTaitt(tai_a, tai_b, &t.tt_a, &t.tt_b);
   return t;
 }

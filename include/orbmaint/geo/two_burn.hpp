@@ -38,7 +38,7 @@ struct TwoBurnSettings {
   double jd0 = 0.0;          // Julian date of the epoch
   double t_after = 86400.0;  // propagation after the second burn, s
   Propagator propagator = Propagator::kepler;
-  double rk4_step = 10.0;    // s
+  double rk4_step = 10.0;  // s
   DvReference dv_reference = DvReference::v_burn;
   double mu = kMuEarth;
   // Inertial -> Earth-fixed rotation at a UTC Julian date: the document's sidereal time unless the
@@ -97,8 +97,8 @@ struct TwoBurnOutcome {
 
 inline TwoBurnOutcome outcome_of(const StateRV& s, double t, double dv1, double dv2, const TwoBurnSettings& cfg) {
   const double a = semi_major_axis(s, cfg.mu);
-  return {eccentricity_vector(s, cfg.mu).norm(), drift_deg_per_day(drift_rate(a, cfg.mu)),
-          longitude_at(s.r, t, cfg), dv1 * 1e3, dv2 * 1e3};
+  return {eccentricity_vector(s, cfg.mu).norm(), drift_deg_per_day(drift_rate(a, cfg.mu)), longitude_at(s.r, t, cfg),
+          dv1 * 1e3, dv2 * 1e3};
 }
 
 // One case: from the state at the first burn epoch t1, burns of x*dv and (1-x)*dv `sep` apart,

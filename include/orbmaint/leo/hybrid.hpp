@@ -77,16 +77,15 @@ constexpr WatchList watch_list(Mode m) {
       l.items[l.n++] = {kSwEnergy, Crossing::down_incl};  // E falls to E_th
       break;
     case Mode::burn:
-      l.items[l.n++] = {kSwEnergy, Crossing::up_incl};          // E rises to E_th
+      l.items[l.n++] = {kSwEnergy, Crossing::up_incl};        // E rises to E_th
       l.items[l.n++] = {kSwPropellant, Crossing::down_incl};  // m falls to the dry mass
       break;
     case Mode::slide:
-      l.items[l.n++] = {kSwRadius, Crossing::up_strict};       // r rises strictly above r_th
+      l.items[l.n++] = {kSwRadius, Crossing::up_strict};        // r rises strictly above r_th
       l.items[l.n++] = {kSwSaturation, Crossing::down_strict};  // T_eq would exceed T_cap
       l.items[l.n++] = {kSwPropellant, Crossing::down_incl};    // m falls to the dry mass
       break;
-    case Mode::spent:
-      break;
+    case Mode::spent: break;
   }
   return l;
 }
@@ -130,7 +129,7 @@ class HybridLeo {
       const double along = x[kRdot] * axis_.sin_alpha + x[kR] * x[kThetadot] * axis_.cos_alpha;
       margin = t_cap_ * along - dp.drag * dp.v;
     }
-    return {x[kR] - r_th_, specific_energy(v, x[kR]) - p_.eth, x[kRdot], margin, x[kR] - o_.decay_floor,
+    return {x[kR] - r_th_,      specific_energy(v, x[kR]) - p_.eth, x[kRdot], margin, x[kR] - o_.decay_floor,
             x[kMass] - m_limit_};
   }
 
@@ -140,8 +139,20 @@ class HybridLeo {
     const double e = specific_energy(dp.v, x[kR]);
     const double gamma = flight_path_angle(x);
     const Elements el = orbital_elements(e, x[kR], dp.v, gamma);
-    return {orbit,  x[kR],      dp.v,       p_.m0 - x[kMass], e,  el.sma,  el.ecc, el.apogee,
-            el.perigee, el.period, dp.drag, gamma * 180.0 / kPi, thrust(m, x, dp), p_.sc.pbar * d0_ * t};
+    return {orbit,
+            x[kR],
+            dp.v,
+            p_.m0 - x[kMass],
+            e,
+            el.sma,
+            el.ecc,
+            el.apogee,
+            el.perigee,
+            el.period,
+            dp.drag,
+            gamma * 180.0 / kPi,
+            thrust(m, x, dp),
+            p_.sc.pbar * d0_ * t};
   }
 
   double d0() const { return d0_; }
@@ -187,8 +198,7 @@ inline Transition on_crossing(Mode mode, int sw, const Values& g) {
       if (sw == kSwRadius) return Transition::to_coast;
       if (sw == kSwSaturation) return Transition::to_burn;
       break;
-    case Mode::spent:
-      break;
+    case Mode::spent: break;
   }
   return Transition::ignore;
 }
@@ -235,8 +245,8 @@ class ModeLog {
 
 // The end of a run, shared by every propagator: closes the running mode's time and arc and fills
 // in the band, the fuel against the FKT, the work counts and the final state (x at t_end).
-inline void finish_run(Result& res, ModeLog& log, const Problem& p, const HybridLeo& sys, const State& x,
-                       double t_end, long steps, long rhs_evals) {
+inline void finish_run(Result& res, ModeLog& log, const Problem& p, const HybridLeo& sys, const State& x, double t_end,
+                       long steps, long rhs_evals) {
   res.t_end = t_end;
   log.close(t_end);
   res.actband = res.r_max - res.r_min;

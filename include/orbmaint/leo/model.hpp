@@ -19,11 +19,11 @@ namespace orbmaint::leo {
 
 // Spacecraft and atmosphere, nondimensional. Defaults are the Appendix D sample (configuration 234).
 struct Spacecraft {
-  double td = 75.0;                 // thrust capability / initial drag D0 (T/D)
-  double bbar = 2.403901513e4;      // ballistic coefficient m/(Cd*A) / (rho_b*r_b)
-  double pbar = 0.7902309754;       // mass-flow parameter (r_b/t_b)/(g0*Isp)
-  double beta_bar = 140.728674;     // r_b / atmospheric scale height
-  double alpha_deg = 70.0;          // thrust elevation angle, degrees
+  double td = 75.0;              // thrust capability / initial drag D0 (T/D)
+  double bbar = 2.403901513e4;   // ballistic coefficient m/(Cd*A) / (rho_b*r_b)
+  double pbar = 0.7902309754;    // mass-flow parameter (r_b/t_b)/(g0*Isp)
+  double beta_bar = 140.728674;  // r_b / atmospheric scale height
+  double alpha_deg = 70.0;       // thrust elevation angle, degrees
 };
 
 // Velocity magnitude and drag force at one state (subroutine DRAG).

@@ -53,14 +53,14 @@ inline bool parse_integrator(const std::string& name, IntegratorKind& out) {
 
 struct Problem {
   Spacecraft sc{};
-  double r0 = 1.0;               // initial radius (circular start), r_b
-  double m0 = 1.0;               // initial mass, m_b
-  double dr = 0.001035681;       // orbital decay allowed before thrusting: r_th = r0 - dr
-  double eth = -0.499492695;     // cut-off specific energy E_th, mu/r_b
-  double orbits = 50.0;          // length of the run, orbits of 2*pi time units
-  double r_perturbation = 0.0;   // added to the initial radius only (conditioning checks), r_b
-  double dry_mass = 0.0;         // sliding law: the mass with the propellant spent, m_b (0: none, see
-                                 // kNoDryMassLimit)
+  double r0 = 1.0;              // initial radius (circular start), r_b
+  double m0 = 1.0;              // initial mass, m_b
+  double dr = 0.001035681;      // orbital decay allowed before thrusting: r_th = r0 - dr
+  double eth = -0.499492695;    // cut-off specific energy E_th, mu/r_b
+  double orbits = 50.0;         // length of the run, orbits of 2*pi time units
+  double r_perturbation = 0.0;  // added to the initial radius only (conditioning checks), r_b
+  double dry_mass = 0.0;        // sliding law: the mass with the propellant spent, m_b (0: none, see
+                                // kNoDryMassLimit)
 };
 
 // Without a dry mass the whole mass is propellant, and the limit is m -> 0. The model's drag and
@@ -163,8 +163,7 @@ inline void validate(const Problem& p, const Options& o) {
   if (o.law == Law::legacy) {
     require(p.dry_mass == 0.0, "dry_mass", "needs the sliding law (the legacy law has no propellant limit)");
     require(o.horizons.empty(), "horizons", "need the sliding law");
-    require(o.settle_window == 0.0 && !o.until_settled, "until_settled",
-            "settle detection needs the sliding law");
+    require(o.settle_window == 0.0 && !o.until_settled, "until_settled", "settle detection needs the sliding law");
   }
 }
 

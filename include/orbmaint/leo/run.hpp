@@ -61,8 +61,13 @@ inline bool cvode_watches(Mode m, int sw, int resting, bool energy_above_at_star
 class HybridRun {
  public:
   HybridRun(const Problem& p, const Options& o)
-      : p_((validate(p, o), p)), o_(o), sys_(p, o), log_(res_), t_final_(kTwoPi * p.orbits),
-        print_dt_(kTwoPi * o.print_interval), x0_(initial_state(p)),
+      : p_((validate(p, o), p)),
+        o_(o),
+        sys_(p, o),
+        log_(res_),
+        t_final_(kTwoPi * p.orbits),
+        print_dt_(kTwoPi * o.print_interval),
+        x0_(initial_state(p)),
         settle_window_(o.until_settled && o.settle_window == 0.0 ? kDefaultSettleWindow : o.settle_window) {
     res_.r_min = res_.r_max = x0_[kR];
     grown_at(x0_, 0.0);
@@ -101,9 +106,7 @@ class HybridRun {
   // Settled at t: the envelope has not grown for the settle window (never, without one).
   bool settled(double t) const { return settle_window_ > 0.0 && t - t_grown_ >= kTwoPi * settle_window_; }
   // The run may stop at t: until_settled asked for, settled, and every horizon answered.
-  bool done_settling(double t) const {
-    return o_.until_settled && settled(t) && next_horizon_ == o_.horizons.size();
-  }
+  bool done_settling(double t) const { return o_.until_settled && settled(t) && next_horizon_ == o_.horizons.size(); }
 
   // Horizons: the run over [0, h] for each h of Options::horizons. pass(t, state_at) is called before
   // anything at time t goes on record (an extremum, a switch, the end of a step), so a horizon's

@@ -42,7 +42,7 @@ struct ModeRhs {
 // The loop of one run on a Runge-Kutta or Taylor stepper: step, scan the step for switches and
 // extrema, land on the earliest switch and restart there.
 template <class Integrator>
-  requires Stepper<Integrator, ModeRhs>
+requires Stepper<Integrator, ModeRhs>
 class SlidingLoop {
  public:
   SlidingLoop(const Problem& p, const Options& o, Integrator& integ, int samples_per_step)
@@ -102,7 +102,8 @@ class SlidingLoop {
     if (!((ra < 0.0 && rb >= 0.0) || (ra > 0.0 && rb <= 0.0))) return scan_piece(ta, ga, tb, gb);
     const Crossing c = ra < 0.0 ? Crossing::up_incl : Crossing::down_incl;
     auto g = [&](double t) { return integ_.dense(t)[kRdot]; };
-    const Bracket br = locate_root(g, [c](double v) { return is_post(c, v); }, ta, ra, tb, rb, kExtremumTimeTol);
+    const Bracket br = locate_root(
+        g, [c](double v) { return is_post(c, v); }, ta, ra, tb, rb, kExtremumTimeTol);
     const double tm = br.post;
     const State xm = integ_.advance_to(f_, tm);
     const Values gm = run_.sample(xm);
@@ -128,7 +129,8 @@ class SlidingLoop {
       if (c == Crossing::none || guard_.blocks(sw)) continue;
       if (is_post(c, gs[sw]) || !is_post(c, ge[sw])) continue;
       auto g = [&](double t) { return run_.sample(integ_.dense(t))[sw]; };
-      const Bracket br = locate_root(g, [c](double v) { return is_post(c, v); }, ts, gs[sw], te, ge[sw]);
+      const Bracket br = locate_root(
+          g, [c](double v) { return is_post(c, v); }, ts, gs[sw], te, ge[sw]);
       cand[n++] = {sw, br.post};
     }
     for (int i = 1; i < n; ++i)  // at most kSwCount entries: insertion sort by time
@@ -172,9 +174,9 @@ class SlidingLoop {
     gc = run_.system().switches(xc);
     if (is_post(c, gc[sw])) return xc;
     const double d = 1e-3 * (te - ts);
-    const double slope = (run_.sample(integ_.dense(std::fmin(tc + d, te)))[sw] -
-                          run_.sample(integ_.dense(std::fmax(tc - d, ts)))[sw]) /
-                         (std::fmin(tc + d, te) - std::fmax(tc - d, ts));
+    const double slope =
+        (run_.sample(integ_.dense(std::fmin(tc + d, te)))[sw] - run_.sample(integ_.dense(std::fmax(tc - d, ts)))[sw]) /
+        (std::fmin(tc + d, te) - std::fmax(tc - d, ts));
     const double tiny = 4.0 * std::numeric_limits<double>::epsilon() * std::fmax(1.0, tc);
     for (int k = 0; k < 3 && !is_post(c, gc[sw]) && slope != 0.0; ++k) {
       const double dt = std::fmax(std::fabs(gc[sw] / slope) * 1.01, tiny);
@@ -226,8 +228,8 @@ class SlidingLoop {
 
 // The sliding law on `integ`, with the switch functions sampled samples_per_step times per step.
 template <class Integrator>
-  requires Stepper<Integrator, detail::ModeRhs>
-Result propagate_sliding(const Problem& p, const Options& o, Integrator& integ, int samples_per_step) {
+requires Stepper<Integrator, detail::ModeRhs> Result propagate_sliding(const Problem& p, const Options& o,
+                                                                       Integrator& integ, int samples_per_step) {
   detail::SlidingLoop<Integrator> loop(p, o, integ, samples_per_step);
   return loop.run();
 }

@@ -17,12 +17,12 @@ template <class S, class F>
 concept Stepper = requires(S s, const S cs, F& f, double t, const State& x) {
   s.start(f, t, x);  // begin at (t, x): a zero-length step [t, t]
   s.step(f, t);      // one accepted step from t1() onwards, ending at or before the given limit
-  { cs.t0() } -> std::convertible_to<double>;          // the last step is [t0, t1]
+  { cs.t0() } -> std::convertible_to<double>;  // the last step is [t0, t1]
   { cs.t1() } -> std::convertible_to<double>;
-  { cs.x1() } -> std::convertible_to<const State&>;    // the state at t1, to full accuracy
-  { s.dense(t) } -> std::convertible_to<State>;        // the step's dense output at t in [t0, t1]
+  { cs.x1() } -> std::convertible_to<const State&>;      // the state at t1, to full accuracy
+  { s.dense(t) } -> std::convertible_to<State>;          // the step's dense output at t in [t0, t1]
   { s.advance_to(f, t) } -> std::convertible_to<State>;  // the state at t in [t0, t1] to full accuracy
-  { cs.steps() } -> std::convertible_to<long>;          // work counts for the result
+  { cs.steps() } -> std::convertible_to<long>;           // work counts for the result
   { cs.rhs_evals() } -> std::convertible_to<long>;
 };
 

@@ -136,7 +136,24 @@ class TaylorLeo {
 
   // The series: the state's five components first (StateIndex), then the auxiliary quantities of
   // the banner, and jr = j r_j (the exponential's recurrence).
-  enum Aux : int { kJr = kStateSize, kS1, kUIr, kG, kVv, kV, kEx, kIm, kIr, kKv, kK, kT, kTim, kKvv, kDen, kSeriesCount };
+  enum Aux : int {
+    kJr = kStateSize,
+    kS1,
+    kUIr,
+    kG,
+    kVv,
+    kV,
+    kEx,
+    kIm,
+    kIr,
+    kKv,
+    kK,
+    kT,
+    kTim,
+    kKvv,
+    kDen,
+    kSeriesCount
+  };
 
   // A product a b whose order-n term sum_{j=0}^{n} a_j b_{n-j} the recurrences need.
   struct Product {
@@ -144,8 +161,13 @@ class TaylorLeo {
   };
   // Products of every mode, of the thrusting modes (T im), and of SLIDE (the holding thrust).
   enum Common { pRW, pUIr, pJrEx, pRIr, pExV, pS1W, pKU, pGW, kCommonCount };
-  static constexpr std::array<Product, kCommonCount> kCommon{{{kR, kThetadot}, {kRdot, kIr}, {kJr, kEx},
-                                                              {kR, kIr}, {kEx, kV}, {kS1, kThetadot}, {kK, kRdot},
+  static constexpr std::array<Product, kCommonCount> kCommon{{{kR, kThetadot},
+                                                              {kRdot, kIr},
+                                                              {kJr, kEx},
+                                                              {kR, kIr},
+                                                              {kEx, kV},
+                                                              {kS1, kThetadot},
+                                                              {kK, kRdot},
                                                               {kG, kThetadot}}};
   // Squares, whose inner sums are symmetric in j and n - j.
   enum Square { pUU, pSS, pVV, pIrIr, kSquareCount };
@@ -234,7 +256,8 @@ class TaylorLeo {
     Series &im = s_[kIm], &ir = s_[kIr], &kv = s_[kKv], &k = s_[kK], &t = s_[kT], &tim = s_[kTim];
     Series &kvv = s_[kKvv], &den = s_[kDen];
     for (int i = 0; i < static_cast<int>(kStateSize); ++i) put(i, 0, x0[i]);
-    const bool coast = mode_ == Mode::coast || mode_ == Mode::spent, burn = mode_ == Mode::burn, slide = mode_ == Mode::slide;
+    const bool coast = mode_ == Mode::coast || mode_ == Mode::spent, burn = mode_ == Mode::burn,
+               slide = mode_ == Mode::slide;
 
     // Order 0: the auxiliary quantities themselves.
     put(kJr, 0, 0.0);

@@ -1,4 +1,4 @@
-// src/config.hpp: run configuration from JSON files, the 1994 input file and command-line flags.
+// orbmaint/io/config.hpp: run configuration from JSON files, the 1994 input file and command-line flags.
 //
 // Every source is turned into a flat JSON "layer" of settings; layers are merged in order
 // (legacy file < JSON config < flags) and the merged layer is resolved once into a Problem and

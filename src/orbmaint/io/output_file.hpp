@@ -1,4 +1,4 @@
-// src/output_file.hpp: how every orbmaint command writes its output files.
+// orbmaint/io/output_file.hpp: how every orbmaint command writes its output files.
 //
 // A command names its outputs before any computation, and each is checked then: a non-empty path
 // whose directory exists and is writable, not a directory or device, not one of the command's

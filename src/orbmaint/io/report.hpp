@@ -1,4 +1,4 @@
-// src/report.hpp: what a LEO run prints and writes (JSON summary, series CSV, text summary).
+// orbmaint/io/report.hpp: what a LEO run prints and writes (JSON summary, series CSV, text summary).
 #pragma once
 
 #include <string>

@@ -1,4 +1,4 @@
-// src/sweep.hpp: the parallel sweep engine shared by the studies, with a crash-safe checkpoint log.
+// orbmaint/io/sweep.hpp: the parallel sweep engine shared by the studies, with a crash-safe checkpoint log.
 //
 // A sweep evaluates point i = 0..n-1 of a grid with a pure function compute(i) -> Record (a fixed
 // number of doubles). Results land in a pre-sized array indexed by i, so the output never depends

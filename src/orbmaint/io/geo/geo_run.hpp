@@ -1,4 +1,4 @@
-// src/geo/geo_run.hpp: one `orbmaint geo` run, from its spec to the file and its summary.
+// orbmaint/io/geo/geo_run.hpp: one `orbmaint geo` run, from its spec to the file and its summary.
 //
 // The command line prints the summary as text or JSON and the Python module returns it, so both
 // run the same sequence: the output checked and locked, the sweep, the selections, the histories
@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "geo/study.hpp"
+#include "orbmaint/io/geo/study.hpp"
 
 namespace orbmaint::geo {
 

@@ -1,4 +1,4 @@
-// src/geo/study.hpp: the GEO two-burn station-acquisition sweep (Chouw 2013): configuration,
+// orbmaint/io/geo/study.hpp: the GEO two-burn station-acquisition sweep (Chouw 2013): configuration,
 // the ratio x first-burn start x separation map, selections, HDF5 and JSON outputs.
 #pragma once
 
@@ -13,19 +13,19 @@
 namespace orbmaint::geo {
 
 struct GeoStudySpec {
-  TwoBurnSettings settings;               // its to_earth_fixed follows `earth`
-  EarthOrientation earth;                 // time model and inertial frame of the longitudes
-  Elements elements;                      // as resolved, radians
+  TwoBurnSettings settings;  // its to_earth_fixed follows `earth`
+  EarthOrientation earth;    // time model and inertial frame of the longitudes
+  Elements elements;         // as resolved, radians
   std::string epoch_iso;
-  std::vector<double> start_s;            // first-burn epochs, s after the epoch
+  std::vector<double> start_s;  // first-burn epochs, s after the epoch
   std::vector<std::string> start_iso;
-  std::vector<double> separation_h;       // hours between the burns
-  std::vector<double> ratio;              // share of the delta-V in the first burn, 0..1
+  std::vector<double> separation_h;  // hours between the burns
+  std::vector<double> ratio;         // share of the delta-V in the first burn, 0..1
   bool has_target = false;
   double target_lon_deg = 0.0;
-  double nominal_separation_h = 12.0;     // for the summary "@ 12" columns and the histories
+  double nominal_separation_h = 12.0;  // for the summary "@ 12" columns and the histories
   double history_step_s = 600.0;
-  nlohmann::json resolved;                // the fully resolved run file
+  nlohmann::json resolved;  // the fully resolved run file
 };
 
 // Parses and checks a run file; errors are leo::InvalidInput("<where>.<key>", ...).
@@ -45,8 +45,8 @@ GeoResults run_geo_study(const GeoStudySpec& spec, int threads);
 // Selections per (start, separation): the minimum-eccentricity split, and (with a target) the split
 // whose final longitude is closest to it, with its eccentricity.
 struct GeoSelection {
-  std::vector<double> best_ratio, best_ecc, best_drift;         // [start][separation]
-  std::vector<double> target_ratio, target_ecc, target_lon;      // [start][separation], NaN without a target
+  std::vector<double> best_ratio, best_ecc, best_drift;      // [start][separation]
+  std::vector<double> target_ratio, target_ecc, target_lon;  // [start][separation], NaN without a target
 };
 GeoSelection select(const GeoStudySpec& spec, const GeoResults& res);
 

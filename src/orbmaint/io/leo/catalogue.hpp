@@ -1,4 +1,4 @@
-// src/leo/catalogue.hpp: the LEO band-map catalogue of Gardner (1994) sections IV-V.
+// orbmaint/io/leo/catalogue.hpp: the LEO band-map catalogue of Gardner (1994) sections IV-V.
 //
 // A catalogue is ACTBAND (and fuel, switch counts, a trust figure) for every spacecraft
 // configuration of a grid (T/D x B_bar x p_bar) and every control setting of a list of ordered
@@ -26,7 +26,11 @@ inline constexpr double kPbarTimesIsp = 0.7902309754 * 1000.0;
 
 // Per-point status, stored as int32 with CF flag attributes.
 enum PointStatus : std::int32_t {
-  kOk = 0, kIllConditioned = 1, kBudgetExhausted = 2, kDecayed = 3, kPropellantExhausted = 4
+  kOk = 0,
+  kIllConditioned = 1,
+  kBudgetExhausted = 2,
+  kDecayed = 3,
+  kPropellantExhausted = 4
 };
 inline const char* const kPointStatusNames = "ok ill_conditioned budget_exhausted decayed";
 // The flag meanings of a file that can hold propellant_exhausted (a mission catalogue, or any
@@ -37,10 +41,19 @@ inline const char* const kMissionStatusNames = "ok ill_conditioned budget_exhaus
 inline constexpr std::size_t kPointFields = 10;
 using PointRecord = std::array<double, kPointFields>;
 enum PointField : std::size_t {
-  kActband, kRmin, kRmax, kFuel, kFktFuel, kBurns, kSlides, kThrustTime, kErrEst, kStatus
+  kActband,
+  kRmin,
+  kRmax,
+  kFuel,
+  kFktFuel,
+  kBurns,
+  kSlides,
+  kThrustTime,
+  kErrEst,
+  kStatus
 };
-inline const char* const kPointFieldNames[kPointFields] = {"actband", "r_min",      "r_max",   "fuel",   "fkt_fuel",
-                                                           "burns",   "slides",     "thrust_time", "err_est", "status"};
+inline const char* const kPointFieldNames[kPointFields] = {"actband", "r_min",  "r_max",       "fuel",    "fkt_fuel",
+                                                           "burns",   "slides", "thrust_time", "err_est", "status"};
 
 inline PointStatus status_of(const PointRecord& q) { return static_cast<PointStatus>(static_cast<int>(q[kStatus])); }
 
@@ -76,8 +89,8 @@ struct CatalogueSpec {
   // Control settings along the band axis.
   std::vector<double> band_km, dr, eth;
   double rb_km = 6638.137;
-  Problem base;     // alpha, beta_bar, r0, m0, orbits (td/bbar/pbar/dr/eth are set per point)
-  Options options;  // law, integrator, tolerance, budgets
+  Problem base;                // alpha, beta_bar, r0, m0, orbits (td/bbar/pbar/dr/eth are set per point)
+  Options options;             // law, integrator, tolerance, budgets
   bool error_estimate = true;  // err_est from a second run: 100x tighter tol (taylor, dopri5, cvode)
                                // or 4x the fixed steps (rk4, legacy)
   bool conditioning = true;    // ill_conditioned test: start radius perturbed by 1e-12
@@ -104,7 +117,7 @@ PointRecord compute_point(const CatalogueSpec& spec, std::size_t config, std::si
 struct BuildOptions {
   std::string out;
   std::vector<std::string> inputs;  // files the run reads: never to be written over
-  int threads = 0;  // 0: all cores
+  int threads = 0;                  // 0: all cores
   bool resume = false, force = false, quiet = false;
   std::size_t batch = 1000;  // points per checkpoint: each costs an fsync and a barrier (~15 ms)
 };
@@ -129,9 +142,9 @@ bool plausible_values(const RecordLayout& layout, const PointValues& v);
 // simulated with it answers for the same horizon.
 struct Catalogue {
   CatalogueSpec spec;
-  std::vector<double> horizons;     // the file's horizons (empty without them)
-  std::vector<PointRecord> points;  // config * n_band + band, at the selected horizon
-  std::size_t horizon = 0;          // index into spec.horizons() (0 without horizons)
+  std::vector<double> horizons;                             // the file's horizons (empty without them)
+  std::vector<PointRecord> points;                          // config * n_band + band, at the selected horizon
+  std::size_t horizon = 0;                                  // index into spec.horizons() (0 without horizons)
   std::vector<std::array<double, kMissionFields>> mission;  // per point, when the file holds them
   // horizon_orbits: the horizon to read, in orbits (0: the first; a catalogue without horizons
   // has only its `orbits`). Another value is InvalidInput("horizon", ...).

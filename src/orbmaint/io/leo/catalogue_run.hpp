@@ -1,4 +1,4 @@
-// src/leo/catalogue_run.hpp: one `orbmaint catalogue` run, from its spec to its summary.
+// orbmaint/io/leo/catalogue_run.hpp: one `orbmaint catalogue` run, from its spec to its summary.
 //
 // The command line prints the summary as text or JSON and the Python module returns it, so both
 // count the statuses the same way.
@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "leo/catalogue.hpp"
+#include "orbmaint/io/leo/catalogue.hpp"
 
 namespace orbmaint::leo {
 

@@ -1,4 +1,4 @@
-// src/leo/cvode_sliding.hpp: the sliding law integrated by SUNDIALS CVODE, and the dispatcher
+// orbmaint/io/leo/cvode_sliding.hpp: the sliding law integrated by SUNDIALS CVODE, and the dispatcher
 // that reaches every integrator (the header-only core cannot see SUNDIALS).
 #pragma once
 

@@ -1,4 +1,4 @@
-// src/leo/lookup.hpp: the inverse question: which (dr, E_th) give a requested band?
+// orbmaint/io/leo/lookup.hpp: the inverse question: which (dr, E_th) give a requested band?
 //
 // For one spacecraft configuration the catalogue holds ACTBAND at the grid's control settings
 // dr_j (E_th on the ordered-band line, E_th = -1/(2(1+dr))). Along dr the map is interpolated by
@@ -16,16 +16,16 @@
 #include <unordered_map>
 #include <vector>
 
-#include "leo/catalogue.hpp"
+#include "orbmaint/io/leo/catalogue.hpp"
 #include "orbmaint/leo/result.hpp"
 
 namespace orbmaint::leo {
 
 struct LookupSolution {
   double dr = 0, eth = 0, band_km = 0;
-  double actband = 0;            // the interpolated (predicted) ACTBAND: the request
+  double actband = 0;             // the interpolated (predicted) ACTBAND: the request
   double fuel = 0, fkt_fuel = 0;  // interpolated at dr
-  double dr_lo = 0, dr_hi = 0;   // the grid interval that holds it
+  double dr_lo = 0, dr_hi = 0;    // the grid interval that holds it
   bool most_fuel_efficient = false;
 };
 
@@ -70,7 +70,7 @@ class LookupTable {
   struct Interpolants;  // the three PCHIPs of a row
   LookupAnswer solve(const Row& row, const Interpolants& f, double band) const;
   Row row_of(std::size_t config) const;
-  std::vector<Row> rows_;                  // every grid configuration, built once
+  std::vector<Row> rows_;  // every grid configuration, built once
   std::vector<Interpolants> interpolants_;
   std::unordered_map<std::string, std::size_t> index_;  // label -> configuration
   const Catalogue& c_;
@@ -114,12 +114,12 @@ SimulatedSetting simulate_setting(const CatalogueSpec& spec, double td, double b
 // shrink to a dr-width of 1e-11 dr with the band still off on both sides: the band jumps over
 // the request there and no setting gives it (jump = true). At most kMaxRefineSimulations runs.
 struct BracketedSolution {
-  SimulatedSetting at;             // the best setting found (the solution, or the jump's nearer side)
-  bool converged = false;          // |rel_error| <= 1e-9
-  bool jump = false;               // the band is discontinuous over the request at `at.dr`
-  double rel_error = 0;            // (at.actband - band) / band
+  SimulatedSetting at;                    // the best setting found (the solution, or the jump's nearer side)
+  bool converged = false;                 // |rel_error| <= 1e-9
+  bool jump = false;                      // the band is discontinuous over the request at `at.dr`
+  double rel_error = 0;                   // (at.actband - band) / band
   double band_below = 0, band_above = 0;  // a jump: the band on either side of it
-  double lo = 0, hi = 0;           // the final bracket in dr
+  double lo = 0, hi = 0;                  // the final bracket in dr
   int simulations = 0;
 };
 inline constexpr int kMaxRefineSimulations = 100;
@@ -142,7 +142,7 @@ struct SimulatedLookup {
   double band_min = 0, band_max = 0;         // the reachable range seen by the scan
   double dr_min = 0, dr_max = 0, dr_step = 0;
   std::size_t scan_points = 0;
-  int simulations = 0;                       // scan and refinement together
+  int simulations = 0;  // scan and refinement together
 };
 SimulatedLookup lookup_by_simulation(const CatalogueSpec& spec, double td, double bbar, double pbar, double band,
                                      const std::vector<double>& seeds, std::size_t points = kScanPoints);

@@ -1,4 +1,4 @@
-// src/leo/lookup_request.hpp: one `orbmaint lookup` query, from its request to its answer as JSON.
+// orbmaint/io/leo/lookup_request.hpp: one `orbmaint lookup` query, from its request to its answer as JSON.
 //
 // The command line (apps/cmd_lookup.cpp) prints this answer as text or JSON and the Python module
 // returns it, so both give the same numbers, keys and messages. A grid configuration is answered
@@ -12,23 +12,23 @@
 
 #include <nlohmann/json.hpp>
 
-#include "leo/catalogue.hpp"
-#include "leo/lookup.hpp"
+#include "orbmaint/io/leo/catalogue.hpp"
+#include "orbmaint/io/leo/lookup.hpp"
 
 namespace orbmaint::leo {
 
 // Exactly one of label, td/bbar/pbar and spacecraft identifies the spacecraft (the front ends
 // check that, in their own parameter names).
 struct LookupRequest {
-  std::string label;                  // a configuration of the catalogue ("234"), or
-  double td = 0, bbar = 0, pbar = 0;  // its nondimensional parameters, or
-  std::string spacecraft_file;        // a simulate run file, or
-  nlohmann::json spacecraft;          // its contents (null when not given)
-  double band = 0;                    // the actual band (ACTBAND) asked for,
-  bool band_in_km = false;            // in km (with the catalogue's r_b) instead of r_b
-  std::string band_param = "band";    // the parameter that gave it, for messages
+  std::string label;                                  // a configuration of the catalogue ("234"), or
+  double td = 0, bbar = 0, pbar = 0;                  // its nondimensional parameters, or
+  std::string spacecraft_file;                        // a simulate run file, or
+  nlohmann::json spacecraft;                          // its contents (null when not given)
+  double band = 0;                                    // the actual band (ACTBAND) asked for,
+  bool band_in_km = false;                            // in km (with the catalogue's r_b) instead of r_b
+  std::string band_param = "band";                    // the parameter that gave it, for messages
   long scan_points = static_cast<long>(kScanPoints);  // off the grid: settings scanned
-  bool verify = false, refine = false;                 // on the grid: simulate each answer
+  bool verify = false, refine = false;                // on the grid: simulate each answer
 };
 
 // A request's spacecraft, resolved and checked before the catalogue is read, so that bad input

@@ -1,4 +1,4 @@
-// src/leo/simulate_run.hpp: one `orbmaint simulate` run, from its layers to its result.
+// orbmaint/io/leo/simulate_run.hpp: one `orbmaint simulate` run, from its layers to its result.
 //
 // The layers (legacy file < run file < the call's settings), the series' print interval, the CSV
 // outputs and the JSON object of the result are handled here for the command line and the Python
@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "config.hpp"
+#include "orbmaint/io/config.hpp"
 #include "orbmaint/leo/result.hpp"
 
 namespace orbmaint::leo {
@@ -17,8 +17,8 @@ namespace orbmaint::leo {
 struct SimulateRequest {
   std::string legacy, config;  // the 1994 nine-line input and a run file, lowest layers first (empty: none)
   nlohmann::json settings = nlohmann::json::object();  // the top layer
-  std::string settings_where = "flag";                  // its name in messages ("flag", "config")
-  bool series = false;  // collect the series every print_interval orbits (0.1 unless set)
+  std::string settings_where = "flag";                 // its name in messages ("flag", "config")
+  bool series = false;               // collect the series every print_interval orbits (0.1 unless set)
   std::string series_csv, arcs_csv;  // files to write the series and the arcs to (empty: none)
   // The names of print_interval and of the series switch in messages, as the front end spells them.
   std::string print_interval_param = "print-interval", series_option = "--series";

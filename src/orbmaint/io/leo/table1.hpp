@@ -1,4 +1,4 @@
-// src/leo/table1.hpp: the spacecraft configurations of Gardner (1994) Table 1 and their labels.
+// orbmaint/io/leo/table1.hpp: the spacecraft configurations of Gardner (1994) Table 1 and their labels.
 //
 // Table 1 varies three parameters over five values each; a configuration is named by three
 // digits, the 1-based indices of its T/D, B and Isp in these lists: "234" is T/D 75, B 150
@@ -8,7 +8,7 @@
 #include <array>
 #include <string>
 
-#include "leo/catalogue.hpp"
+#include "orbmaint/io/leo/catalogue.hpp"
 
 namespace orbmaint::leo {
 
