@@ -281,10 +281,10 @@ def trajectory_figures(c, runs, first_fig, orbits_text):
             labels = [x.split(" = 0.")[0] if x.startswith("r_th") else x for x in labels]  # r_th differs per panel
             see = "; ".join(f"{r['name']} between {r['run']['r_min']:.5f} and {r['run']['r_max']:.5f} r_b" for r in runs)
         else:
-            fig, ax = plt.subplots(figsize=(8, 4.5))
+            fig, ax = plt.subplots(figsize=(8, 4.6 + 0.22 * len(runs)))
             for cv, r in zip(curves, runs):
-                res = r["run"]["resolved"]
-                ax.plot(cv["x"], cv["y"], lw=0.9, label=f"{r['name']} (ordered band {2 * res['dr'] * res['rb_km']:.1f} km)")
+                ax.plot(cv["x"], cv["y"], lw=0.9, label=run_text(c, r))
+                cv["run"] = run_text(c, r)
             if key == "fuel":
                 col = runs[0]["col"]
                 ax.plot(col["orbit"], col["fkt_fuel"], "k--", lw=1, label="FKT (forced Keplerian trajectory)")
@@ -293,13 +293,15 @@ def trajectory_figures(c, runs, first_fig, orbits_text):
                                 for r in runs) + f" after {orbits_text}"
             else:
                 see = "; ".join(f"{r['name']} ends at {r['col'][key][-1]:.6g}" for r in runs)
+            see = "; ".join(run_text(c, r) for r in runs) + "; " + see
             ax.set(xlabel="orbit", ylabel=ylabel, title=f"Thesis Figure {n}: {what} over {orbits_text}")
             ax.grid(True, alpha=0.3)
-            ax.legend(fontsize=7.5)
+            handles, labels = ax.get_legend_handles_labels()
         if key == "radius":
             bottom_legend(fig, handles, labels, rect_top=0.97)
-        else:
-            fig.tight_layout()
+        else:  # one run per key line, below the axes, where it covers no curve
+            fig.legend(handles, labels, loc="lower center", ncol=1, fontsize=8, frameon=False)
+            fig.tight_layout(rect=(0, 0.045 * len(labels) + 0.02, 1, 1))
         S.save(fig, f"fig{n:02d}", {"figure": f"fig{n:02d}", "curves": curves}, f"Thesis Figure {n}",
                f"{what[0].upper() + what[1:]} of {names} over {orbits_text}.", see + ".")
         n += 1
