@@ -108,4 +108,68 @@ p = subprocess.run(args[:2] + ["--out", out], capture_output=True, text=True)
 check(p.returncode == 2 and p.stderr == "figures.py: the following arguments are required: --catalogue\n",
       f"missing flag: {p.stderr!r}")
 
+# Mission figures (scripts/mission_figures.py) from the small mission catalogue (horizons 50/100/200,
+# dry mass 0.5, settle window 60). Their numbers are checked against the catalogue, which computes
+# each point on its own path (one run seen at every horizon), not against the script's simulate calls.
+mcat = os.path.join(tmp, "mission.h5")
+p = subprocess.run([BIN, "catalogue", "--config", os.path.join(SRC, "tests/data/mission-catalogue.json"), "--out", mcat,
+                    "--quiet"], capture_output=True, text=True)
+check(p.returncode == 0, f"mission catalogue: {p.stderr}")
+with h5py.File(mcat) as h:
+    m = {k: h[k][()] for k in ["actband", "status", "settled_actband", "exhausted_orbit", "band_km", "dr", "horizon"]}
+    mlabels = [x.decode() if isinstance(x, bytes) else x for x in h["label"][()]]
+mission = {}
+for label in ("112", "111"):  # 112 (Isp 1000 s) settles at one band; 111 (Isp 100 s) spends its propellant
+    mout = os.path.join(tmp, "mission" + label)
+    os.mkdir(mout)
+    margs = ["/usr/bin/python3", os.path.join(SRC, "scripts/mission_figures.py"), "--catalogue", mcat, "--out", mout,
+             "--label", label, "--band", "0.006", "--orbmaint", BIN]
+    p = subprocess.run(margs, capture_output=True, text=True)
+    check(p.returncode == 0, f"mission_figures.py: {p.stderr}")
+    mindex = open(os.path.join(mout, "index.md")).read()
+    for f in ("mission01", "mission02", "mission03"):
+        size = png_size(os.path.join(mout, f + ".png"))
+        check(size is not None and size[0] >= 1280, f"{f}: a PNG at least 1280 px wide, got {size}")
+        check(f"({f}.png): Mission figure" in mindex and mindex.split(f"({f}.png)")[1].split("\n")[0].count(
+            "Reader should see:") == 1, f"{f}: index entry with the numbers to read")
+    mission[label] = {f: json.load(open(os.path.join(mout, f + ".json"))) for f in ("mission01", "mission02", "mission03")}
+
+k = mlabels.index("112")
+order = np.argsort(m["band_km"])
+d = mission["112"]["mission02"]
+check(d["ordered_band_km"] == m["band_km"][order].tolist(), "mission02 ordered bands")
+check(d["first_actband"] == [float(v) if s == 0 else None for v, s in zip(m["actband"][k, order, 0], m["status"][k, order, 0])],
+      "mission02 (a) is the catalogue's first-horizon ACTBAND")
+late = [float(st) if np.isfinite(st) else (float(v) if s == 0 else None)
+        for st, v, s in zip(m["settled_actband"][k, order], m["actband"][k, order, -1], m["status"][k, order, -1])]
+check(d["late_actband"] == late and sum(d["settled"]) == int(np.isfinite(m["settled_actband"][k]).sum()) >= 1,
+      f"mission02 (b) is the catalogue's settled band, else its last-horizon band: {d['late_actband']}")
+d = mission["112"]["mission01"]
+lk = subprocess.run([BIN, "lookup", "--catalogue", mcat, "--label", "112", "--band", "0.006", "--json"],
+                    capture_output=True, text=True)
+sols = json.loads(lk.stdout)["solutions"]
+check(len(d["solutions"]) == len(sols) >= 1 and [s["dr"] for s in d["solutions"]] == [s["dr"] for s in sols],
+      "mission01 draws the lookup's solutions")
+check(d["horizons"] == m["horizon"].tolist() and all(
+    len(s["actband"]) == 3 and s["actband"] == sorted(s["actband"]) for s in d["solutions"]),
+      "mission01: one band per horizon, never decreasing with the horizon")
+k = mlabels.index("111")
+d = mission["111"]["mission03"]
+pos = [j for j in np.argsort(m["dr"]) if m["dr"][j] > 0]
+check([r["dr"] for r in d["points"]] == [float(m["dr"][j]) for j in pos], "mission03: one point per dr > 0")
+check([r["exhausted_orbit"] for r in d["points"]] == [float(m["exhausted_orbit"][k, j]) for j in pos]
+      and all(np.isfinite(m["exhausted_orbit"][k, j]) for j in pos),
+      f"mission03 exhaustion orbits equal the catalogue's: {[r['exhausted_orbit'] for r in d['points']]}")
+check(all(r["lifetime_orbits"] == r["exhausted_orbit"] and r["status"] == "propellant_exhausted" for r in d["points"]),
+      "mission03: an exhausted run's lifetime is its exhaustion orbit")
+
+p = subprocess.run(["/usr/bin/python3", os.path.join(SRC, "scripts/mission_figures.py"), "--catalogue", cat, "--out",
+                    tmp, "--orbmaint", BIN], capture_output=True, text=True)
+check(p.returncode == 2 and p.stderr.count("\n") == 1 and "has no horizon dimension" in p.stderr,
+      f"a catalogue without horizons: {p.stderr!r}")
+p = subprocess.run(["/usr/bin/python3", os.path.join(SRC, "scripts/mission_figures.py"), "--catalogue", mcat, "--out",
+                    tmp, "--label", "111", "--dry-mass", "1.5", "--orbmaint", BIN], capture_output=True, text=True)
+check(p.returncode == 2 and p.stderr.startswith("mission_figures.py: dry-mass:") and not os.path.exists(
+    os.path.join(tmp, "mission01.png")), f"a dry mass >= m0: {p.stderr!r}")
+
 finish()
