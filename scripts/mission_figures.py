@@ -25,6 +25,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import figlib  # noqa: E402
 from figlib import plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 
 S = figlib.Script("mission_figures.py")
 fail = S.fail
@@ -107,6 +108,7 @@ def horizon_figure(c, k, binary, lookup_cat, band):
     ax.set_xscale("log")
     ax.set_xticks(horizons)
     ax.set_xticklabels([f"{h:g}" for h in horizons])
+    ax.xaxis.set_minor_locator(matplotlib.ticker.NullLocator())  # the horizons are the only ticks
     ax.set(xlabel="horizon (orbits, log scale)", ylabel="ACTBAND over [0, horizon] (r_b)",
            title=f"Band against horizon of the {horizons[0]:g}-orbit solutions for {band:g} r_b\n{config_text(c, k)}")
     ax.grid(True, alpha=0.3)
@@ -188,10 +190,12 @@ def lifetime_figure(c, k, binary, dry_mass, window):
     ex = [r for r in rows if r["exhausted_orbit"] is not None]
     est = [r for r in rows if r["exhausted_orbit"] is None and r["lifetime_orbits"] is not None]
     none = [r for r in rows if r["lifetime_orbits"] is None and r["exhausted_orbit"] is None]
-    ax.plot([r["dr"] for r in ex], [r["exhausted_orbit"] for r in ex], "o", color="tab:red",
-            label=f"propellant exhausted within {orbits:g} orbits (exhausted_orbit)")
-    ax.plot([r["dr"] for r in est], [r["lifetime_orbits"] for r in est], "s", color="tab:blue",
-            label="settled: lifetime at the settled fuel rate (lifetime_orbits)")
+    if ex:
+        ax.plot([r["dr"] for r in ex], [r["exhausted_orbit"] for r in ex], "o", color="tab:red",
+                label=f"propellant exhausted within {orbits:g} orbits (exhausted_orbit)")
+    if est:
+        ax.plot([r["dr"] for r in est], [r["lifetime_orbits"] for r in est], "s", color="tab:blue",
+                label="settled: lifetime at the settled fuel rate (lifetime_orbits)")
     if none:
         ax.plot([r["dr"] for r in none], [orbits] * len(none), "^", color="grey",
                 label=f"neither settled nor exhausted by {orbits:g} orbits (lifetime beyond)")
