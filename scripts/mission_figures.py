@@ -141,8 +141,9 @@ def settled_map(c, k, band):
     b.plot(x[np.isfinite(late)], late[np.isfinite(late)], "-", color="tab:green", lw=1)
     b.plot(x[is_settled], late[is_settled], "o", ms=5, color="tab:green", label="settled band")
     lastonly = ~is_settled & np.isfinite(late)
-    b.plot(x[lastonly], late[lastonly], "o", ms=5, mfc="white", color="tab:green",
-           label=f"not settled: band over {h1:g} orbits")
+    if lastonly.any():
+        b.plot(x[lastonly], late[lastonly], "o", ms=5, mfc="white", color="tab:green",
+               label=f"not settled: band over {h1:g} orbits")
     for ax, tag in ((a, f"(a) {h0:g} orbits"), (b, f"(b) settled, else {h1:g} orbits")):
         ax.axhline(band, color="grey", ls=":", lw=1.2, label=f"requested {band:g} r_b = {band * rb:.2f} km")
         ax.set_xlabel("ordered band b = 2 dr r_b (km)")
@@ -151,10 +152,13 @@ def settled_map(c, k, band):
         ax.legend(loc="upper left", fontsize=8)
     a.set_ylabel("actual band ACTBAND (r_b)")
     km_axis(b, rb)
-    dropped = int(np.sum(~np.isfinite(late)))
-    fig.suptitle(f"Mission map of {config_text(c, k)}: the first horizon beside the settled band"
-                 + (f"\n{dropped} ordered bands not drawn in (b): propellant exhausted or not ok at {h1:g} orbits"
-                    if dropped else ""), fontsize=11)
+    def km_list(mask):
+        return ", ".join(f"{v:g}" for v in x[mask]) or "none"
+
+    note = (f"not drawn (status not ok: ill-conditioned, propellant exhausted, ...): ordered bands (km) {km_list(~first_ok)} in (a), "
+            f"{km_list(~np.isfinite(late))} in (b)")
+    fig.suptitle(f"Mission map of {config_text(c, k)}: the first horizon beside the settled band\n{note}",
+                 fontsize=11)
     fig.tight_layout()
     data = {"figure": "mission02", "label": c["label"][k], "ordered_band_km": x.tolist(),
             "first_horizon": h0, "first_actband": [float(v) if ok else None for v, ok in zip(first, first_ok)],
@@ -167,7 +171,7 @@ def settled_map(c, k, band):
            if widest is not None else "no ordered band has a late band")
     S.save(fig, "mission02", data, "Mission figure 2 (thesis Figure 13 style)",
            f"ACTBAND against the ordered band of {config_text(c, k)} over {h0:g} orbits (a) and the settled band, "
-           f"or the band over {h1:g} orbits where it did not settle (open circles) (b).", see + ".")
+           f"or the band over {h1:g} orbits where it did not settle (open circles) (b); {note}.", see + ".")
 
 
 def lifetime_figure(c, k, binary, dry_mass, window):
@@ -199,8 +203,11 @@ def lifetime_figure(c, k, binary, dry_mass, window):
     if none:
         ax.plot([r["dr"] for r in none], [orbits] * len(none), "^", color="grey",
                 label=f"neither settled nor exhausted by {orbits:g} orbits (lifetime beyond)")
-    ax.set_yscale("log")
-    ax.set(xlabel="orbital decay dr (r_b)", ylabel="propellant lifetime (orbits, log scale)",
+    ys = [v for r in rows for v in (r["exhausted_orbit"] or r["lifetime_orbits"],) if v] + ([orbits] if none else [])
+    wide = bool(ys) and max(ys) > 10 * min(ys)  # a log axis only where the lifetimes span a decade
+    if wide:
+        ax.set_yscale("log")
+    ax.set(xlabel="orbital decay dr (r_b)", ylabel="propellant lifetime (orbits" + (", log scale)" if wide else ")"),
            title=f"Propellant lifetime against dr, dry mass {dry_mass:g} m_b, settle window {window:g} orbits\n"
            f"{config_text(c, k)}")
     ax.secondary_xaxis("top", functions=(lambda d: 2 * d * rb, lambda km: km / (2 * rb))).set_xlabel(
