@@ -99,6 +99,12 @@ check(fig14["arcs"] == list(csv.DictReader(open(runs[0][1] + ".arcs.csv"))), "fi
 fig18 = json.load(open(os.path.join(out, "fig18.json")))
 check([c["label"] for c in fig18["curves"]] == ["Traj. A", "Traj. B", "FKT"], "fig18 (fuel) has the FKT line")
 check(fig18["curves"][2]["y"] == [float(r["fkt_fuel"]) for r in series], "fig18 FKT equals the series")
+# The eccentricity, fuel and energy figures key each run by its ordered band, ACTBAND and spacecraft.
+for f in ("fig17", "fig18", "fig19"):
+    keys = [cv.get("run", "") for cv in json.load(open(os.path.join(out, f + ".json")))["curves"][:2]]
+    for key, (name, band) in zip(keys, (("Traj. A", "30.0"), ("Traj. B", "20.0"))):
+        check(key.startswith(f"{name}: ordered band {band} km") and "ACTBAND" in key and "T/D 75" in key
+              and "Isp 1000 s" in key, f"{f} key of {name}: {key!r}")
 
 # Bad input: one line, status 2.
 p = subprocess.run(args[:3] + [os.path.join(tmp, "none.h5"), "--out", out], capture_output=True, text=True)
