@@ -37,6 +37,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from checks import check, finish  # noqa: E402
+from h5compare import same_datasets  # noqa: E402
 
 BIN, SRC = sys.argv[1], sys.argv[2]
 STRACE = shutil.which("strace")
@@ -51,28 +52,6 @@ def run(*args, strace_inject=None, cwd=None):
     if strace_inject:
         cmd = [STRACE, "-f", "-o", "/dev/null", "-e", "trace=write", "-e", "inject=write:" + strace_inject, *cmd]
     return subprocess.run(cmd, capture_output=True, text=True, timeout=300, cwd=cwd)
-
-
-def datasets(path):
-    out = {}
-    with h5py.File(path, "r") as f:
-        f.visititems(lambda k, v: out.__setitem__(k, v[()]) if isinstance(v, h5py.Dataset) else None)
-    return out
-
-
-def same_datasets(a, b):
-    da, db = datasets(a), datasets(b)
-    if da.keys() != db.keys():
-        return False
-    for k in da:
-        x, y = da[k], db[k]
-        if x.dtype != y.dtype or x.shape != y.shape:
-            return False
-        if x.dtype == np.float64:
-            x, y = x.view(np.uint64), y.view(np.uint64)  # bit for bit, NaN included
-        if not np.array_equal(x, y):
-            return False
-    return True
 
 
 def fnv1a(data, h=1469598103934665603):
