@@ -26,6 +26,31 @@ std::string doubt_of(const json& s) {
   return "";
 }
 
+// One line of a mission catalogue's solution: its band at each horizon, once settled, when its
+// propellant runs out, and whether it grows past the request after the horizon answered from.
+bool finite(const json& v) { return v.is_number() && std::isfinite(v.get<double>()); }
+
+void print_mission(const json& s) {
+  std::printf("       bands:");
+  const char* sep = " ";
+  for (const json& h : s["bands_by_horizon"]) {
+    std::printf("%s%g orbits %.4f km", sep, h["orbits"].get<double>(), h["actband_km"].get<double>());
+    sep = ", ";
+  }
+  if (s.contains("settled")) {
+    const json& st = s["settled"];
+    if (finite(st["actband"]))
+      std::printf("; settled %.4f km from orbit %g", st["actband_km"].get<double>(), st["orbit"].get<double>());
+    else std::printf("; not settled");
+  }
+  if (s.contains("exhausted_orbit") && finite(s["exhausted_orbit"]))
+    std::printf("; propellant out at orbit %g", s["exhausted_orbit"].get<double>());
+  if (s.contains("grows"))
+    std::printf("  !! grows to %.4f km by orbit %g", s["grows"]["actband_km"].get<double>(),
+                s["grows"]["orbits"].get<double>());
+  std::printf("\n");
+}
+
 }  // namespace
 
 int run_lookup(const LookupRequest& q) {
@@ -45,9 +70,11 @@ int run_lookup(const LookupRequest& q) {
   request.scan_points = q.scan_points;
   request.verify = q.verify;
   request.refine = q.refine;
+  request.settled = q.settled;
+  request.mission_orbits = q.mission_orbits;
   // The spacecraft before the catalogue is read, so bad input is refused first.
   const leo::LookupSpacecraft sc = leo::lookup_spacecraft(request);
-  const leo::Catalogue cat = leo::Catalogue::load(q.catalogue, q.horizon);
+  const leo::Catalogue cat = leo::load_lookup_catalogue(q.catalogue, q.horizon, q.settled);
   const leo::LookupTable table(cat);
   const json out = leo::lookup(cat, table, q.catalogue, request, sc);
   if (q.as_json) {
@@ -113,13 +140,21 @@ int run_lookup(const LookupRequest& q) {
     } else if (dimensional) {
       std::printf("       fuel %.3f kg (FKT %.3f kg)\n", s["fuel_kg"].get<double>(), s["fkt_fuel_kg"].get<double>());
     }
+    if (s.contains("bands_by_horizon")) print_mission(s);
   }
   for (const json& j : out.value("jumps", json::array()))
     std::printf("  !! the band jumps over the request at dr %.9f (from %.9f to %.9f): no setting gives it there\n",
                 j["dr"].get<double>(), j["band_below"].get<double>(), j["band_above"].get<double>());
   if (!sols.empty()) std::printf("  (* most fuel-efficient%s)\n", any_doubt ? "; !! do not trust as printed" : "");
   // A band can keep growing after the catalogue's last orbit: say how far the answer reaches.
-  if (cat.horizons.empty())
+  if (out.contains("mission_orbits"))
+    std::printf("  %zu setting%s dropped: band past the request or propellant out within %g orbits\n",
+                out["dropped_for_mission"].get<std::size_t>(), out["dropped_for_mission"] == 1 ? "" : "s",
+                out["mission_orbits"].get<double>());
+  if (q.settled)
+    std::printf("  bands once settled (the catalogue's settle values; fuel over its last horizon, %g orbits)\n",
+                orbits);
+  else if (cat.horizons.empty())
     std::printf(
         "  bands over the catalogue's %g orbits only; for a longer mission use a catalogue with horizons "
         "(configs/thesis-1994-mission.json)\n",

@@ -29,6 +29,8 @@ struct LookupRequest {
   long scan_points = 800;  // off-grid scan resolution (leo::kScanPoints)
   double horizon = 0;      // the catalogue's horizon to answer from, orbits (0: its first)
   bool verify = false, refine = false, as_json = false;
+  bool settled = false;       // answer from the settled band of a mission catalogue
+  double mission_orbits = 0;  // keep settings that hold the band and last this many orbits (0: all)
 };
 
 int run_lookup(const LookupRequest& q);

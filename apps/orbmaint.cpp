@@ -237,6 +237,12 @@ int main(int argc, char** argv) {
   CLI::Option* o_lhorizon = look->add_option("--horizon", l_horizon,
                                              "answer from this horizon of a mission catalogue, "
                                              "orbits (one of its horizons) [the first]");
+  look->add_flag("--settled", lq.settled,
+                 "answer from the settled band of a mission catalogue (its settle values) instead of a horizon");
+  std::string l_mission;
+  CLI::Option* o_lmission = look->add_option("--mission-orbits", l_mission,
+                                             "keep only settings whose band stays within the request and whose "
+                                             "propellant lasts this many orbits (<= the catalogue's last horizon)");
 
   CLI::App* geo_cmd =
       app.add_subcommand("geo", "GEO two-burn station acquisition: split ratio x burn times map (Chouw 2013)");
@@ -298,6 +304,11 @@ int main(int argc, char** argv) {
       if (o_lhorizon->count()) {
         lq.horizon = flag_number("--horizon", l_horizon);
         if (!(lq.horizon > 0.0)) throw orbmaint::leo::InvalidInput("horizon", "must be a number of orbits > 0");
+      }
+      if (o_lmission->count()) {
+        lq.mission_orbits = flag_number("--mission-orbits", l_mission);
+        if (!(lq.mission_orbits > 0.0))
+          throw orbmaint::leo::InvalidInput("mission-orbits", "must be a number of orbits > 0");
       }
       if (o_band_km->count()) lq.band_km = flag_number("--band-km", l_band_km);
       if (o_ltd->count()) lq.td = flag_number("--td", l_td);

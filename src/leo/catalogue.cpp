@@ -628,6 +628,8 @@ Catalogue Catalogue::load(const std::string& path, double horizon_orbits) {
     // From here on the spec is the run over [0, horizon], so a setting simulated with it (lookup
     // --verify and --refine, off-grid lookups) answers for the horizon the points hold.
     c.horizons = hs;
+    c.mission_run_orbits = c.spec.base.orbits;
+    c.mission_options = c.spec.options;
     if (nh > 0) {
       c.spec.base.orbits = hs[c.horizon];
       c.spec.options.horizons.clear();

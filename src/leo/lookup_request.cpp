@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "orbmaint/io/config.hpp"
+#include "orbmaint/io/leo/cvode_sliding.hpp"
 
 namespace orbmaint::leo {
 
@@ -64,7 +65,58 @@ std::string constants_warning(const CatalogueSpec& spec, const json& sc) {
          std::to_string(spec.rb_km) + " km): the catalogue's are used";
 }
 
+// Relative slack of "within the request": a band more than this above it has grown past it.
+constexpr double kBandSlack = 1e-3;
+
+bool settle_detection(const Catalogue& cat) {
+  return cat.mission_options.settle_window > 0.0 || cat.mission_options.until_settled;
+}
+
+// One grid solution re-simulated as the catalogue ran it (to its last horizon, with its settle
+// detection), with `extra` orbits (> 0) added to the horizons: its band over [0, extra] too.
+Result mission_run(const Catalogue& cat, double td, double bbar, double pbar, double dr, double extra) {
+  Problem p = cat.spec.base;
+  p.sc.td = td;
+  p.sc.bbar = bbar;
+  p.sc.pbar = pbar;
+  p.dr = dr;
+  p.eth = eth_for_dr(dr);
+  p.orbits = cat.mission_run_orbits;
+  Options o = cat.mission_options;
+  if (extra > 0.0 && std::find(o.horizons.begin(), o.horizons.end(), extra) == o.horizons.end()) {
+    o.horizons.push_back(extra);
+    std::sort(o.horizons.begin(), o.horizons.end());
+  }
+  return run_trajectory(p, o);
+}
+
+double band_at(const Result& r, double orbits) {
+  for (const HorizonResult& h : r.horizons)
+    if (h.orbits == orbits) return h.actband;
+  return std::nan("");
+}
+
 }  // namespace
+
+Catalogue load_lookup_catalogue(const std::string& path, double horizon_orbits, bool settled) {
+  if (settled && horizon_orbits != 0.0)
+    throw InvalidInput("settled", "answers from the settled band: give either --settled or --horizon");
+  Catalogue cat = Catalogue::load(path, horizon_orbits);
+  if (!settled) return cat;
+  if (!settle_detection(cat) || cat.mission.empty())
+    throw InvalidInput("settled",
+                       "needs a catalogue with settle values (settle_window or until_settled in its run "
+                       "file), '" +
+                           path + "' has none");
+  // The fuel and radii beside the settled band are the last horizon's.
+  if (!cat.horizons.empty() && cat.horizon + 1 != cat.horizons.size()) cat = Catalogue::load(path, cat.horizons.back());
+  for (std::size_t i = 0; i < cat.points.size(); ++i) {
+    const double settled_band = cat.mission[i][kSettledActband];
+    cat.points[i][kActband] = settled_band;
+    if (!std::isfinite(settled_band)) cat.points[i][kStatus] = static_cast<double>(kBudgetExhausted);
+  }
+  return cat;
+}
 
 LookupSpacecraft lookup_spacecraft(const LookupRequest& q) {
   if (!std::isfinite(q.band) || !(q.band > 0.0)) throw InvalidInput(q.band_param, "must be a finite actual band > 0");
@@ -127,6 +179,24 @@ json lookup(const Catalogue& cat, const LookupTable& table, const std::string& c
   const std::size_t config = grid_configuration(spec, q, sc);
   const double td = sc.td, bbar = sc.bbar, pbar = sc.pbar;
   const bool on_grid = config < spec.n_config();
+  if (q.settled || q.mission_orbits != 0.0) {
+    const std::string param = q.settled ? "settled" : "mission-orbits";
+    if (!on_grid)
+      throw InvalidInput(param, "answers grid configurations only (--label or a configuration's parameters)");
+    if (q.settled && (q.verify || q.refine))
+      throw InvalidInput("settled", "cannot be combined with --verify or --refine (they simulate a horizon)");
+  }
+  if (q.mission_orbits != 0.0) {
+    const double last = cat.horizons.empty() ? 0.0 : cat.horizons.back();
+    if (cat.horizons.empty())
+      throw InvalidInput("mission-orbits", "needs a catalogue with horizons (a mission catalogue)");
+    if (!std::isfinite(q.mission_orbits) || !(q.mission_orbits > 0.0) || q.mission_orbits > last)
+      throw InvalidInput("mission-orbits", "must be a number of orbits in (0, " + std::to_string(last) +
+                                               "], the catalogue's last horizon");
+  }
+  // A mission catalogue: every grid solution is re-simulated once to see it at every horizon.
+  const bool mission = on_grid && (!cat.horizons.empty() || settle_detection(cat));
+  std::size_t dropped = 0;
   // Off the grid the interpolated answer is the scan's seed and is refused outside the grid.
   const LookupAnswer ans = on_grid ? table.by_config(config, band) : table.by_parameters(td, bbar, pbar, band);
 
@@ -174,7 +244,43 @@ json lookup(const Catalogue& cat, const LookupTable& table, const std::string& c
           add_setting(js, rf.at, units, "refined_");
         }
       }
+      if (mission) {
+        const Result r = mission_run(cat, td, bbar, pbar, s.dr, q.mission_orbits);
+        json bands = json::array();
+        double grown_orbits = 0, grown_band = 0;
+        const double answered = q.settled ? r.settled_actband : band_at(r, spec.base.orbits);
+        for (double h : cat.horizons) {
+          const double a = band_at(r, h);
+          bands.push_back({{"orbits", h}, {"actband", a}, {"actband_km", a * spec.rb_km}});
+          if (!q.settled && h > spec.base.orbits && a > band * (1.0 + kBandSlack) && a > answered) {
+            grown_orbits = h;
+            grown_band = a;
+          }
+        }
+        js["bands_by_horizon"] = bands;
+        if (settle_detection(cat))
+          js["settled"] = {{"orbit", r.settle_orbit},
+                           {"actband", r.settled_actband},
+                           {"actband_km", r.settled_actband * spec.rb_km},
+                           {"fuel_per_orbit", r.fuel_per_orbit}};
+        if (spec.base.dry_mass > 0.0) js["exhausted_orbit"] = r.exhausted_orbit;
+        if (grown_orbits > 0.0)
+          js["grows"] = {{"orbits", grown_orbits}, {"actband", grown_band}, {"actband_km", grown_band * spec.rb_km}};
+        if (q.mission_orbits != 0.0) {
+          const double through = band_at(r, q.mission_orbits);
+          const bool lasts = std::isnan(r.exhausted_orbit) || r.exhausted_orbit > q.mission_orbits;
+          if (!(through <= band * (1.0 + kBandSlack)) || !lasts) {
+            ++dropped;
+            continue;
+          }
+        }
+      }
       sols.push_back(js);
+    }
+    // The most fuel-efficient of the settings kept.
+    if (dropped > 0 && !sols.empty()) {
+      for (json& js : sols) js["most_fuel_efficient"] = false;
+      sols.front()["most_fuel_efficient"] = true;
     }
   } else {
     std::vector<double> seeds;
@@ -238,6 +344,11 @@ json lookup(const Catalogue& cat, const LookupTable& table, const std::string& c
     out["scan"] = scan_info;
     out["jumps"] = jumps;
     out["catalogue_estimates"] = estimates;
+  }
+  if (q.settled) out["settled"] = true;
+  if (q.mission_orbits != 0.0) {
+    out["mission_orbits"] = q.mission_orbits;
+    out["dropped_for_mission"] = dropped;
   }
   if (units.dimensional) out["units"] = {{"m_b_kg", units.mass_kg}, {"t_b_s", units.tb_s}, {"r_b_km", spec.rb_km}};
   if (!warning.empty()) out["warning"] = warning;

@@ -146,6 +146,10 @@ struct Catalogue {
   std::vector<PointRecord> points;                          // config * n_band + band, at the selected horizon
   std::size_t horizon = 0;                                  // index into spec.horizons() (0 without horizons)
   std::vector<std::array<double, kMissionFields>> mission;  // per point, when the file holds them
+  // The run file's run before the narrowing above (its orbits, horizons and settle detection), so a
+  // setting re-simulated with them gives every horizon and the settle values of the catalogue.
+  double mission_run_orbits = 0;
+  Options mission_options;
   // horizon_orbits: the horizon to read, in orbits (0: the first; a catalogue without horizons
   // has only its `orbits`). Another value is InvalidInput("horizon", ...).
   static Catalogue load(const std::string& path, double horizon_orbits = 0.0);

@@ -29,6 +29,11 @@ struct LookupRequest {
   std::string band_param = "band";                    // the parameter that gave it, for messages
   long scan_points = static_cast<long>(kScanPoints);  // off the grid: settings scanned
   bool verify = false, refine = false;                // on the grid: simulate each answer
+  // A mission catalogue, on the grid: answer from the settled band instead of a horizon (the
+  // catalogue as load_settled gives it), and keep only settings whose band stays within the
+  // request and whose propellant lasts through mission_orbits (0: no such filter).
+  bool settled = false;
+  double mission_orbits = 0;
 };
 
 // A request's spacecraft, resolved and checked before the catalogue is read, so that bad input
@@ -49,7 +54,16 @@ LookupSpacecraft lookup_spacecraft(const LookupRequest& q);
 // an unknown label is leo::InvalidInput.
 std::size_t grid_configuration(const CatalogueSpec& spec, const LookupRequest& q, LookupSpacecraft& sc);
 
-// The answer, as `orbmaint lookup --json` prints it. `catalogue_path` is reported as given.
+// The catalogue a request answers from: `horizon_orbits` as Catalogue::load takes it or, with
+// `settled`, the settled band (settled_actband) of every point as its ACTBAND (a point that did
+// not settle is not ok; fuel and the rest are the last horizon's). InvalidInput for a settled
+// answer from a catalogue without settle detection, or together with a horizon.
+Catalogue load_lookup_catalogue(const std::string& path, double horizon_orbits, bool settled);
+
+// The answer, as `orbmaint lookup --json` prints it. `catalogue_path` is reported as given. On a
+// mission catalogue each grid solution is re-simulated once to the last horizon (one trajectory
+// gives every horizon exactly): its band at each horizon, its settle values, when its propellant
+// runs out, and whether its band grows past the request after the horizon answered from.
 nlohmann::json lookup(const Catalogue& cat, const LookupTable& table, const std::string& catalogue_path,
                       const LookupRequest& q, LookupSpacecraft sc);
 
