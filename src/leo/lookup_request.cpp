@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <utility>
 #include <vector>
@@ -67,6 +68,12 @@ std::string constants_warning(const CatalogueSpec& spec, const json& sc) {
 
 // Relative slack of "within the request": a band more than this above it has grown past it.
 constexpr double kBandSlack = 1e-3;
+
+std::string number_text(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
 
 bool settle_detection(const Catalogue& cat) {
   return cat.mission_options.settle_window > 0.0 || cat.mission_options.until_settled;
@@ -191,8 +198,8 @@ json lookup(const Catalogue& cat, const LookupTable& table, const std::string& c
     if (cat.horizons.empty())
       throw InvalidInput("mission-orbits", "needs a catalogue with horizons (a mission catalogue)");
     if (!std::isfinite(q.mission_orbits) || !(q.mission_orbits > 0.0) || q.mission_orbits > last)
-      throw InvalidInput("mission-orbits", "must be a number of orbits in (0, " + std::to_string(last) +
-                                               "], the catalogue's last horizon");
+      throw InvalidInput("mission-orbits",
+                         "must be a number of orbits in (0, " + number_text(last) + "], the catalogue's last horizon");
   }
   // A mission catalogue: every grid solution is re-simulated once to see it at every horizon.
   const bool mission = on_grid && (!cat.horizons.empty() || settle_detection(cat));
