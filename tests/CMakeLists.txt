@@ -32,6 +32,8 @@ if(ORBMAINT_BUILD_APPS)
            ${PROJECT_SOURCE_DIR})
   add_test(NAME catalogue_and_lookup COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_catalogue.py
            $<TARGET_FILE:orbmaint> ${PROJECT_SOURCE_DIR})
+  add_test(NAME mission_lookup COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_mission_lookup.py
+           $<TARGET_FILE:orbmaint> ${PROJECT_SOURCE_DIR})
   add_test(NAME mission_catalogue COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_mission_catalogue.py
            $<TARGET_FILE:orbmaint> ${PROJECT_SOURCE_DIR})
   add_test(NAME figures COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_figures.py
