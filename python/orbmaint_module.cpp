@@ -221,16 +221,19 @@ py::object catalogue(py::handle config, const std::string& out, const py::object
 // A table in memory: the catalogue and its interpolants, built once; each query is leo::lookup.
 class Lookup {
  public:
-  explicit Lookup(const std::string& path)
+  // horizon: the catalogue's horizon to answer from (0: its first); settled: its settled band.
+  explicit Lookup(const std::string& path, double horizon = 0.0, bool settled = false)
       : path_(path),
-        cat_(std::make_unique<orbmaint::leo::Catalogue>(orbmaint::leo::Catalogue::load(path))),
+        settled_(settled),
+        cat_(std::make_unique<orbmaint::leo::Catalogue>(orbmaint::leo::load_lookup_catalogue(path, horizon, settled))),
         table_(std::make_unique<orbmaint::leo::LookupTable>(*cat_)) {}
 
   const std::string& path() const { return path_; }
   const orbmaint::leo::CatalogueSpec& spec() const { return cat_->spec; }
 
   // The object `orbmaint lookup --json` prints, from the same function.
-  json solve(const orbmaint::leo::LookupRequest& q) const {
+  json solve(orbmaint::leo::LookupRequest q) const {
+    q.settled = settled_;
     return orbmaint::leo::lookup(*cat_, *table_, path_, q, orbmaint::leo::lookup_spacecraft(q));
   }
 
@@ -295,6 +298,7 @@ class Lookup {
 
  private:
   std::string path_;
+  bool settled_ = false;
   std::unique_ptr<orbmaint::leo::Catalogue> cat_;  // the table refers to it: its address must not move
   std::unique_ptr<orbmaint::leo::LookupTable> table_;
 };
@@ -413,7 +417,7 @@ PYBIND11_MODULE(_orbmaint, m) {
   m.def("geo", &geo, py::arg("config"), py::arg("out"), py::arg("threads"), py::arg("force"));
 
   py::class_<Lookup>(m, "Lookup")
-      .def(py::init<const std::string&>(), py::arg("path"))
+      .def(py::init<const std::string&, double, bool>(), py::arg("path"), py::arg("horizon"), py::arg("settled"))
       .def_property_readonly("path", &Lookup::path)
       .def_property_readonly("labels",
                              [](const Lookup& l) {
@@ -426,9 +430,10 @@ PYBIND11_MODULE(_orbmaint, m) {
           "solve",
           [](const Lookup& l, double band, const py::object& label, const py::object& td, const py::object& bbar,
              const py::object& pbar, const py::object& spacecraft, const std::string& band_units, bool verify,
-             bool refine) {
-            const orbmaint::leo::LookupRequest q =
+             bool refine, double mission_orbits) {
+            orbmaint::leo::LookupRequest q =
                 make_request(band, label, td, bbar, pbar, spacecraft, band_units, verify, refine);
+            q.mission_orbits = mission_orbits;
             json out;
             {
               py::gil_scoped_release nogil;  // off the grid, verify and refine simulate
@@ -437,7 +442,7 @@ PYBIND11_MODULE(_orbmaint, m) {
             return to_python(out);
           },
           py::arg("band"), py::arg("label"), py::arg("td"), py::arg("bbar"), py::arg("pbar"), py::arg("spacecraft"),
-          py::arg("band_units"), py::arg("verify"), py::arg("refine"))
+          py::arg("band_units"), py::arg("verify"), py::arg("refine"), py::arg("mission_orbits"))
       .def(
           "solve_many",
           [](const Lookup& l, const py::array_t<double, py::array::c_style | py::array::forcecast>& bands,

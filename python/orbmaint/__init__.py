@@ -168,9 +168,11 @@ class Lookup:
     the interpolants (``LookupTable``); each query then costs microseconds.
     """
 
-    def __init__(self, path):
+    def __init__(self, path, horizon=None, settled=False):
+        """horizon: the mission catalogue's horizon to answer from, orbits (``--horizon``; None: its
+        first); settled: answer from its settled band instead (``--settled``)."""
         self.path = os.fsdecode(path)
-        self._table = _orbmaint.Lookup(self.path)
+        self._table = _orbmaint.Lookup(self.path, 0.0 if horizon is None else float(horizon), bool(settled))
 
     @property
     def labels(self):
@@ -183,7 +185,7 @@ class Lookup:
         return self._table.rb_km
 
     def solve(self, *, band, label=None, td=None, bbar=None, pbar=None, spacecraft=None, band_units="nondim",
-              verify=False, refine=False):
+              verify=False, refine=False, mission_orbits=None):
         """The control settings (dr, E_th) whose ACTBAND is ``band``, as ``orbmaint lookup --json``.
 
         Give exactly one of label (e.g. "234" or 234), td/bbar/pbar (nondimensional), spacecraft (a
@@ -192,6 +194,8 @@ class Lookup:
         band: the requested actual band, in band_units ("nondim": r_b, or "km").
         verify: on the grid, re-simulate each solution (verified_actband, verified_rel_error);
         refine: on the grid, solve for dr by simulation to 1e-9 relative (refine_*, refined_* keys).
+        mission_orbits: keep only settings whose band and propellant last this many orbits
+        (``--mission-orbits``; a mission catalogue's solutions also carry bands_by_horizon).
 
         Returns the CLI's JSON object as a dict (the same library function builds both): catalogue,
         band (r_b), band_km, td, bbar, pbar, method ("catalogue" or "simulation"), orbits, cells and
@@ -203,7 +207,8 @@ class Lookup:
         and warning when the CLI gives one.
         """
         return self._table.solve(float(band), label, td, bbar, pbar, _spacecraft(spacecraft), band_units,
-                                 bool(verify), bool(refine))
+                                 bool(verify), bool(refine),
+                                 0.0 if mission_orbits is None else float(mission_orbits))
 
     def solve_many(self, bands, *, label=None, td=None, bbar=None, pbar=None, spacecraft=None, band_units="nondim"):
         """The catalogue's answer (no simulation) for each band of a NumPy array, for one spacecraft.

@@ -97,6 +97,9 @@ Result mission_run(const Catalogue& cat, double td, double bbar, double pbar, do
   return run_trajectory(p, o);
 }
 
+// Nothing to report (NaN) is null, in the CLI's JSON and the Python module's dict alike.
+json value_or_null(double x) { return std::isnan(x) ? json(nullptr) : json(x); }
+
 double band_at(const Result& r, double orbits) {
   for (const HorizonResult& h : r.horizons)
     if (h.orbits == orbits) return h.actband;
@@ -258,7 +261,8 @@ json lookup(const Catalogue& cat, const LookupTable& table, const std::string& c
         const double answered = q.settled ? r.settled_actband : band_at(r, spec.base.orbits);
         for (double h : cat.horizons) {
           const double a = band_at(r, h);
-          bands.push_back({{"orbits", h}, {"actband", a}, {"actband_km", a * spec.rb_km}});
+          bands.push_back(
+              {{"orbits", h}, {"actband", value_or_null(a)}, {"actband_km", value_or_null(a * spec.rb_km)}});
           if (!q.settled && h > spec.base.orbits && a > band * (1.0 + kBandSlack) && a > answered) {
             grown_orbits = h;
             grown_band = a;
@@ -266,11 +270,11 @@ json lookup(const Catalogue& cat, const LookupTable& table, const std::string& c
         }
         js["bands_by_horizon"] = bands;
         if (settle_detection(cat))
-          js["settled"] = {{"orbit", r.settle_orbit},
-                           {"actband", r.settled_actband},
-                           {"actband_km", r.settled_actband * spec.rb_km},
-                           {"fuel_per_orbit", r.fuel_per_orbit}};
-        if (spec.base.dry_mass > 0.0) js["exhausted_orbit"] = r.exhausted_orbit;
+          js["settled"] = {{"orbit", value_or_null(r.settle_orbit)},
+                           {"actband", value_or_null(r.settled_actband)},
+                           {"actband_km", value_or_null(r.settled_actband * spec.rb_km)},
+                           {"fuel_per_orbit", value_or_null(r.fuel_per_orbit)}};
+        if (spec.base.dry_mass > 0.0) js["exhausted_orbit"] = value_or_null(r.exhausted_orbit);
         if (grown_orbits > 0.0)
           js["grows"] = {{"orbits", grown_orbits}, {"actband", grown_band}, {"actband_km", grown_band * spec.rb_km}};
         if (q.mission_orbits != 0.0) {
