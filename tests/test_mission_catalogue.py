@@ -25,6 +25,7 @@ import xarray as xr
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from checks import check, finish  # noqa: E402
+from h5compare import datasets, same_datasets  # noqa: E402
 
 BIN, SRC = sys.argv[1], sys.argv[2]
 MISSION = os.path.join(SRC, "tests", "data", "mission-catalogue.json")
@@ -33,18 +34,6 @@ tmp = tempfile.mkdtemp()
 
 def run(*args, **kw):
     return subprocess.run([BIN, *args], capture_output=True, text=True, timeout=600, **kw)
-
-
-def datasets(path):
-    with h5py.File(path, "r") as f:
-        return {k: f[k][()] for k in f.keys()}
-
-
-def same_datasets(a, b):
-    da, db = datasets(a), datasets(b)
-    if da.keys() != db.keys():
-        return False
-    return all(np.array_equal(da[k], db[k], equal_nan=da[k].dtype.kind == "f") for k in da)
 
 
 def write_json(name, obj):
