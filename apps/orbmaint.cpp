@@ -152,16 +152,18 @@ int main(int argc, char** argv) {
       {"--settle-window", "settle_window",
        "sliding: the band is settled after this many orbits without growth [0: off]"},
   };
-  for (NumberFlag& n : numbers) n.opt = sim->add_option(n.flag, n.text, n.help);
+  for (NumberFlag& n : numbers) n.opt = sim->add_option(n.flag, n.text, n.help)->type_name("NUMBER");
   std::string sim_label;
   CLI::Option* o_sim_label = sim->add_option("--label", sim_label,
                                              "a Table 1 configuration by its three 1-based indices (T/D, B, Isp): "
                                              "234 = T/D 75, B 150 kg/m^2, Isp 1000 s; sets td, bbar, pbar");
   std::string max_steps, max_events;
   CLI::Option* o_steps =
-      sim->add_option("--max-steps", max_steps, "budget of integration steps, a whole number in [1, 1e12] [1e8]");
+      sim->add_option("--max-steps", max_steps, "budget of integration steps, a whole number in [1, 1e12] [1e8]")
+          ->type_name("NUMBER");
   CLI::Option* o_events =
-      sim->add_option("--max-events", max_events, "budget of located events, a whole number in [1, 1e12] [1e6]");
+      sim->add_option("--max-events", max_events, "budget of located events, a whole number in [1, 1e12] [1e6]")
+          ->type_name("NUMBER");
   CLI::Option* o_law = sim->add_option("--law", law,
                                        "control law: sliding (continuous-time limit, default) or "
                                        "legacy (the 1994 program step by step)");
@@ -214,17 +216,20 @@ int main(int argc, char** argv) {
   CLI::Option* o_label = look->add_option("--label", lq.label,
                                           "configuration label, e.g. 234 (Table 1 indices of "
                                           "T/D, B, Isp)");
-  CLI::Option* o_ltd = look->add_option("--td", l_td, "T/D (with --bbar and --pbar; off the grid: simulated)");
-  CLI::Option* o_lb = look->add_option("--bbar", l_bbar, "nondimensional ballistic coefficient");
-  CLI::Option* o_lp = look->add_option("--pbar", l_pbar, "nondimensional mass-flow parameter");
+  CLI::Option* o_ltd =
+      look->add_option("--td", l_td, "T/D (with --bbar and --pbar; off the grid: simulated)")->type_name("NUMBER");
+  CLI::Option* o_lb = look->add_option("--bbar", l_bbar, "nondimensional ballistic coefficient")->type_name("NUMBER");
+  CLI::Option* o_lp = look->add_option("--pbar", l_pbar, "nondimensional mass-flow parameter")->type_name("NUMBER");
   CLI::Option* o_lsc = look->add_option("--spacecraft", lq.spacecraft,
                                         "a simulate run file (dimensional spacecraft "
                                         "block: results also in km, kg, days; or td/bbar/pbar)")
                            ->check(CLI::ExistingFile);
-  CLI::Option* o_band = look->add_option("--band", l_band, "requested actual band (ACTBAND), in --band-units");
+  CLI::Option* o_band =
+      look->add_option("--band", l_band, "requested actual band (ACTBAND), in --band-units")->type_name("NUMBER");
   CLI::Option* o_band_km = look->add_option("--band-km", l_band_km,
                                             "requested actual band (ACTBAND), km "
-                                            "(with the catalogue's r_b)");
+                                            "(with the catalogue's r_b)")
+                               ->type_name("NUMBER");
   o_band->excludes(o_band_km);
   look->add_option("--band-units", lq.band_units, "units of --band: nondim (r_b, default) or km");
   look->add_option("--scan-points", lq.scan_points, "off the grid: settings scanned along the ordered-band line [800]");
@@ -236,13 +241,15 @@ int main(int argc, char** argv) {
   std::string l_horizon;
   CLI::Option* o_lhorizon = look->add_option("--horizon", l_horizon,
                                              "answer from this horizon of a mission catalogue, "
-                                             "orbits (one of its horizons) [the first]");
+                                             "orbits (one of its horizons) [the first]")
+                                ->type_name("NUMBER");
   look->add_flag("--settled", lq.settled,
                  "answer from the settled band of a mission catalogue (its settle values) instead of a horizon");
   std::string l_mission;
   CLI::Option* o_lmission = look->add_option("--mission-orbits", l_mission,
                                              "keep only settings whose band stays within the request and whose "
-                                             "propellant lasts this many orbits (<= the catalogue's last horizon)");
+                                             "propellant lasts this many orbits (<= the catalogue's last horizon)")
+                                ->type_name("NUMBER");
 
   CLI::App* geo_cmd =
       app.add_subcommand("geo", "GEO two-burn station acquisition: split ratio x burn times map (Chouw 2013)");
