@@ -120,6 +120,10 @@ json read_legacy_input(const std::string& path) {
   return layer;
 }
 
+double time_unit_s(const json& spacecraft, double rb_km) {
+  return std::sqrt(rb_km * rb_km * rb_km / spacecraft.value("mu_km3_s2", kDefaultMuKm3S2));
+}
+
 json spacecraft_to_nondimensional(const json& sc, const std::string& where) {
   if (!sc.is_object()) throw InvalidInput(where, "must be an object");
   for (const auto& [k, v] : sc.items())
@@ -131,7 +135,7 @@ json spacecraft_to_nondimensional(const json& sc, const std::string& where) {
   const double isp = positive_at(sc, "isp_s", where);
   const double rho_b = positive_at(sc, "rho_b_kg_m3", where);
   const double scale_height = positive_at(sc, "scale_height_km", where);
-  const double mu = sc.contains("mu_km3_s2") ? positive_at(sc, "mu_km3_s2", where) : 398600.4418;
+  const double mu = sc.contains("mu_km3_s2") ? positive_at(sc, "mu_km3_s2", where) : kDefaultMuKm3S2;
   const double g0 = sc.contains("g0_m_s2") ? positive_at(sc, "g0_m_s2", where) : 9.80665;
   if (sc.contains("rb_km") == sc.contains("altitude_km"))
     throw InvalidInput(where + ".rb_km", "give exactly one of rb_km and altitude_km");

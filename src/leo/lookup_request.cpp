@@ -152,9 +152,7 @@ LookupSpacecraft lookup_spacecraft(const LookupRequest& q) {
       const json& block = layer["spacecraft"];
       sc.dimensional = true;
       sc.mass_kg = block["mass_kg"].get<double>();
-      const double mu = block.value("mu_km3_s2", 398600.4418);
-      const double rb = run.resolved["rb_km"].get<double>();
-      sc.tb_s = std::sqrt(rb * rb * rb / mu);
+      sc.tb_s = io::time_unit_s(block, run.resolved["rb_km"].get<double>());
     }
   }
   if (q.label.empty())

@@ -44,7 +44,7 @@ nlohmann::json physical_units(const SimulateRun& run) {
   const nlohmann::json& sc = run.merged["spacecraft"];
   const Result& r = run.result;
   const double rb = run.spec.resolved["rb_km"].get<double>(), mass = sc["mass_kg"].get<double>();
-  const double tb_s = std::sqrt(rb * rb * rb / sc.value("mu_km3_s2", 398600.4418));
+  const double tb_s = io::time_unit_s(sc, rb);
   return {{"actband_km", r.actband * rb},
           {"r_min_km", r.r_min * rb},
           {"r_max_km", r.r_max * rb},

@@ -42,13 +42,24 @@ def cli_bad_input(*args):
     return err[len("orbmaint: "):-1]
 
 
+def cli_catalogue(tmp_path_factory, name):
+    """tests/data/NAME.json computed by the CLI into a fresh directory; the file's path."""
+    path = tmp_path_factory.mktemp(name) / (name + ".h5")
+    rc, _, err = cli("catalogue", "--config", os.path.join(DATA, name + ".json"), "--out", path, "--quiet")
+    assert rc == 0, err
+    return str(path)
+
+
 @pytest.fixture(scope="session")
 def small_catalogue(tmp_path_factory):
     """tests/data/small-catalogue.json (8 configurations x 9 bands, 20 orbits) computed by the CLI."""
-    path = tmp_path_factory.mktemp("small") / "small.h5"
-    rc, _, err = cli("catalogue", "--config", os.path.join(DATA, "small-catalogue.json"), "--out", path, "--quiet")
-    assert rc == 0, err
-    return str(path)
+    return cli_catalogue(tmp_path_factory, "small-catalogue")
+
+
+@pytest.fixture(scope="session")
+def mission_catalogue(tmp_path_factory):
+    """tests/data/mission-catalogue.json (horizons 50/100/200, settle values, a dry mass) by the CLI."""
+    return cli_catalogue(tmp_path_factory, "mission-catalogue")
 
 
 @pytest.fixture(scope="session")

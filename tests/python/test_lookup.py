@@ -120,17 +120,6 @@ def test_thesis_lookup_matches_cli(thesis_catalogue):
     assert_identical(got, expected)
 
 
-@pytest.fixture(scope="module")
-def mission_catalogue(tmp_path_factory):
-    """tests/data/mission-catalogue.json (horizons 50/100/200, settle values, a dry mass) by the CLI."""
-    from conftest import DATA, cli
-
-    path = tmp_path_factory.mktemp("mission") / "mission.h5"
-    rc, _, err = cli("catalogue", "--config", os.path.join(DATA, "mission-catalogue.json"), "--out", path, "--quiet")
-    assert rc == 0, err
-    return str(path)
-
-
 @pytest.mark.parametrize("label,band", [("112", 0.0086), ("212", 0.009), ("111", 0.005)])
 def test_mission_catalogue_lookup(mission_catalogue, label, band):
     """Horizons, --settled and --mission-orbits: the module gives the CLI's answer to the last bit."""

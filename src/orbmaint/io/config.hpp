@@ -19,6 +19,12 @@ using nlohmann::json;
 
 // Default base radius: 6378.137 km + 260 km, the thesis's mapping altitude (docs/model.md section 1).
 inline constexpr double kDefaultRbKm = 6638.137;
+// Default gravitational parameter of a dimensional spacecraft block, km^3/s^2.
+inline constexpr double kDefaultMuKm3S2 = 398600.4418;
+
+// The time unit t_b = sqrt(r_b^3/mu), in seconds, of a (checked) dimensional spacecraft block with
+// base radius rb_km: what converts nondimensional times of its results to seconds.
+double time_unit_s(const json& spacecraft, double rb_km);
 
 // The largest input file read (a run file, the 1994 input file).
 inline constexpr std::size_t kMaxInputBytes = 64u << 20;
