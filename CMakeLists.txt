@@ -58,7 +58,7 @@ target_link_libraries(orbmaint_geo INTERFACE orbmaint::core Eigen3::Eigen)
 # (cmake/FindERFA.cmake) so that the exported package names it instead of its path.
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 find_package(ERFA REQUIRED)
-add_library(orbmaint_io src/config.cpp src/report.cpp src/h5file.cpp src/output_file.cpp src/sweep.cpp src/json_values.cpp src/leo/catalogue.cpp
+add_library(orbmaint_io src/config.cpp src/report.cpp src/h5file.cpp src/output_file.cpp src/sweep.cpp src/json_values.cpp src/leo/catalogue.cpp src/leo/catalogue_file.cpp
             src/leo/lookup.cpp src/leo/cvode_sliding.cpp src/geo/study.cpp
             src/leo/lookup_request.cpp src/leo/catalogue_run.cpp src/geo/geo_run.cpp src/leo/simulate_run.cpp)
 add_library(orbmaint::io ALIAS orbmaint_io)

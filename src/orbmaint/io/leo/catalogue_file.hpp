@@ -1,0 +1,48 @@
+// orbmaint/io/leo/catalogue_file.hpp: the catalogue's HDF5 file, written block by block.
+//
+// Points are computed, made durable (checkpoint) and written in blocks: one configuration and a
+// run of up to kBlockBands consecutive bands. A block is one chunk of every per-point dataset, so
+// each chunk is compressed and written once, in whatever order blocks finish (threads, MPI ranks,
+// a resumed checkpoint), and memory holds a few blocks, never the grid.
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+#include "orbmaint/io/leo/catalogue.hpp"
+
+namespace orbmaint::leo {
+
+inline constexpr std::size_t kBlockBands = 1024;
+
+// Block k of a catalogue: configuration `config`, bands [first_band, first_band + bands).
+// Blocks are numbered configuration-major, so block order is point order (config * n_band + band).
+struct Block {
+  std::size_t config = 0, first_band = 0, bands = 0;
+};
+std::size_t blocks_per_config(const CatalogueSpec& spec);
+std::size_t block_count(const CatalogueSpec& spec);
+Block block_of(const CatalogueSpec& spec, std::size_t k);
+
+class CatalogueWriter {
+ public:
+  // Creates `path` (replacing it) with every coordinate, dataset and attribute of spec's layout;
+  // the per-point values are written by write_block. std::runtime_error on failure.
+  CatalogueWriter(const std::string& path, const CatalogueSpec& spec);
+  ~CatalogueWriter();
+  CatalogueWriter(const CatalogueWriter&) = delete;
+  CatalogueWriter& operator=(const CatalogueWriter&) = delete;
+
+  // The records of block k: block_of(spec, k).bands * spec.layout().width() doubles, band by band,
+  // each as compute_values gives it. Each block is written once, in any order.
+  void write_block(std::size_t k, const double* values);
+  // Every block written: the attributes that depend on the values, then flush and close.
+  // std::runtime_error on failure (a full disk included).
+  void close();
+
+ private:
+  struct Impl;
+  Impl* impl_;
+};
+
+}  // namespace orbmaint::leo
