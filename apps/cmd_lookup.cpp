@@ -74,7 +74,9 @@ int run_lookup(const LookupRequest& q) {
   request.mission_orbits = q.mission_orbits;
   // The spacecraft before the catalogue is read, so bad input is refused first.
   const leo::LookupSpacecraft sc = leo::lookup_spacecraft(request);
-  const leo::Catalogue cat = leo::load_lookup_catalogue(q.catalogue, q.horizon, q.settled);
+  // The run file and coordinates, then the values of only the configurations the answer uses.
+  leo::Catalogue cat = leo::load_lookup_catalogue(q.catalogue, q.horizon, q.settled);
+  cat.read(leo::lookup_configurations(cat.spec, request, sc));
   const leo::LookupTable table(cat);
   const json out = leo::lookup(cat, table, q.catalogue, request, sc);
   if (q.as_json) {

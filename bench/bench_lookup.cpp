@@ -6,6 +6,11 @@
 //   orbmaint_bench_lookup --offgrid CATALOGUE.h5 [ROUNDS]
 //       the whole answer by simulation for off-grid spacecraft across Table 1 (one core, as
 //       `orbmaint lookup` runs it): median wall time over ROUNDS (default 5) per spacecraft.
+//   orbmaint_bench_lookup --first CATALOGUE.h5 [ROUNDS]
+//       the cost of a first answer from a file, as `orbmaint lookup --label` pays it: open the
+//       file and read one configuration, build its table, answer one band; and the same with
+//       every configuration read (Catalogue::load, what a lookup read before it read slices):
+//       median wall time over ROUNDS (default 11), each on the first, middle and last label.
 //   orbmaint_bench_lookup --resolution CATALOGUE.h5 [DENSE]
 //       how fine the scan must be: for the same spacecraft, a scan of DENSE settings (default
 //       8000) is the reference; for 60 bands over each spacecraft's range, the sign changes of
@@ -18,9 +23,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "orbmaint/io/leo/catalogue_file.hpp"
 #include "orbmaint/io/leo/lookup.hpp"
 #include "orbmaint/io/leo/table1.hpp"
 
@@ -32,9 +39,10 @@ void usage(const char* argv0) {
   std::printf(
       "usage: %s CATALOGUE.h5 [N]                  in-memory lookups per second (N per round, default 1e6)\n"
       "       %s --offgrid CATALOGUE.h5 [ROUNDS]    off-grid answer by simulation: median wall time per spacecraft\n"
+      "       %s --first CATALOGUE.h5 [ROUNDS]      first answer from a file: one configuration read, and all\n"
       "       %s --resolution CATALOGUE.h5 [DENSE]  sign changes seen by coarse scans against a DENSE-point scan\n"
       "       %s --help\n",
-      argv0, argv0, argv0, argv0);
+      argv0, argv0, argv0, argv0, argv0);
 }
 
 struct Craft {
@@ -84,8 +92,48 @@ int rate(const char* path, long n) {
   return 0;
 }
 
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+int first(const char* path, int rounds) {
+  const Catalogue spec_only = Catalogue::open(path);
+  const CatalogueSpec& s = spec_only.spec;
+  const std::vector<std::size_t> configs = {0, s.n_config() / 2, s.n_config() - 1};
+  std::printf("catalogue %s: %zu configurations x %zu bands = %zu points; median of %d rounds\n", path, s.n_config(),
+              s.n_band(), s.n_config() * s.n_band(), rounds);
+  std::printf("%8s  %14s  %14s  %7s\n", "label", "one_config_ms", "all_configs_ms", "ratio");
+  for (std::size_t config : configs) {
+    std::vector<double> one, all;
+    std::size_t found_one = 0, found_all = 0;
+    for (int r = 0; r < rounds; ++r) {
+      auto t0 = std::chrono::steady_clock::now();
+      {
+        Catalogue cat = Catalogue::open(path);
+        cat.read({config});
+        const LookupTable table(cat);
+        found_one = table.by_config(config, 0.004).solutions.size();
+      }
+      one.push_back(1e3 * seconds_since(t0));
+      t0 = std::chrono::steady_clock::now();
+      {
+        const Catalogue cat = Catalogue::load(path);
+        const LookupTable table(cat);
+        found_all = table.by_config(config, 0.004).solutions.size();
+      }
+      all.push_back(1e3 * seconds_since(t0));
+    }
+    if (found_one != found_all) throw std::runtime_error("the two reads answer differently");
+    std::printf("%8s  %14.3f  %14.3f  %7.1f\n", s.label[config].c_str(), median(one), median(all),
+                median(all) / median(one));
+  }
+  return 0;
+}
+
 int offgrid(const char* path, int rounds) {
-  const Catalogue cat = Catalogue::load(path);
+  Catalogue cat = Catalogue::open(path);
+  for (const Craft& c : kCrafts) cat.read(grid_cell(cat.spec, c.td, c.bbar(), c.pbar()).configs);
   const LookupTable table(cat);
   std::printf("off-grid lookup by simulation, %zu scan points, %g orbits, band 0.0086 r_b; median of %d rounds\n",
               kScanPoints, cat.spec.base.orbits, rounds);
@@ -126,7 +174,7 @@ long sign_changes(const std::vector<SimulatedSetting>& s, double band) {
 }
 
 int resolution(const char* path, std::size_t dense) {
-  const Catalogue cat = Catalogue::load(path);
+  const Catalogue cat = Catalogue::open(path);
   const std::vector<std::size_t> coarse = {100, 200, 400, 800, 1600};
   std::vector<long> missed(coarse.size(), 0), missed_refined(coarse.size(), 0), extra_sims(coarse.size(), 0);
   long total = 0;
@@ -180,13 +228,15 @@ int main(int argc, char** argv) {
       usage(argv[0]);
       return argc < 2 ? 2 : 0;
     }
-    if (!std::strcmp(argv[1], "--offgrid") || !std::strcmp(argv[1], "--resolution")) {
+    if (!std::strcmp(argv[1], "--offgrid") || !std::strcmp(argv[1], "--resolution") ||
+        !std::strcmp(argv[1], "--first")) {
       if (argc < 3) {
         usage(argv[0]);
         return 2;
       }
       const long n = argc > 3 ? std::atol(argv[3]) : 0;
       if (!std::strcmp(argv[1], "--offgrid")) return offgrid(argv[2], n > 0 ? static_cast<int>(n) : 5);
+      if (!std::strcmp(argv[1], "--first")) return first(argv[2], n > 0 ? static_cast<int>(n) : 11);
       return resolution(argv[2], n > 0 ? static_cast<std::size_t>(n) : 8000);
     }
     if (argv[1][0] == '-') {

@@ -218,7 +218,8 @@ py::object catalogue(py::handle config, const std::string& out, const py::object
 
 // ---- lookup ------------------------------------------------------------------------------------
 
-// A table in memory: the catalogue and its interpolants, built once; each query is leo::lookup.
+// A catalogue opened once; each query reads the configurations it uses (once, with the GIL held:
+// HDF5 is shared with h5py and not thread-safe), adds them to the interpolants and is leo::lookup.
 class Lookup {
  public:
   // horizon: the catalogue's horizon to answer from (0: its first); settled: its settled band.
@@ -231,9 +232,16 @@ class Lookup {
   const std::string& path() const { return path_; }
   const orbmaint::leo::CatalogueSpec& spec() const { return cat_->spec; }
 
-  // The object `orbmaint lookup --json` prints, from the same function.
-  json solve(orbmaint::leo::LookupRequest q) const {
+  // Reads what the request needs (with the GIL held); returns the request as solve() takes it.
+  orbmaint::leo::LookupRequest prepare(orbmaint::leo::LookupRequest q) {
     q.settled = settled_;
+    cat_->read(orbmaint::leo::lookup_configurations(cat_->spec, q, orbmaint::leo::lookup_spacecraft(q)));
+    table_->update();
+    return q;
+  }
+
+  // The object `orbmaint lookup --json` prints, from the same function, for a prepared request.
+  json solve(const orbmaint::leo::LookupRequest& q) const {
     return orbmaint::leo::lookup(*cat_, *table_, path_, q, orbmaint::leo::lookup_spacecraft(q));
   }
 
@@ -241,7 +249,7 @@ class Lookup {
   // solution k answers bands[index[k]]. On the grid these are solve()'s solutions; off it, the
   // interpolated estimates solve() lists as catalogue_estimates.
   py::dict solve_many(orbmaint::leo::LookupRequest q,
-                      const py::array_t<double, py::array::c_style | py::array::forcecast>& bands) const {
+                      const py::array_t<double, py::array::c_style | py::array::forcecast>& bands) {
     using namespace orbmaint;
     const py::ssize_t n = bands.size();
     const double* b = bands.data();
@@ -254,6 +262,9 @@ class Lookup {
     q.band = 1.0;  // checked per band above
     leo::LookupSpacecraft sc = leo::lookup_spacecraft(q);
     const std::size_t config = leo::grid_configuration(cat_->spec, q, sc);
+    cat_->read(config < cat_->spec.n_config() ? std::vector<std::size_t>{config}
+                                              : leo::grid_cell(cat_->spec, sc.td, sc.bbar, sc.pbar).configs);
+    table_->update();
     std::vector<std::int64_t> index, count(static_cast<std::size_t>(n), 0);
     std::vector<leo::LookupSolution> sols;
     {
@@ -375,10 +386,11 @@ std::vector<double> time_simulate(const py::dict& settings, int repeats) {
 
 // CPU seconds per call of Lookup.solve's C++ work (the answer and its JSON) for a label, averaged over
 // blocks of `per_block` calls, `blocks` times.
-std::vector<double> time_solve(const Lookup& table, const std::string& label, double band, int blocks, int per_block) {
+std::vector<double> time_solve(Lookup& table, const std::string& label, double band, int blocks, int per_block) {
   orbmaint::leo::LookupRequest q;
   q.label = label;
   q.band = band;
+  q = table.prepare(q);
   std::vector<double> t;
   py::gil_scoped_release nogil;
   double sink = 0;
@@ -428,12 +440,13 @@ PYBIND11_MODULE(_orbmaint, m) {
       .def_property_readonly("rb_km", [](const Lookup& l) { return l.spec().rb_km; })
       .def(
           "solve",
-          [](const Lookup& l, double band, const py::object& label, const py::object& td, const py::object& bbar,
+          [](Lookup& l, double band, const py::object& label, const py::object& td, const py::object& bbar,
              const py::object& pbar, const py::object& spacecraft, const std::string& band_units, bool verify,
              bool refine, double mission_orbits) {
             orbmaint::leo::LookupRequest q =
                 make_request(band, label, td, bbar, pbar, spacecraft, band_units, verify, refine);
             q.mission_orbits = mission_orbits;
+            q = l.prepare(q);
             json out;
             {
               py::gil_scoped_release nogil;  // off the grid, verify and refine simulate
@@ -445,7 +458,7 @@ PYBIND11_MODULE(_orbmaint, m) {
           py::arg("band_units"), py::arg("verify"), py::arg("refine"), py::arg("mission_orbits"))
       .def(
           "solve_many",
-          [](const Lookup& l, const py::array_t<double, py::array::c_style | py::array::forcecast>& bands,
+          [](Lookup& l, const py::array_t<double, py::array::c_style | py::array::forcecast>& bands,
              const py::object& label, const py::object& td, const py::object& bbar, const py::object& pbar,
              const py::object& spacecraft, const std::string& band_units) {
             return l.solve_many(make_request(1.0, label, td, bbar, pbar, spacecraft, band_units, false, false), bands);

@@ -3,6 +3,7 @@
 
 #include <hdf5_hl.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace orbmaint::h5 {
@@ -34,13 +35,41 @@ Handle& Handle::operator=(Handle&& o) noexcept {
 Handle::~Handle() {
   if (id_ >= 0 && close_) close_(id_);
 }
+void Handle::close_now(const std::string& what) {
+  const hid_t id = id_;
+  id_ = -1;
+  if (id >= 0 && close_) check(close_(id), what);
+}
+
+namespace {
+// Creation properties of every object: no access/modification/change/birth times, so two runs
+// that write the same content write the same bytes.
+Handle untimed(hid_t cls, const char* what) {
+  Handle p(H5Pcreate(cls), H5Pclose, what);
+  check(H5Pset_obj_track_times(p.get(), 0), "turning off object times");
+  return p;
+}
+std::vector<hsize_t> hsizes(const std::vector<std::size_t>& v) { return {v.begin(), v.end()}; }
+}  // namespace
 
 File File::create_in_memory() {
   quiet();
   Handle access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "file access properties");
   check(H5Pset_fapl_core(access.get(), 1 << 20, /*backing_store=*/0), "in-memory file driver");
-  return File(Handle(H5Fcreate("orbmaint-in-memory.h5", H5F_ACC_TRUNC, H5P_DEFAULT, access.get()), H5Fclose,
+  const Handle creation = untimed(H5P_FILE_CREATE, "file creation properties");
+  return File(Handle(H5Fcreate("orbmaint-in-memory.h5", H5F_ACC_TRUNC, creation.get(), access.get()), H5Fclose,
                      "creating an in-memory file"));
+}
+File File::create(const std::string& path) {
+  quiet();
+  const Handle creation = untimed(H5P_FILE_CREATE, "file creation properties");
+  return File(Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, creation.get(), H5P_DEFAULT), H5Fclose,
+                     "creating '" + path + "'"));
+}
+void File::close() {
+  open_.clear();
+  flush();
+  h_.close_now("closing the file");
 }
 File File::open_read(const std::string& path) {
   quiet();
@@ -57,7 +86,7 @@ std::string File::image() const {
   return bytes;
 }
 
-Handle File::make_dataset(const std::string& name, hid_t type, const std::vector<std::string>& dims) {
+Handle File::make_dataset(const std::string& name, hid_t type, const std::vector<std::string>& dims, hid_t dcpl) {
   std::vector<hsize_t> extent;
   for (const std::string& d : dims) {
     bool found = false;
@@ -68,9 +97,69 @@ Handle File::make_dataset(const std::string& name, hid_t type, const std::vector
       }
     if (!found) throw std::logic_error("h5::File: unknown dimension " + d);
   }
-  Handle space(H5Screate_simple(static_cast<int>(extent.size()), extent.data(), nullptr), H5Sclose, "dataspace");
-  return Handle(H5Dcreate2(id(), name.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose,
+  Handle space(extent.empty() ? H5Screate(H5S_SCALAR)
+                              : H5Screate_simple(static_cast<int>(extent.size()), extent.data(), nullptr),
+               H5Sclose, "dataspace");
+  Handle plain;
+  if (dcpl == H5P_DEFAULT) {
+    plain = untimed(H5P_DATASET_CREATE, "dataset creation properties");
+    dcpl = plain.get();
+  }
+  return Handle(H5Dcreate2(id(), name.c_str(), type, space.get(), H5P_DEFAULT, dcpl, H5P_DEFAULT), H5Dclose,
                 "creating dataset " + name);
+}
+
+hid_t File::dataset(const std::string& name) const {
+  for (const auto& [n, h] : open_)
+    if (n == name) return h.get();
+  open_.emplace_back(name, Handle(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), H5Dclose, "opening dataset " + name));
+  return open_.back().second.get();
+}
+
+void File::create_chunked(const std::string& name, hid_t file_type, const std::vector<std::string>& dims,
+                          const std::vector<std::size_t>& chunk, const std::string& units, const std::string& long_name,
+                          const double* fill) {
+  const Handle dcpl = untimed(H5P_DATASET_CREATE, "dataset creation properties");
+  const std::vector<hsize_t> c = hsizes(chunk);
+  check(H5Pset_chunk(dcpl.get(), static_cast<int>(c.size()), c.data()), "chunking " + name);
+  check(H5Pset_shuffle(dcpl.get()), "shuffle filter for " + name);
+  check(H5Pset_deflate(dcpl.get(), 4), "deflate filter for " + name);
+  if (fill) check(H5Pset_fill_value(dcpl.get(), H5T_NATIVE_DOUBLE, fill), "fill value of " + name);
+  Handle ds = make_dataset(name, file_type, dims, dcpl.get());
+  attach(ds.get(), dims);
+  set_attribute(name, "units", units);
+  set_attribute(name, "long_name", long_name);
+  if (fill) set_attribute(name, "_FillValue", *fill);
+}
+
+namespace {
+// The file and memory dataspaces of the box [offset, offset + count).
+std::pair<Handle, Handle> box(hid_t ds, const std::vector<std::size_t>& offset, const std::vector<std::size_t>& count,
+                              const std::string& name) {
+  Handle file_space(H5Dget_space(ds), H5Sclose, "dataspace of " + name);
+  const std::vector<hsize_t> o = hsizes(offset), n = hsizes(count);
+  if (H5Sget_simple_extent_ndims(file_space.get()) != static_cast<int>(n.size()))
+    throw std::runtime_error("HDF5: " + name + " has another rank than the slab");
+  check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, o.data(), nullptr, n.data(), nullptr),
+        "selecting a slab of " + name);
+  if (H5Sselect_valid(file_space.get()) <= 0) throw std::runtime_error("HDF5: the slab is outside " + name);
+  Handle mem_space(H5Screate_simple(static_cast<int>(n.size()), n.data(), nullptr), H5Sclose, "memory dataspace");
+  return {std::move(file_space), std::move(mem_space)};
+}
+}  // namespace
+
+void File::write_slab(const std::string& name, hid_t mem_type, const std::vector<std::size_t>& offset,
+                      const std::vector<std::size_t>& count, const void* data) {
+  const hid_t ds = dataset(name);
+  const auto [file_space, mem_space] = box(ds, offset, count, name);
+  check(H5Dwrite(ds, mem_type, mem_space.get(), file_space.get(), H5P_DEFAULT, data), "writing " + name);
+}
+
+void File::read_slab(const std::string& name, hid_t mem_type, const std::vector<std::size_t>& offset,
+                     const std::vector<std::size_t>& count, void* data) const {
+  const hid_t ds = dataset(name);
+  const auto [file_space, mem_space] = box(ds, offset, count, name);
+  check(H5Dread(ds, mem_type, mem_space.get(), file_space.get(), H5P_DEFAULT, data), "reading " + name);
 }
 
 void File::attach(hid_t dataset, const std::vector<std::string>& dims) {
@@ -128,6 +217,67 @@ void File::write(const std::string& name, const std::vector<std::string>& data, 
   check(H5Dwrite(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()), "writing " + name);
   attach(ds.get(), {dim});
   set_attribute(name, "long_name", long_name);
+}
+
+void File::write_fixed(const std::string& name, const std::vector<std::string>& data,
+                       const std::vector<std::string>& dims, const std::string& long_name) {
+  std::size_t width = 1;
+  for (const auto& s : data) width = std::max(width, s.size());
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "string type");
+  check(H5Tset_size(type.get(), width), "string size");
+  check(H5Tset_strpad(type.get(), H5T_STR_NULLPAD), "string padding");
+  Handle ds = make_dataset(name, type.get(), dims);
+  std::string packed(width * data.size(), '\0');
+  for (std::size_t i = 0; i < data.size(); ++i) data[i].copy(packed.data() + i * width, width);
+  check(H5Dwrite(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, packed.data()), "writing " + name);
+  attach(ds.get(), dims);
+  set_attribute(name, "long_name", long_name);
+}
+
+void File::write_scalar_string(const std::string& name, const std::string& value, const std::string& long_name) {
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "string type");
+  check(H5Tset_size(type.get(), H5T_VARIABLE), "string size");
+  check(H5Tset_cset(type.get(), H5T_CSET_UTF8), "string encoding");
+  Handle ds = make_dataset(name, type.get(), {});
+  const char* p = value.c_str();
+  check(H5Dwrite(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &p), "writing " + name);
+  set_attribute(name, "long_name", long_name);
+}
+
+std::string File::read_scalar_string(const std::string& name) const {
+  Handle ds(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), H5Dclose, "opening dataset " + name);
+  Handle type(H5Dget_type(ds.get()), H5Tclose, "type of " + name);
+  Handle space(H5Dget_space(ds.get()), H5Sclose, "dataspace of " + name);
+  if (H5Tget_class(type.get()) != H5T_STRING || H5Sget_simple_extent_npoints(space.get()) != 1)
+    throw std::runtime_error(name + " is not one string");
+  if (H5Tis_variable_str(type.get()) > 0) {
+    Handle mem(H5Tcopy(H5T_C_S1), H5Tclose, "string type");
+    check(H5Tset_size(mem.get(), H5T_VARIABLE), "string size");
+    check(H5Tset_cset(mem.get(), H5Tget_cset(type.get())), "string encoding");
+    char* text = nullptr;
+    check(H5Dread(ds.get(), mem.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &text), "reading " + name);
+    if (text == nullptr) throw std::runtime_error("HDF5: " + name + " holds no string");
+    std::string out(text);
+    H5free_memory(text);
+    return out;
+  }
+  std::string out(H5Tget_size(type.get()), '\0');
+  check(H5Dread(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "reading " + name);
+  const auto nul = out.find('\0');
+  if (nul != std::string::npos) out.resize(nul);
+  return out;
+}
+
+bool File::has(const std::string& name) const { return H5Lexists(id(), name.c_str(), H5P_DEFAULT) > 0; }
+
+bool File::has_attribute(const std::string& object, const std::string& name) const {
+  return H5Aexists_by_name(id(), object.c_str(), name.c_str(), H5P_DEFAULT) > 0;
+}
+
+H5T_class_t File::type_class(const std::string& name) const {
+  Handle ds(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), H5Dclose, "opening dataset " + name);
+  Handle type(H5Dget_type(ds.get()), H5Tclose, "type of " + name);
+  return H5Tget_class(type.get());
 }
 
 void File::set_attribute(const std::string& object, const std::string& name, const std::string& value) {

@@ -7,7 +7,8 @@
 // the files with named dimensions): each dimension is a 1-D integer dataset made a dimension
 // scale with its own name; every variable attaches the scales of its dimensions and carries
 // `units` and `long_name`; coordinates along a dimension are listed in the 2-D variables'
-// `coordinates` attribute.
+// `coordinates` attribute. No object carries creation or modification times, so the same content
+// gives the same bytes.
 #pragma once
 
 #include <cstdint>
@@ -30,6 +31,8 @@ class Handle {
   Handle& operator=(Handle&& o) noexcept;
   ~Handle();
   hid_t get() const { return id_; }
+  // Closes now, throwing if HDF5 reports an error (the destructor cannot).
+  void close_now(const std::string& what);
 
  private:
   hid_t id_ = -1;
@@ -41,9 +44,14 @@ class File {
   // A new file held in memory (HDF5's core driver): nothing touches the disk until image() is
   // written out by the caller, so a full disk is an ordinary write error and never an HDF5 one.
   static File create_in_memory();
+  // A new file on disk at `path` (replaced if it exists), written as the calls come.
+  static File create(const std::string& path);
   static File open_read(const std::string& path);
   hid_t id() const { return h_.get(); }
   void flush() const;
+  // Flushes and closes the file, so that a write error (a full disk) is an exception here rather
+  // than lost in a destructor. Nothing may be called after it.
+  void close();
   // The bytes of the complete file (flushed), as it would be on disk.
   std::string image() const;
 
@@ -59,6 +67,25 @@ class File {
              const std::string& units, const std::string& long_name);
   void write(const std::string& name, const std::vector<std::string>& data, const std::string& dim,
              const std::string& long_name);
+  // Fixed-length strings (as long as the longest, NUL-padded) along several dimensions, data in C
+  // order: xarray reads them as bytes, which it can carry through interp (variable-length
+  // strings along an interpolated dimension make Dataset.interp fail).
+  void write_fixed(const std::string& name, const std::vector<std::string>& data, const std::vector<std::string>& dims,
+                   const std::string& long_name);
+  // One variable-length string as a scalar dataset: no size limit, unlike an attribute's 64 KiB.
+  void write_scalar_string(const std::string& name, const std::string& value, const std::string& long_name);
+
+  // A variable written piece by piece (write_slab): chunked as `chunk`, shuffled and deflated.
+  // `fill`: the value where nothing is written, also stored as the netCDF `_FillValue` (float
+  // datasets only; nullptr for none).
+  void create_chunked(const std::string& name, hid_t file_type, const std::vector<std::string>& dims,
+                      const std::vector<std::size_t>& chunk, const std::string& units, const std::string& long_name,
+                      const double* fill = nullptr);
+  // The box [offset, offset + count) of a dataset, from or into contiguous memory of mem_type (C order).
+  void write_slab(const std::string& name, hid_t mem_type, const std::vector<std::size_t>& offset,
+                  const std::vector<std::size_t>& count, const void* data);
+  void read_slab(const std::string& name, hid_t mem_type, const std::vector<std::size_t>& offset,
+                 const std::vector<std::size_t>& count, void* data) const;
   void set_attribute(const std::string& object, const std::string& name, const std::string& value);
   void set_attribute(const std::string& object, const std::string& name, double value);
   void set_attribute(const std::string& object, const std::string& name, const std::vector<std::int32_t>& value);
@@ -66,16 +93,24 @@ class File {
   std::vector<double> read_doubles(const std::string& name) const;
   std::vector<std::int32_t> read_ints(const std::string& name) const;
   std::string read_string_attribute(const std::string& object, const std::string& name) const;
+  // A scalar (or one-element) string dataset, fixed-length or variable-length.
+  std::string read_scalar_string(const std::string& name) const;
   std::vector<std::size_t> shape(const std::string& name) const;
+  bool has(const std::string& name) const;
+  bool has_attribute(const std::string& object, const std::string& name) const;
+  H5T_class_t type_class(const std::string& name) const;
 
  private:
   explicit File(Handle h) : h_(std::move(h)) {}
-  Handle make_dataset(const std::string& name, hid_t type, const std::vector<std::string>& dims);
+  Handle make_dataset(const std::string& name, hid_t type, const std::vector<std::string>& dims,
+                      hid_t dcpl = H5P_DEFAULT);
+  hid_t dataset(const std::string& name) const;  // opened once, kept for the slabs
   void write_numeric(const std::string& name, const void* data, hid_t file_type, hid_t mem_type,
                      const std::vector<std::string>& dims, const std::string& units, const std::string& long_name);
   void attach(hid_t dataset, const std::vector<std::string>& dims);
   Handle h_;
   std::vector<std::pair<std::string, std::size_t>> dims_;
+  mutable std::vector<std::pair<std::string, Handle>> open_;  // datasets of write_slab / read_slab
 };
 
 }  // namespace orbmaint::h5

@@ -1,12 +1,14 @@
 // src/leo/lookup.cpp: see lookup.hpp.
 #include "orbmaint/io/leo/lookup.hpp"
 
+#include "orbmaint/io/leo/catalogue_file.hpp"
 #include "orbmaint/io/leo/cvode_sliding.hpp"
 #include "orbmaint/root.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
 
 namespace orbmaint::leo {
 
@@ -69,14 +71,16 @@ LookupTable::LookupTable(const Catalogue& c) : c_(c) {
   std::iota(band_order_.begin(), band_order_.end(), 0);
   std::sort(band_order_.begin(), band_order_.end(), [&](std::size_t a, std::size_t b) { return s.dr[a] < s.dr[b]; });
   for (std::size_t k : band_order_) dr_sorted_.push_back(s.dr[k]);
-  for (std::size_t a = 0; a < s.n_td; ++a) axis_td_.push_back(s.td[a * s.n_b * s.n_p]);
-  for (std::size_t b = 0; b < s.n_b; ++b) axis_b_.push_back(s.bbar[b * s.n_p]);
-  for (std::size_t p = 0; p < s.n_p; ++p) axis_p_.push_back(s.pbar[p]);
-  for (std::size_t config = 0; config < s.n_config(); ++config) {
-    index_.emplace(s.label[config], config);
-    rows_.push_back(row_of(config));
-    const Row& r = rows_.back();
-    interpolants_.push_back({Pchip(dr_sorted_, r.actband), Pchip(dr_sorted_, r.fuel), Pchip(dr_sorted_, r.fkt)});
+  for (std::size_t config = 0; config < s.n_config(); ++config) index_.emplace(s.label[config], config);
+  update();
+}
+
+void LookupTable::update() {
+  for (std::size_t config : c_.configs) {
+    if (rows_.count(config)) continue;
+    const Row& r = rows_.emplace(config, row_of(config)).first->second;
+    interpolants_.emplace(config,
+                          Interpolants{Pchip(dr_sorted_, r.actband), Pchip(dr_sorted_, r.fuel), Pchip(dr_sorted_, r.fkt)});
   }
 }
 
@@ -139,21 +143,21 @@ LookupAnswer LookupTable::by_label(const std::string& label, double band) const 
 }
 
 LookupAnswer LookupTable::by_config(std::size_t config, double band) const {
-  LookupAnswer ans = solve(rows_.at(config), interpolants_[config], band);
+  const auto row = rows_.find(config);
+  if (row == rows_.end()) throw std::out_of_range("lookup: configuration " + std::to_string(config) + " was not read");
+  LookupAnswer ans = solve(row->second, interpolants_.at(config), band);
   ans.cells = {c_.spec.label[config]};
   ans.weights = {1.0};
   return ans;
 }
 
-LookupAnswer LookupTable::by_parameters(double td, double bbar, double pbar, double band) const {
-  const CatalogueSpec& s = c_.spec;
+GridCell grid_cell(const CatalogueSpec& s, double td, double bbar, double pbar) {
   // Bracket each value on its axis (log scale); an axis of one value must match it exactly.
   struct Side {
     std::size_t lo, hi;
     double w_hi;
   };
   auto bracket = [](const std::vector<double>& axis, double v, const char* name) {
-    std::vector<double> sorted = axis;
     std::vector<std::size_t> idx(axis.size());
     std::iota(idx.begin(), idx.end(), 0);
     std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return axis[a] < axis[b]; });
@@ -171,14 +175,9 @@ LookupAnswer LookupTable::by_parameters(double td, double bbar, double pbar, dou
     }
     throw InvalidInput(name, "outside the catalogue's grid");
   };
-  const Side st = bracket(axis_td_, td, "td"), sb = bracket(axis_b_, bbar, "bbar"), sp = bracket(axis_p_, pbar, "pbar");
-  Row row;
-  const std::size_t nb = dr_sorted_.size();
-  row.actband.assign(nb, 0.0);
-  row.fuel.assign(nb, 0.0);
-  row.fkt.assign(nb, 0.0);
-  row.ok.assign(nb, 1);
-  LookupAnswer cells;
+  const Side st = bracket(grid_axis(s, 't'), td, "td"), sb = bracket(grid_axis(s, 'b'), bbar, "bbar"),
+             sp = bracket(grid_axis(s, 'p'), pbar, "pbar");
+  GridCell cell;
   for (int corner = 0; corner < 8; ++corner) {
     const double wt = (corner & 1) ? st.w_hi : 1 - st.w_hi, wb = (corner & 2) ? sb.w_hi : 1 - sb.w_hi,
                  wp = (corner & 4) ? sp.w_hi : 1 - sp.w_hi;
@@ -186,8 +185,29 @@ LookupAnswer LookupTable::by_parameters(double td, double bbar, double pbar, dou
     if (w == 0.0) continue;
     const std::size_t a = (corner & 1) ? st.hi : st.lo, b = (corner & 2) ? sb.hi : sb.lo,
                       p = (corner & 4) ? sp.hi : sp.lo;
-    const std::size_t config = (a * s.n_b + b) * s.n_p + p;
-    const Row& r = rows_[config];
+    cell.configs.push_back((a * s.n_b + b) * s.n_p + p);
+    cell.weights.push_back(w);
+  }
+  return cell;
+}
+
+LookupAnswer LookupTable::by_parameters(double td, double bbar, double pbar, double band) const {
+  const CatalogueSpec& s = c_.spec;
+  const GridCell cell = grid_cell(s, td, bbar, pbar);
+  Row row;
+  const std::size_t nb = dr_sorted_.size();
+  row.actband.assign(nb, 0.0);
+  row.fuel.assign(nb, 0.0);
+  row.fkt.assign(nb, 0.0);
+  row.ok.assign(nb, 1);
+  LookupAnswer cells;
+  for (std::size_t i = 0; i < cell.configs.size(); ++i) {
+    const std::size_t config = cell.configs[i];
+    const double w = cell.weights[i];
+    const auto found = rows_.find(config);
+    if (found == rows_.end())
+      throw std::out_of_range("lookup: configuration " + std::to_string(config) + " was not read");
+    const Row& r = found->second;
     for (std::size_t k = 0; k < nb; ++k) {
       row.actband[k] += w * r.actband[k];
       row.fuel[k] += w * r.fuel[k];

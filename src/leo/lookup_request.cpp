@@ -111,21 +111,25 @@ double band_at(const Result& r, double orbits) {
 Catalogue load_lookup_catalogue(const std::string& path, double horizon_orbits, bool settled) {
   if (settled && horizon_orbits != 0.0)
     throw InvalidInput("settled", "answers from the settled band: give either --settled or --horizon");
-  Catalogue cat = Catalogue::load(path, horizon_orbits);
+  Catalogue cat = Catalogue::open(path, horizon_orbits);
   if (!settled) return cat;
-  if (!settle_detection(cat) || cat.mission.empty())
+  if (!settle_detection(cat) || !cat.mission_values)
     throw InvalidInput("settled",
                        "needs a catalogue with settle values (settle_window or until_settled in its run "
                        "file), '" +
                            path + "' has none");
   // The fuel and radii beside the settled band are the last horizon's.
-  if (!cat.horizons.empty() && cat.horizon + 1 != cat.horizons.size()) cat = Catalogue::load(path, cat.horizons.back());
-  for (std::size_t i = 0; i < cat.points.size(); ++i) {
-    const double settled_band = cat.mission[i][kSettledActband];
-    cat.points[i][kActband] = settled_band;
-    if (!std::isfinite(settled_band)) cat.points[i][kStatus] = static_cast<double>(kBudgetExhausted);
-  }
+  if (!cat.horizons.empty() && cat.horizon + 1 != cat.horizons.size()) cat = Catalogue::open(path, cat.horizons.back());
+  cat.settled = true;
   return cat;
+}
+
+std::vector<std::size_t> lookup_configurations(const CatalogueSpec& spec, const LookupRequest& q,
+                                               LookupSpacecraft sc) {
+  const std::size_t config = grid_configuration(spec, q, sc);
+  if (config < spec.n_config()) return {config};
+  if (q.settled || q.mission_orbits != 0.0) return {};
+  return grid_cell(spec, sc.td, sc.bbar, sc.pbar).configs;
 }
 
 LookupSpacecraft lookup_spacecraft(const LookupRequest& q) {

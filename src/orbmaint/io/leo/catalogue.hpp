@@ -3,9 +3,10 @@
 // A catalogue is ACTBAND (and fuel, switch counts, a trust figure) for every spacecraft
 // configuration of a grid (T/D x B_bar x p_bar) and every control setting of a list of ordered
 // bands, each band b giving dr = (b/2)/r_b and E_th = -1/(2(1+dr)). It is computed on the sweep
-// engine (sweep.hpp) and stored in HDF5 with dimensions `config` and `band`. A mission catalogue
-// (a `horizons` list in the run file) adds a third dimension, `horizon`: the same trajectory seen
-// over [0, h] for each horizon h, so one run per point to the last horizon gives every horizon.
+// engine (sweep.hpp) and stored in HDF5 (catalogue_file.hpp) with dimensions `td`, `bbar`, `pbar`
+// and `band`. A mission catalogue (a `horizons` list in the run file) adds a fifth dimension,
+// `horizon`: the same trajectory seen over [0, h] for each horizon h, so one run per point to the
+// last horizon gives every horizon.
 #pragma once
 
 #include <array>
@@ -94,7 +95,7 @@ struct CatalogueSpec {
   bool error_estimate = true;  // err_est from a second run: 100x tighter tol (taylor, dopri5, cvode)
                                // or 4x the fixed steps (rk4, legacy)
   bool conditioning = true;    // ill_conditioned test: start radius perturbed by 1e-12
-  nlohmann::json resolved;     // the fully resolved run file (stored as config_json)
+  nlohmann::json resolved;     // the fully resolved run file (stored as run_config)
   // Mission settings live in base (dry_mass) and options (horizons, settle_window, until_settled).
 
   std::size_t n_config() const { return td.size(); }
@@ -128,7 +129,8 @@ struct BuildOptions {
 // batch in flight with sweep::Interrupted, the checkpoint kept. Returns the points.
 std::vector<PointRecord> build_catalogue(const CatalogueSpec& spec, const BuildOptions& opt);
 
-// The HDF5 file of a finished catalogue (records indexed config * n_band + band), as bytes.
+// The HDF5 file of a finished catalogue (records indexed config * n_band + band), as bytes: the
+// layout of CatalogueWriter (catalogue_file.hpp), built in memory.
 std::string encode_catalogue(const CatalogueSpec& spec, const std::vector<PointValues>& results);
 
 // Whether a record read back (from a checkpoint) can be a computed point: status one of the five,
@@ -136,24 +138,53 @@ std::string encode_catalogue(const CatalogueSpec& spec, const std::vector<PointV
 bool plausible_point(const PointRecord& q);
 bool plausible_values(const RecordLayout& layout, const PointValues& v);
 
-// A catalogue read back into memory, at one of its horizons: `points` hold the run over [0, h]
-// (a catalogue without horizons has one, its `orbits`), and `spec` is the run file's narrowed to
+// A catalogue file opened at one of its horizons (catalogue_file.cpp): the run file and every
+// coordinate read and checked, and the point values of the configurations read so far (read()),
+// so a lookup reads only the configurations it uses. `points` hold the run over [0, h] (a
+// catalogue without horizons has one, its `orbits`), and `spec` is the run file's narrowed to
 // that run (orbits = h, no horizons or settle detection; the dry mass kept), so a setting
 // simulated with it answers for the same horizon.
 struct Catalogue {
   CatalogueSpec spec;
-  std::vector<double> horizons;                             // the file's horizons (empty without them)
-  std::vector<PointRecord> points;                          // config * n_band + band, at the selected horizon
-  std::size_t horizon = 0;                                  // index into spec.horizons() (0 without horizons)
-  std::vector<std::array<double, kMissionFields>> mission;  // per point, when the file holds them
+  std::string path;
+  std::vector<double> horizons;  // the file's horizons (empty without them)
+  std::size_t horizon = 0;       // index into spec.horizons() (0 without horizons)
+  bool mission_values = false;   // the file holds the per-point mission values
+  // ACTBAND is the settled band (settled_actband) and a point that did not settle is not ok
+  // (load_lookup_catalogue's settled answer); set before the values are read.
+  bool settled = false;
   // The run file's run before the narrowing above (its orbits, horizons and settle detection), so a
   // setting re-simulated with them gives every horizon and the settle values of the catalogue.
   double mission_run_orbits = 0;
   Options mission_options;
+  std::vector<std::size_t> configs;                         // the configurations read, in the order read
+  std::vector<PointRecord> points;                          // configs.size() x n_band, at the selected horizon
+  std::vector<std::array<double, kMissionFields>> mission;  // the same points' mission values, when the file has them
+
   // horizon_orbits: the horizon to read, in orbits (0: the first; a catalogue without horizons
-  // has only its `orbits`). Another value is InvalidInput("horizon", ...).
+  // has only its `orbits`). Another value is InvalidInput("horizon", ...). Reads no point values.
+  static Catalogue open(const std::string& path, double horizon_orbits = 0.0);
+  // open() and read() of every configuration.
   static Catalogue load(const std::string& path, double horizon_orbits = 0.0);
-  const PointRecord& at(std::size_t config, std::size_t band) const { return points[config * spec.n_band() + band]; }
+  // Reads the values of these configurations (those not read yet), checking each as it is read:
+  // status values that exist and finite values at every ok point.
+  void read(const std::vector<std::size_t>& config_indices);
+  void read_all();
+  bool has(std::size_t config) const { return config < slot_.size() && slot_[config] != kNotRead; }
+  // A point of a configuration read (std::out_of_range otherwise).
+  const PointRecord& at(std::size_t config, std::size_t band) const {
+    return points[slot(config) * spec.n_band() + band];
+  }
+  const std::array<double, kMissionFields>& mission_at(std::size_t config, std::size_t band) const {
+    return mission.at(slot(config) * spec.n_band() + band);
+  }
+
+ private:
+  static constexpr std::size_t kNotRead = static_cast<std::size_t>(-1);
+  std::size_t slot(std::size_t config) const;
+  std::vector<std::size_t> slot_;  // configuration -> its index in `configs`, or kNotRead
+  int max_status_ = kDecayed;      // the highest status the file says it can hold
+  std::string status_names_;
 };
 
 }  // namespace orbmaint::leo

@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include "orbmaint/io/leo/catalogue.hpp"
 
@@ -21,6 +22,8 @@ struct Block {
   std::size_t config = 0, first_band = 0, bands = 0;
 };
 std::size_t blocks_per_config(const CatalogueSpec& spec);
+// The values of one grid axis ('t': T/D, 'b': B_bar, 'p': p_bar), the coordinate of its dimension.
+std::vector<double> grid_axis(const CatalogueSpec& spec, char axis);
 std::size_t block_count(const CatalogueSpec& spec);
 Block block_of(const CatalogueSpec& spec, std::size_t k);
 

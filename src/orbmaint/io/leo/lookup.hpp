@@ -36,7 +36,6 @@ struct LookupAnswer {
   std::size_t skipped_intervals = 0;      // intervals left out because a point there is not "ok"
 };
 
-// Loads nothing itself: built once from a Catalogue, then answers queries from memory.
 // Piecewise cubic Hermite interpolation with Fritsch-Carlson slopes (monotone where the data are).
 class Pchip {
  public:
@@ -50,12 +49,26 @@ class Pchip {
   std::vector<double> x_, y_, d_;
 };
 
+// The grid configurations a spacecraft between grid nodes is interpolated from (multilinear in
+// log T/D, log B_bar, log p_bar) and their weights, zero weights left out; one configuration on
+// the grid. InvalidInput naming td, bbar or pbar outside the grid.
+struct GridCell {
+  std::vector<std::size_t> configs;
+  std::vector<double> weights;
+};
+GridCell grid_cell(const CatalogueSpec& spec, double td, double bbar, double pbar);
+
+// Loads nothing itself: built from the configurations a Catalogue has read (update() adds those
+// read since), then answers queries from memory.
 class LookupTable {
  public:
   explicit LookupTable(const Catalogue& c);
+  // Builds the rows of configurations the catalogue has read since.
+  void update();
   // By configuration label ("234"); throws InvalidInput for an unknown label.
   LookupAnswer by_label(const std::string& label, double band) const;
-  // By configuration index (label order of the catalogue).
+  // By configuration index (label order of the catalogue). The configuration must have been read
+  // (std::out_of_range otherwise), as must the grid_cell of by_parameters.
   LookupAnswer by_config(std::size_t config, double band) const;
   // By nondimensional parameters, interpolating between grid configurations; refuses outside it.
   LookupAnswer by_parameters(double td, double bbar, double pbar, double band) const;
@@ -70,13 +83,12 @@ class LookupTable {
   struct Interpolants;  // the three PCHIPs of a row
   LookupAnswer solve(const Row& row, const Interpolants& f, double band) const;
   Row row_of(std::size_t config) const;
-  std::vector<Row> rows_;  // every grid configuration, built once
-  std::vector<Interpolants> interpolants_;
+  std::unordered_map<std::size_t, Row> rows_;  // the configurations read, by index
+  std::unordered_map<std::size_t, Interpolants> interpolants_;
   std::unordered_map<std::string, std::size_t> index_;  // label -> configuration
   const Catalogue& c_;
   std::vector<double> dr_sorted_;
   std::vector<std::size_t> band_order_;  // band index of dr_sorted_[k]
-  std::vector<double> axis_td_, axis_b_, axis_p_;
 };
 
 // ---- Answers by simulation -----------------------------------------------------------------

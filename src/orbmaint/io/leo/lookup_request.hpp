@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -54,11 +55,18 @@ LookupSpacecraft lookup_spacecraft(const LookupRequest& q);
 // an unknown label is leo::InvalidInput.
 std::size_t grid_configuration(const CatalogueSpec& spec, const LookupRequest& q, LookupSpacecraft& sc);
 
-// The catalogue a request answers from: `horizon_orbits` as Catalogue::load takes it or, with
-// `settled`, the settled band (settled_actband) of every point as its ACTBAND (a point that did
-// not settle is not ok; fuel and the rest are the last horizon's). InvalidInput for a settled
-// answer from a catalogue without settle detection, or together with a horizon.
+// The catalogue a request answers from, opened (Catalogue::open: no point values read yet):
+// `horizon_orbits` as Catalogue::open takes it or, with `settled`, the settled band
+// (settled_actband) of every point as its ACTBAND (a point that did not settle is not ok; fuel
+// and the rest are the last horizon's). InvalidInput for a settled answer from a catalogue
+// without settle detection, or together with a horizon.
 Catalogue load_lookup_catalogue(const std::string& path, double horizon_orbits, bool settled);
+
+// The configurations a request's answer reads: the one it names on the grid, the grid_cell of
+// an off-grid spacecraft (InvalidInput outside the grid), none where lookup() refuses the request
+// anyway (an off-grid --settled or --mission-orbits). Read them with Catalogue::read before lookup().
+std::vector<std::size_t> lookup_configurations(const CatalogueSpec& spec, const LookupRequest& q,
+                                               LookupSpacecraft sc);
 
 // The answer, as `orbmaint lookup --json` prints it. `catalogue_path` is reported as given. On a
 // mission catalogue each grid solution is re-simulated once to the last horizon (one trajectory
