@@ -5,6 +5,9 @@ import json
 import os
 import sys
 
+import h5py
+import numpy as np
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -14,6 +17,29 @@ import matplotlib.pyplot as plt  # noqa: E402
 DPI = 160
 plt.rcParams.update({"font.size": 10, "axes.titlesize": 10.5, "legend.fontsize": 8, "figure.dpi": DPI,
                      "savefig.dpi": DPI})
+
+
+def read_catalogue(path, names):
+    """The datasets `names` of an orbmaint catalogue file, one row per configuration (label order):
+    the grid dimensions td, bbar, pbar flattened into one (td, then bbar, then pbar), so td, bbar and
+    pbar are per configuration and each per-point variable is (configuration, band[, horizon]). Also
+    label (a list), band_km (the band coordinate), run_config (the run file, a dict) and attrs (the root
+    attributes). OSError or KeyError for a file that is not one (old layouts included: they have no
+    run_config)."""
+    with h5py.File(path, "r") as f:
+        nt, nb, npb = (f[k].shape[0] for k in ("td", "bbar", "pbar"))
+        grid = np.meshgrid(f["td"][()], f["bbar"][()], f["pbar"][()], indexing="ij")
+        c = {"n": (nt, nb, npb), "label": [x.decode() for x in f["label"][()].reshape(-1)],
+             "run_config": json.loads(f["run_config"][()]), "attrs": dict(f.attrs), "band_km": f["band"][()]}
+        for k in names:
+            if k in ("td", "bbar", "pbar"):
+                c[k] = grid[("td", "bbar", "pbar").index(k)].reshape(-1)
+            elif k == "band_km":
+                pass
+            elif k in f:
+                d = f[k][()]
+                c[k] = d.reshape((nt * nb * npb,) + d.shape[3:]) if d.ndim >= 4 else d
+    return c
 
 
 class Script:

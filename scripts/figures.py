@@ -20,7 +20,6 @@ import os
 import subprocess
 import sys
 
-import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -35,19 +34,13 @@ fail = S.fail
 
 def load_catalogue(path):
     try:
-        f = h5py.File(path, "r")
-    except OSError:
-        fail(f"catalogue: cannot read '{path}' as HDF5")
-    with f:
-        c = {k: f[k][()] for k in ["td", "bbar", "pbar", "band_km", "dr", "eth", "actband", "fuel", "status"]}
-        c["label"] = [x.decode() if isinstance(x, bytes) else str(x) for x in f["label"][()]]
-        c["r_b_km"] = float(f.attrs["r_b_km"])
-        c["config_json"] = json.loads(f.attrs["config_json"])
-    grid = c["config_json"]["grid"]
-    c["n"] = (len(grid["td"]), len(grid["bbar"]), len(grid["pbar"]))
+        c = figlib.read_catalogue(path, ["td", "bbar", "pbar", "band_km", "dr", "eth", "actband", "fuel", "status"])
+    except (OSError, KeyError):
+        fail(f"catalogue: cannot read '{path}' as an orbmaint catalogue")
+    c["r_b_km"] = float(c["attrs"]["r_b_km"])
     # Physical values of each configuration, with the catalogue's own conversions.
-    c["bbar_per_b"] = c["config_json"].get("bbar_per_b_kg_m2", 2.403901513e4 / 150.0)
-    c["pbar_isp"] = c["config_json"].get("pbar_times_isp_s", 790.2309754)
+    c["bbar_per_b"] = c["run_config"].get("bbar_per_b_kg_m2", 2.403901513e4 / 150.0)
+    c["pbar_isp"] = c["run_config"].get("pbar_times_isp_s", 790.2309754)
     c["b_kg_m2"] = c["bbar"] / c["bbar_per_b"]
     c["isp_s"] = c["pbar_isp"] / c["pbar"]
     return c

@@ -19,7 +19,6 @@ import os
 import subprocess
 import sys
 
-import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -34,20 +33,15 @@ MARKERS = ("tab:red", "tab:purple", "tab:brown", "k", "tab:olive", "tab:cyan")
 
 def load_mission(path):
     try:
-        f = h5py.File(path, "r")
-    except OSError:
-        fail(f"catalogue: cannot read '{path}' as HDF5")
-    with f:
-        if "horizon" not in f:
-            fail(f"catalogue: '{path}' has no horizon dimension (make it from a run file with horizons)")
-        c = {k: f[k][()] for k in ["td", "bbar", "pbar", "band_km", "dr", "eth", "horizon", "actband", "status",
-                                   "settled_actband"] if k in f}
-        c["label"] = [x.decode() if isinstance(x, bytes) else str(x) for x in f["label"][()]]
-        c["attrs"] = {k: f.attrs[k] for k in ("r_b_km", "alpha_deg", "beta_bar", "tolerance", "law", "integrator")}
-        c["config_json"] = json.loads(f.attrs["config_json"])
+        c = figlib.read_catalogue(path, ["td", "bbar", "pbar", "band_km", "dr", "eth", "horizon", "actband", "status",
+                                         "settled_actband"])
+    except (OSError, KeyError):
+        fail(f"catalogue: cannot read '{path}' as an orbmaint catalogue")
+    if "horizon" not in c:
+        fail(f"catalogue: '{path}' has no horizon dimension (make it from a run file with horizons)")
     c["r_b_km"] = float(c["attrs"]["r_b_km"])
-    c["bbar_per_b"] = c["config_json"].get("bbar_per_b_kg_m2", 2.403901513e4 / 150.0)
-    c["pbar_isp"] = c["config_json"].get("pbar_times_isp_s", 790.2309754)
+    c["bbar_per_b"] = c["run_config"].get("bbar_per_b_kg_m2", 2.403901513e4 / 150.0)
+    c["pbar_isp"] = c["run_config"].get("pbar_times_isp_s", 790.2309754)
     return c
 
 
@@ -249,11 +243,11 @@ def main():
     c = load_mission(a.catalogue)
     if a.label not in c["label"]:
         fail(f"label: '{a.label}' is not a configuration of the catalogue")
-    dry = a.dry_mass if a.dry_mass is not None else c["config_json"].get("dry_mass")
+    dry = a.dry_mass if a.dry_mass is not None else c["run_config"].get("dry_mass")
     if dry is None or not (math.isfinite(dry) and 0 < dry < 1):
         fail("dry-mass: the lifetime figure needs a dry mass 0 < M < m0 = 1 (m_b): give --dry-mass or a catalogue "
              "with dry_mass")
-    window = a.settle_window if a.settle_window is not None else c["config_json"].get("settle_window", 500.0)
+    window = a.settle_window if a.settle_window is not None else c["run_config"].get("settle_window", 500.0)
     if not (math.isfinite(window) and window > 0):
         fail(f"settle-window: {window!r} must be a finite number of orbits > 0")
     k = c["label"].index(a.label)

@@ -63,8 +63,8 @@ File File::create_in_memory() {
 File File::create(const std::string& path) {
   quiet();
   const Handle creation = untimed(H5P_FILE_CREATE, "file creation properties");
-  return File(Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, creation.get(), H5P_DEFAULT), H5Fclose,
-                     "creating '" + path + "'"));
+  return File(
+      Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, creation.get(), H5P_DEFAULT), H5Fclose, "creating '" + path + "'"));
 }
 void File::close() {
   open_.clear();

@@ -15,13 +15,14 @@ import subprocess
 import sys
 import tempfile
 
-import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from checks import check, finish  # noqa: E402
 
 BIN, SRC = sys.argv[1], sys.argv[2]
+sys.path.insert(0, os.path.join(SRC, "scripts"))
+from figlib import read_catalogue  # noqa: E402  (the scripts' own reader: one row per configuration)
 
 
 
@@ -70,9 +71,8 @@ for f in pngs:
           f"{f}: index.md names its thesis figure and the numbers to read")
 
 # The plotted map data are the catalogue's.
-with h5py.File(cat) as h:
-    actband, dr, eth, status = h["actband"][()], h["dr"][()], h["eth"][()], h["status"][()]
-    labels = [x.decode() if isinstance(x, bytes) else x for x in h["label"][()]]
+c = read_catalogue(cat, ["actband", "dr", "eth", "status"])
+actband, dr, eth, status, labels = c["actband"], c["dr"], c["eth"], c["status"], c["label"]
 for f in [x for x in pngs if int(x[3:5]) <= 13]:
     data = json.load(open(os.path.join(out, f.replace(".png", ".json"))))
     for cv in data["curves"]:
@@ -121,9 +121,8 @@ mcat = os.path.join(tmp, "mission.h5")
 p = subprocess.run([BIN, "catalogue", "--config", os.path.join(SRC, "tests/data/mission-catalogue.json"), "--out", mcat,
                     "--quiet"], capture_output=True, text=True)
 check(p.returncode == 0, f"mission catalogue: {p.stderr}")
-with h5py.File(mcat) as h:
-    m = {k: h[k][()] for k in ["actband", "status", "settled_actband", "exhausted_orbit", "band_km", "dr", "horizon"]}
-    mlabels = [x.decode() if isinstance(x, bytes) else x for x in h["label"][()]]
+m = read_catalogue(mcat, ["actband", "status", "settled_actband", "exhausted_orbit", "band_km", "dr", "horizon"])
+mlabels = m["label"]
 mission = {}
 for label in ("112", "111"):  # 112 (Isp 1000 s) settles at one band; 111 (Isp 100 s) spends its propellant
     mout = os.path.join(tmp, "mission" + label)

@@ -14,28 +14,29 @@ using namespace orbmaint::leo;
 namespace {
 
 // A catalogue with one configuration and a prescribed ACTBAND(dr) curve (no simulation).
-Catalogue synthetic(const std::vector<double>& dr, const std::vector<double>& actband,
-                    const std::vector<double>& fuel) {
-  Catalogue c;
-  c.spec.td = {75};
-  c.spec.bbar = {2.4e4};
-  c.spec.pbar = {0.79};
-  c.spec.label = {"111"};
-  c.spec.n_td = c.spec.n_b = c.spec.n_p = 1;
-  c.spec.dr = dr;
+Catalogue synthetic(const std::vector<double>& dr, const std::vector<double>& actband, const std::vector<double>& fuel,
+                    std::size_t not_ok = static_cast<std::size_t>(-1)) {
+  CatalogueSpec spec;
+  spec.td = {75};
+  spec.bbar = {2.4e4};
+  spec.pbar = {0.79};
+  spec.label = {"111"};
+  spec.n_td = spec.n_b = spec.n_p = 1;
+  spec.dr = dr;
   for (double d : dr) {
-    c.spec.eth.push_back(-1.0 / (2.0 * (1.0 + d)));
-    c.spec.band_km.push_back(2.0 * d * c.spec.rb_km);
+    spec.eth.push_back(-1.0 / (2.0 * (1.0 + d)));
+    spec.band_km.push_back(2.0 * d * spec.rb_km);
   }
+  std::vector<PointRecord> points;
   for (std::size_t k = 0; k < dr.size(); ++k) {
     PointRecord q{};
     q[kActband] = actband[k];
     q[kFuel] = fuel[k];
     q[kFktFuel] = 1.0;
-    q[kStatus] = kOk;
-    c.points.push_back(q);
+    q[kStatus] = k == not_ok ? kIllConditioned : kOk;
+    points.push_back(q);
   }
-  return c;
+  return Catalogue::from_points(spec, points);
 }
 
 }  // namespace
@@ -84,8 +85,7 @@ TEST_CASE("lookup returns one solution per straddling interval and never invents
 
 TEST_CASE("points that are not ok are left out of the lookup", "[lookup]") {
   const std::vector<double> dr{0.0, 0.001, 0.002};
-  Catalogue c = synthetic(dr, {0.0045, 0.002, 0.006}, {1, 2, 3});
-  c.points[0][kStatus] = kIllConditioned;  // dr = 0: its ACTBAND means nothing
+  const Catalogue c = synthetic(dr, {0.0045, 0.002, 0.006}, {1, 2, 3}, 0);  // dr = 0: its ACTBAND means nothing
   const LookupAnswer ans = LookupTable(c).by_label("111", 0.003);
   CHECK(ans.solutions.size() == 1);
   CHECK(ans.skipped_intervals == 1);
@@ -106,11 +106,11 @@ Catalogue small_catalogue() {
   nlohmann::json j =
       orbmaint::io::read_json_file(std::string(ORBMAINT_SOURCE_DIR) + "/tests/data/small-catalogue.json");
   j["trust"] = {{"error_estimate", false}, {"conditioning", false}};
-  Catalogue c;
-  c.spec = read_catalogue_spec(j, "config");
-  for (std::size_t i = 0; i < c.spec.n_config(); ++i)
-    for (std::size_t b = 0; b < c.spec.n_band(); ++b) c.points.push_back(compute_point(c.spec, i, b));
-  return c;
+  const CatalogueSpec spec = read_catalogue_spec(j, "config");
+  std::vector<PointRecord> points;
+  for (std::size_t i = 0; i < spec.n_config(); ++i)
+    for (std::size_t b = 0; b < spec.n_band(); ++b) points.push_back(compute_point(spec, i, b));
+  return Catalogue::from_points(spec, points);
 }
 
 // ACTBAND on the ordered-band line, written out here from the propagator itself.

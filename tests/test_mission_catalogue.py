@@ -5,7 +5,7 @@ Checks the layout through xarray (a `horizon` dimension with its coordinate in o
 horizon's values are those of `orbmaint simulate --horizons` for the same point to the last bit and
 agree with a separate simulate run of that length to 1e-8, that a horizon after the propellant ran
 out carries propellant_exhausted, that horizons do not change the trajectory (the last horizon
-equals a catalogue without mission keys, which keeps its two-dimensional layout), 1 vs 2 threads,
+equals a catalogue without mission keys, which has no horizon dimension), 1 vs 2 threads,
 kill -9 + --resume, Catalogue loading through lookup, and bad values of the new keys.
 
 Usage: test_mission_catalogue.py ORBMAINT_BINARY SOURCE_DIR
@@ -50,13 +50,19 @@ out = os.path.join(tmp, "mission.h5")
 p = run("catalogue", "--config", MISSION, "--out", out, "--threads", "1", "--quiet")
 check(p.returncode == 0, f"mission catalogue exit {p.returncode}: {p.stderr}")
 ds = xr.open_dataset(out, engine="h5netcdf")
-check(dict(ds.sizes) == {"config": 4, "band": 3, "horizon": 3}, f"dims {dict(ds.sizes)}")
-check(list(ds["horizon"].values) == horizons and ds["horizon"].attrs.get("units") == "orbits",
-      "coordinate horizon holds the horizons, in orbits")
+check(dict(ds.sizes) == {"td": 2, "bbar": 1, "pbar": 2, "band": 3, "horizon": 3}, f"dims {dict(ds.sizes)}")
+check(list(ds["horizon"].values) == horizons and ds["horizon"].attrs.get("units") == "1"
+      and "in orbits" in ds["horizon"].attrs.get("long_name", ""), "coordinate horizon holds the horizons, in orbits")
 for name in ["actband", "r_min", "r_max", "fuel", "fkt_fuel", "burns", "slides", "err_est", "status"]:
-    check(ds[name].dims == ("config", "band", "horizon"), f"{name} along config, band, horizon: {ds[name].dims}")
+    check(ds[name].dims == ("td", "bbar", "pbar", "band", "horizon"), f"{name} along the grid, band, horizon")
 for name in ["thrust_time", "settle_orbit", "settled_actband", "fuel_per_orbit", "exhausted_orbit"]:
-    check(name in ds and ds[name].dims == ("config", "band"), f"{name} per point")
+    check(name in ds and ds[name].dims == ("td", "bbar", "pbar", "band"), f"{name} per point")
+for name in ["err_est", "settle_orbit", "settled_actband", "fuel_per_orbit", "exhausted_orbit"]:
+    check(ds[name].encoding.get("_FillValue") is not None and np.isnan(ds[name].encoding["_FillValue"]),
+          f"{name} has _FillValue NaN")
+check(ds["actband"].sel(td=75, horizon=horizons[0]).dims == ("bbar", "pbar", "band"), "actband.sel(td=75, horizon)")
+# The rest indexes configurations in label order: the grid flattened, as the labels run.
+ds = ds.stack(config=("td", "bbar", "pbar")).transpose("config", ...)
 check(ds.attrs["orbits"] == horizons[-1], "orbits defaults to the last horizon")
 check("propellant_exhausted" in ds["status"].attrs["flag_meanings"], "status names propellant_exhausted")
 status = ds["status"].values
@@ -112,15 +118,15 @@ p = run("catalogue", "--config", write_json("horizons-only.json", {**plain_cfg, 
         "--quiet")
 check(p.returncode == 0, f"horizons-only catalogue: {p.stderr}")
 dp, dh = datasets(plain), datasets(only_h)
-check(dp["actband"].shape == (4, 3) and "horizon" not in dp and "settle_orbit" not in dp,
-      "without horizons: [config, band] and no mission datasets")
+check(dp["actband"].shape == (2, 1, 2, 3) and "horizon" not in dp and "settle_orbit" not in dp,
+      "without horizons: [td, bbar, pbar, band] and no mission datasets")
 with h5py.File(plain, "r") as f:
     check(f["status"].attrs["flag_meanings"] == b"ok ill_conditioned budget_exhausted decayed"
           or f["status"].attrs["flag_meanings"] == "ok ill_conditioned budget_exhausted decayed",
           "without horizons the status keeps its four flags")
-    check("horizons" not in json.loads(f.attrs["config_json"]), "config_json without mission keys")
+    check("horizons" not in json.loads(f["run_config"][()]), "run_config without mission keys")
 for key in ["actband", "r_min", "r_max", "fuel", "fkt_fuel", "burns", "slides", "err_est", "status"]:
-    check(np.array_equal(dh[key][:, :, -1], dp[key], equal_nan=True), f"last horizon's {key} equals the plain run's")
+    check(np.array_equal(dh[key][..., -1], dp[key], equal_nan=True), f"last horizon's {key} equals the plain run's")
 check(np.array_equal(dh["thrust_time"], dp["thrust_time"]), "thrust_time equals the plain run's")
 
 # --- threads, lookup ------------------------------------------------------------------------------

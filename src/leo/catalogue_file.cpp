@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <limits>
@@ -49,10 +50,10 @@ namespace {
 // The per-point variables of the layout, in file order.
 struct Var {
   const char* name;
-  std::size_t field;       // PointField, or MissionField for the mission values
-  bool integer;            // stored as int32 (whole counts, status)
-  bool along_horizons;     // with horizons: one value per horizon
-  bool missing_possible;   // NaN where there is nothing to report: _FillValue NaN
+  std::size_t field;      // PointField, or MissionField for the mission values
+  bool integer;           // stored as int32 (whole counts, status)
+  bool along_horizons;    // with horizons: one value per horizon
+  bool missing_possible;  // NaN where there is nothing to report: _FillValue NaN
   const char* units;
   const char* long_name;
 };
@@ -65,8 +66,7 @@ const Var kPointVars[] = {
      "fuel of the forced Keplerian trajectory over the same time, in units of m_b"},
     {"burns", kBurns, true, true, false, "1", "thruster firings from coast (COAST -> BURN), a count"},
     {"slides", kSlides, true, true, false, "1", "sliding arcs holding E = E_th, a count"},
-    {"thrust_time", kThrustTime, false, false, false, "1",
-     "total thrusting time, in units of t_b = sqrt(r_b^3/mu)"},
+    {"thrust_time", kThrustTime, false, false, false, "1", "total thrusting time, in units of t_b = sqrt(r_b^3/mu)"},
     {"err_est", kErrEst, false, true, true, "1",
      "estimated relative ACTBAND error (difference from a 100x tighter run; NaN when not estimated)"},
     {"status", kStatus, true, true, false, "1", "point status"},
@@ -111,7 +111,7 @@ class LayoutWriter {
       f_.add_dimension("horizon", spec.horizons(), "1",
                        "end of the run's part [0, horizon] the values are over, in orbits");
     f_.write_fixed("label", spec.label, {"td", "bbar", "pbar"},
-             "configuration label: T/D, B, Isp indices (Gardner Table 1)");
+                   "configuration label: T/D, B, Isp indices (Gardner Table 1)");
     f_.write("dr", spec.dr, {"band"}, "1", "allowed orbital decay before thrusting r0 - r_th, in units of r_b");
     f_.write("eth", spec.eth, {"band"}, "1", "thrust cut-off specific energy E_th, in units of mu/r_b");
     f_.write_scalar_string("run_config", spec.resolved.dump(), "the resolved catalogue run file (JSON)");
@@ -120,8 +120,6 @@ class LayoutWriter {
     horizon_dims.push_back("horizon");
     const std::size_t chunk_bands = std::min(kBlockBands, spec.n_band());
     for (const Var& v : kPointVars) add(v, v.along_horizons && nh > 0, point_dims, horizon_dims, chunk_bands);
-    if (nh > 0)
-      f_.set_attribute("thrust_time", "long_name", "total thrusting time over the whole run, in units of t_b = sqrt(r_b^3/mu)");
     if (layout_.mission)
       for (const Var& v : kMissionVars) add(v, false, point_dims, horizon_dims, chunk_bands);
     f_.set_attribute("/", "Conventions", "CF-1.8");
@@ -192,8 +190,9 @@ class LayoutWriter {
       if (!written_[k]) throw std::logic_error("CatalogueWriter: block " + std::to_string(k) + " never written");
     // The fifth flag only where it can occur, so a catalogue without it keeps the four names.
     if (layout_.horizons > 0 || layout_.mission || exhausted_) {
-      f_.set_attribute("status", "flag_values",
-                       std::vector<std::int32_t>{kOk, kIllConditioned, kBudgetExhausted, kDecayed, kPropellantExhausted});
+      f_.set_attribute(
+          "status", "flag_values",
+          std::vector<std::int32_t>{kOk, kIllConditioned, kBudgetExhausted, kDecayed, kPropellantExhausted});
       f_.set_attribute("status", "flag_meanings", kMissionStatusNames);
     } else {
       f_.set_attribute("status", "flag_values",
@@ -208,8 +207,12 @@ class LayoutWriter {
            const std::vector<std::string>& horizon_dims, std::size_t chunk_bands) {
     std::vector<std::size_t> chunk = {1, 1, 1, chunk_bands};
     if (along) chunk.push_back(layout_.horizons);
+    // With horizons thrust_time is the one per-point value that is the whole run's.
+    const std::string long_name = layout_.horizons > 0 && !std::strcmp(v.name, "thrust_time")
+                                      ? "total thrusting time over the whole run, in units of t_b = sqrt(r_b^3/mu)"
+                                      : v.long_name;
     f_.create_chunked(v.name, v.integer ? H5T_STD_I32LE : H5T_IEEE_F64LE, along ? horizon_dims : point_dims, chunk,
-                      v.units, v.long_name, v.missing_possible ? &kNaN : nullptr);
+                      v.units, long_name, v.missing_possible ? &kNaN : nullptr);
     f_.set_attribute(v.name, "coordinates", kCoordinates);
   }
 
@@ -327,9 +330,10 @@ Catalogue Catalogue::open(const std::string& path, double horizon_orbits) {
     Catalogue c;
     c.path = path;
     if (f.has_attribute("/", "config_json") || f.has("config"))
-      fail("has the layout of orbmaint 0.x before the td/bbar/pbar/band dimensions (dimensions config, band): "
-           "rebuild it with `orbmaint catalogue --config RUN_FILE --out FILE` (its run file is its config_json "
-           "attribute)");
+      fail(
+          "has the layout of orbmaint 0.x before the td/bbar/pbar/band dimensions (dimensions config, band): "
+          "rebuild it with `orbmaint catalogue --config RUN_FILE --out FILE` (its run file is its config_json "
+          "attribute)");
     if (!f.has("run_config")) fail("has no run_config dataset (not an orbmaint catalogue?)");
     std::string text;
     try {
@@ -348,8 +352,12 @@ Catalogue Catalogue::open(const std::string& path, double horizon_orbits) {
     const struct {
       const char* name;
       std::vector<double> want;
-    } coords[] = {{"td", grid_axis(s, 't')}, {"bbar", grid_axis(s, 'b')}, {"pbar", grid_axis(s, 'p')},
-                  {"band", s.band_km},       {"dr", s.dr},                {"eth", s.eth}};
+    } coords[] = {{"td", grid_axis(s, 't')},
+                  {"bbar", grid_axis(s, 'b')},
+                  {"pbar", grid_axis(s, 'p')},
+                  {"band", s.band_km},
+                  {"dr", s.dr},
+                  {"eth", s.eth}};
     for (const auto& co : coords)
       if (read_coordinate(f, co.name, co.want.size(), fail) != co.want)
         fail(std::string(co.name) + " does not match its run_config (a damaged file?)");
@@ -461,6 +469,20 @@ void Catalogue::read_all() {
   std::vector<std::size_t> all(spec.n_config());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
   read(all);
+}
+
+Catalogue Catalogue::from_points(CatalogueSpec spec, std::vector<PointRecord> points) {
+  Catalogue c;
+  c.spec = std::move(spec);
+  if (points.size() != c.spec.n_config() * c.spec.n_band())
+    throw std::logic_error("Catalogue::from_points: not one point per configuration and band");
+  c.points = std::move(points);
+  c.slot_.resize(c.spec.n_config());
+  for (std::size_t i = 0; i < c.slot_.size(); ++i) {
+    c.slot_[i] = i;
+    c.configs.push_back(i);
+  }
+  return c;
 }
 
 Catalogue Catalogue::load(const std::string& path, double horizon_orbits) {

@@ -79,8 +79,8 @@ void LookupTable::update() {
   for (std::size_t config : c_.configs) {
     if (rows_.count(config)) continue;
     const Row& r = rows_.emplace(config, row_of(config)).first->second;
-    interpolants_.emplace(config,
-                          Interpolants{Pchip(dr_sorted_, r.actband), Pchip(dr_sorted_, r.fuel), Pchip(dr_sorted_, r.fkt)});
+    interpolants_.emplace(
+        config, Interpolants{Pchip(dr_sorted_, r.actband), Pchip(dr_sorted_, r.fuel), Pchip(dr_sorted_, r.fkt)});
   }
 }
 

@@ -124,8 +124,7 @@ Catalogue load_lookup_catalogue(const std::string& path, double horizon_orbits, 
   return cat;
 }
 
-std::vector<std::size_t> lookup_configurations(const CatalogueSpec& spec, const LookupRequest& q,
-                                               LookupSpacecraft sc) {
+std::vector<std::size_t> lookup_configurations(const CatalogueSpec& spec, const LookupRequest& q, LookupSpacecraft sc) {
   const std::size_t config = grid_configuration(spec, q, sc);
   if (config < spec.n_config()) return {config};
   if (q.settled || q.mission_orbits != 0.0) return {};

@@ -166,6 +166,9 @@ struct Catalogue {
   static Catalogue open(const std::string& path, double horizon_orbits = 0.0);
   // open() and read() of every configuration.
   static Catalogue load(const std::string& path, double horizon_orbits = 0.0);
+  // A catalogue held in memory only (no file; tests, computed points): every configuration's
+  // points, indexed config * n_band + band.
+  static Catalogue from_points(CatalogueSpec spec, std::vector<PointRecord> points);
   // Reads the values of these configurations (those not read yet), checking each as it is read:
   // status values that exist and finite values at every ok point.
   void read(const std::vector<std::size_t>& config_indices);
