@@ -44,27 +44,47 @@ check(p.returncode == 0, f"catalogue exit {p.returncode}: {p.stderr}")
 check(os.path.exists(out1) and not os.path.exists(out1 + ".checkpoint") and not os.path.exists(out1 + ".tmp"),
       "only the final file remains")
 ds = xr.open_dataset(out1, engine="h5netcdf")
-check(dict(ds.sizes) == {"config": 8, "band": 9}, f"dims {dict(ds.sizes)}")
-for name in ["td", "bbar", "pbar", "label"]:
-    check(name in ds.coords and ds[name].dims == ("config",), f"coordinate {name} along config")
-for name in ["band_km", "dr", "eth"]:
+check(dict(ds.sizes) == {"td": 2, "bbar": 2, "pbar": 2, "band": 9}, f"dims {dict(ds.sizes)}")
+for name in ["td", "bbar", "pbar", "band"]:
+    check(name in ds.coords and ds[name].dims == (name,) and name in ds.indexes, f"dimension coordinate {name}")
+check("label" in ds.coords and ds.label.dims == ("td", "bbar", "pbar"), "coordinate label along td, bbar, pbar")
+for name in ["dr", "eth"]:
     check(name in ds.coords and ds[name].dims == ("band",), f"coordinate {name} along band")
 for name in ["actband", "r_min", "r_max", "fuel", "fkt_fuel", "burns", "slides", "thrust_time", "err_est", "status"]:
-    check(name in ds.data_vars and ds[name].dims == ("config", "band"), f"variable {name} (config, band)")
+    check(name in ds.data_vars and ds[name].dims == ("td", "bbar", "pbar", "band"), f"variable {name} on the grid")
     check("units" in ds[name].attrs and "long_name" in ds[name].attrs, f"{name} has units and long_name")
-for name in ["alpha_deg", "beta_bar", "orbits", "r_b_km", "law", "integrator", "tolerance", "orbmaint_version",
-             "config_json"]:
+    check(ds[name].encoding.get("chunksizes") == (1, 1, 1, 9) and ds[name].encoding.get("zlib")
+          and ds[name].encoding.get("shuffle"), f"{name}: one configuration per chunk, shuffled and deflated")
+for name in ["burns", "slides", "status"]:
+    check(ds[name].dtype == np.int32, f"{name} stored as int32")
+check(np.isnan(ds.err_est.encoding.get("_FillValue", 0.0)), "err_est: _FillValue NaN")
+check(ds.band.attrs["units"] == "km" and ds.r_min.attrs["units"] == "1" and "in units of r_b" in ds.r_min.long_name,
+      "units: km for the band, 1 with the scale in long_name for nondimensional values")
+for name in ["Conventions", "title", "history", "source", "alpha_deg", "beta_bar", "orbits", "r_b_km", "law",
+             "integrator", "tolerance", "orbmaint_version"]:
     check(name in ds.attrs, f"root attribute {name}")
-check(list(ds.label.values[:3]) == ["111", "112", "121"], f"labels {list(ds.label.values[:3])}")
+check(ds.attrs["Conventions"].startswith("CF-"), "CF conventions")
+check([x.decode() for x in ds.label.values.reshape(-1)[:3]] == ["111", "112", "121"],
+      f"labels {ds.label.values.reshape(-1)[:3]}")
 # Table 1 conversions: B 150 kg/m^2 -> 2.403901513e4, Isp 1000 s -> 0.7902309754.
 check(abs(float(ds.bbar.values[0]) - 2.403901513e4) < 1e-9 and abs(float(ds.pbar.values[1]) - 0.7902309754) < 1e-15,
       "Table 1 conversions")
-check(np.allclose(ds.dr.values, ds.band_km.values / 2 / 6638.137, rtol=1e-15), "dr = (b/2)/r_b")
+check(np.allclose(ds.dr.values, ds.band.values / 2 / 6638.137, rtol=1e-15), "dr = (b/2)/r_b")
 check(np.allclose(ds.actband.values, ds.r_max.values - ds.r_min.values, rtol=0, atol=1e-15), "actband = r_max - r_min")
-check(bool((ds.status.values[:, -1] == 1).all()), "dr = 0 is flagged ill_conditioned")
+check(bool((ds.status.values[..., -1] == 1).all()), "dr = 0 is flagged ill_conditioned")
 check(ds.status.attrs.get("flag_meanings") == "ok ill_conditioned budget_exhausted decayed", "status flag_meanings")
-json.loads(ds.attrs["config_json"])
+check(json.loads(ds.run_config.values.item())["orbits"] == 20.0, "run_config holds the resolved run file")
+# Selection and interpolation by value, as xarray users expect.
+one = ds.actband.sel(td=75, bbar=ds.bbar.values[0], pbar=ds.pbar.values[1])
+check(one.dims == ("band",) and one.label.values.item() == b"112", f"sel(td, bbar, pbar) gives configuration 112")
+check(ds.actband.sel(td=75).dims == ("bbar", "pbar", "band"), "actband.sel(td=75)")
+mid = ds.interp(td=87.5).actband
+check(mid.dims == ("bbar", "pbar", "band") and np.allclose(
+    mid.values[..., :-1], 0.5 * (ds.actband.values[0, ..., :-1] + ds.actband.values[1, ..., :-1])),
+      "interp(td=87.5) is halfway between the two T/D planes")
 ds.close()
+with h5py.File(out1) as f:
+    check(f["run_config"].shape == () and "config_json" not in f.attrs, "run_config: a scalar string dataset")
 
 # --- thread count does not change a bit ----------------------------------------------------------
 out2 = os.path.join(tmp, "two.h5")
@@ -146,7 +166,7 @@ for s in sols:
     check(abs(s["verified_rel_error"]) < 2e-3, f"verified band within interpolation error: {s['verified_rel_error']}")
 # Every solution lies in an interval where the catalogue's own values straddle the request.
 with h5py.File(c234) as f:
-    a, dr = f["actband"][0, :], f["dr"][()]
+    a, dr = f["actband"][0, 0, 0, :], f["dr"][()]
 order = np.argsort(dr)
 a, dr = a[order], dr[order]
 straddles = sum(1 for k in range(len(a) - 2) if (a[k] - 0.0086) * (a[k + 1] - 0.0086) <= 0)  # last point: dr = 0

@@ -43,8 +43,9 @@ def lookup(*args):
 out = os.path.join(tmp, "mission.h5")
 p = run("catalogue", "--config", MISSION, "--out", out, "--threads", "2", "--quiet")
 check(p.returncode == 0, f"mission catalogue exit {p.returncode}: {p.stderr}")
-ds = xr.open_dataset(out, engine="h5netcdf")
-labels = [str(x) for x in ds["label"].values]
+# Configurations in label order: the grid dimensions stacked as the labels run.
+ds = xr.open_dataset(out, engine="h5netcdf").stack(config=("td", "bbar", "pbar")).transpose("config", ...)
+labels = [x.decode() for x in ds["label"].values]
 rb = cfg["rb_km"]
 
 

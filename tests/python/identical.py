@@ -54,6 +54,8 @@ def equal(a, b):
         if a.dtype != b.dtype or a.shape != b.shape:
             return False
         return a.tolist() == b.tolist() if a.dtype.kind == "O" else a.tobytes() == b.tobytes()
+    if isinstance(a, (float, np.floating)):  # bit for bit, so a NaN _FillValue equals itself
+        return type(a) is type(b) and np.float64(a).tobytes() == np.float64(b).tobytes()
     return type(a) is type(b) and a == b
 
 

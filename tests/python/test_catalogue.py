@@ -46,16 +46,17 @@ def test_thesis_catalogue_identical_to_cli(thesis_catalogue, tmp_path):
 def test_open_catalogue(small_catalogue):
     ds = orbmaint.open_catalogue(small_catalogue)
     assert isinstance(ds, xr.Dataset)
-    assert dict(ds.sizes) == {"config": 8, "band": 9}
-    for name in ["td", "bbar", "pbar", "label"]:
-        assert ds[name].dims == ("config",)
-    for name in ["band_km", "dr", "eth"]:
+    assert dict(ds.sizes) == {"td": 2, "bbar": 2, "pbar": 2, "band": 9}
+    for name in ["td", "bbar", "pbar", "band"]:
+        assert ds[name].dims == (name,)
+    assert ds["label"].dims == ("td", "bbar", "pbar")
+    for name in ["dr", "eth"]:
         assert ds[name].dims == ("band",)
     with h5py.File(small_catalogue, "r") as f:
         for name in ["actband", "r_min", "r_max", "fuel", "fkt_fuel", "burns", "slides", "thrust_time", "err_est",
                      "status"]:
-            assert ds[name].dims == ("config", "band")
+            assert ds[name].dims == ("td", "bbar", "pbar", "band")
             assert ds[name].attrs["units"] == f[name].attrs["units"].decode() if isinstance(
                 f[name].attrs["units"], bytes) else f[name].attrs["units"]
             np.testing.assert_array_equal(ds[name].values, f[name][()])
-    assert json.loads(ds.attrs["config_json"])["orbits"] == 20.0
+    assert json.loads(ds["run_config"].item())["orbits"] == 20.0
