@@ -7,7 +7,7 @@ shipped run files (every value replaced by one of the wrong type, required keys 
 that overflow a double, values outside their range, unknown and duplicate keys, trailing text,
 truncations, non-object files), malformed flags, and malformed catalogue HDF5 files (missing or
 mistyped datasets, wrong shapes, non-finite values at ok points, bad status values, damaged
-config_json, truncated or zeroed files). Every mutation is invalid by construction (no generated
+run_config, the old layout, truncated or zeroed files). Every mutation is invalid by construction (no generated
 input is a valid run that would start a computation).
 
 For each one it checks: exit status 2, one to three lines on stderr, nothing on stdout, no file
@@ -417,11 +417,13 @@ def bad_lookups():
             shutil.copy(good, path)
             with h5py.File(path, "r+") as h:
                 change(h)
-        refused(["lookup", "--catalogue", path, "--label", "111", "--band", "0.004"], f"catalogue: {what}")
+        # A raw damage can be anywhere: ask off the grid, between 111 and 211, which reads both.
+        ask = ["--td", "87.5", "--bbar", "24039.01513", "--pbar", "0.7902309754"] if raw is not None else ["--label", "111"]
+        refused(["lookup", "--catalogue", path, *ask, "--band", "0.004"], f"catalogue: {what}")
 
     fields = ["actband", "r_min", "r_max", "fuel", "fkt_fuel", "burns", "slides", "thrust_time", "err_est", "status"]
-    coords = ["td", "bbar", "pbar", "band_km", "dr", "eth"]
-    for name in fields + coords:
+    coords = ["td", "bbar", "pbar", "band", "dr", "eth"]
+    for name in fields + coords + ["run_config"]:
         damaged(f"no {name}", lambda h, n=name: h.__delitem__(n))
 
         def as_strings(h, n=name):
@@ -435,8 +437,9 @@ def bad_lookups():
             data = h[n][()]
             del h[n]
             h[n] = np.concatenate([data.ravel(), data.ravel()[:1]])
-        damaged(f"{name} of the wrong shape", wrong_shape)
-        if name in fields and h5py.File(good)[name].ndim == 2:
+        if name != "run_config":
+            damaged(f"{name} of the wrong shape", wrong_shape)
+        if name in fields and h5py.File(good)[name].ndim == 4:
             def transposed(h, n=name):
                 data = h[n][()]
                 del h[n]
@@ -449,14 +452,15 @@ def bad_lookups():
     for i, name in enumerate(["actband", "r_min", "r_max", "fuel", "fkt_fuel", "burns", "slides", "thrust_time"]):
         for bad_value in [[np.nan, np.inf, -np.inf][i % 3]]:
             def non_finite(h, n=name, x=bad_value):
-                d = h[n][()]
-                d[0, 1] = x
-                h[n][...] = d
+                d = h[n][()].astype(float)
+                d[0, 0, 0, 1] = x
+                del h[n]
+                h[n] = d
             damaged(f"{name} = {bad_value} at an ok point", non_finite)
     for s in [4, -1, 49, 2**31 - 1]:
         def bad_status(h, s=s):
             d = h["status"][()]
-            d[1, 2] = s
+            d[0, 0, 0, 2] = s
             h["status"][...] = d
         damaged(f"status {s}", bad_status)
 
@@ -465,26 +469,50 @@ def bad_lookups():
         del h["status"]
         h["status"] = d
     damaged("status stored as floats", float_status)
+    damaged("status without flag_meanings", lambda h: h["status"].attrs.__delitem__("flag_meanings"))
+    damaged("status flag_meanings cut short", lambda h: h["status"].attrs.__setitem__("flag_meanings", "ok"))
+    for name in ["burns", "slides"]:
+        def float_count(h, n=name):
+            d = h[n][()].astype(float)
+            del h[n]
+            h[n] = d
+        damaged(f"{name} stored as floats", float_count)
     for name in coords:
         def zeroed(h, n=name):
             h[n][...] = np.zeros(h[n].shape)
         damaged(f"{name} zeroed", zeroed)
-    cfg = json.loads(h5py.File(good).attrs["config_json"])
+    # A lookup reads only the configuration it answers: damage in another one (211) does not stop
+    # it, and a lookup of that one is refused.
+    other = os.path.join(inputs, "damaged-211.h5")
+    shutil.copy(good, other)
+    with h5py.File(other, "r+") as h:
+        d = h["status"][()]
+        d[1, 0, 0, 2] = 49
+        h["status"][...] = d
+    p = subprocess.run([BIN, "lookup", "--catalogue", other, "--label", "111", "--band", "0.004"], capture_output=True,
+                       text=True)
+    check(p.returncode == 0, f"a lookup of 111 does not read the damaged 211: {p.stderr}")
+    refused(["lookup", "--catalogue", other, "--label", "211", "--band", "0.004"], "catalogue: status 49 in 211")
+    cfg = json.loads(h5py.File(good)["run_config"][()])
     config_variants = {
-        "missing": None, "number": 5, "not JSON": "{grid", "trailing text": json.dumps(cfg) + "x",
+        "number": 5, "not JSON": "{grid", "trailing text": json.dumps(cfg) + "x",
         "duplicate key": '{"orbits": 5, ' + json.dumps(cfg)[1:], "array": "[1]", "empty": "",
         "overflow": json.dumps(cfg).replace('"orbits": 5.0', '"orbits": 1e400'),
         "wrong schema": json.dumps({"td": 75}), "other grid": json.dumps({**cfg, "grid": {**cfg["grid"], "td": [75]}}),
         "other bands": json.dumps({**cfg, "bands": {"band_km": [40, 30]}}),
         "bad value": json.dumps({**cfg, "orbits": -5}),
+        "a list of strings": [json.dumps(cfg)] * 2,
     }
     for what, value in config_variants.items():
         def set_config(h, v=value):
-            if v is None:
-                del h.attrs["config_json"]
-            else:
-                h.attrs["config_json"] = v
-        damaged(f"config_json {what}", set_config)
+            del h["run_config"]
+            h["run_config"] = v
+        damaged(f"run_config {what}", set_config)
+
+    def old_layout(h):  # as orbmaint wrote catalogues before the grid dimensions
+        h.attrs["config_json"] = json.dumps(cfg)
+        del h["run_config"]
+    damaged("the old layout (config_json, dimensions config and band)", old_layout)
     raw = open(good, "rb").read()
     damaged("empty file", raw=b"")
     damaged("a text file", raw=b"not an HDF5 file\n")

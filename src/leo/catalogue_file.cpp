@@ -385,11 +385,11 @@ Catalogue Catalogue::open(const std::string& path, double horizon_orbits) {
     if (c.mission_values)
       for (const Var& v : kMissionVars) check_numeric(f, v.name, point_shape, false, fail);
     // propellant_exhausted only in a file that says it can hold it (the writer lists it in the flags then).
-    try {
+    if (f.has_attribute("status", "flag_meanings"))
       c.status_names_ = f.read_string_attribute("status", "flag_meanings");
-    } catch (const std::runtime_error&) {
-    }
-    if (c.status_names_ != kMissionStatusNames) c.status_names_ = kPointStatusNames;
+    if (c.status_names_ != kMissionStatusNames && c.status_names_ != kPointStatusNames)
+      fail(std::string("status must have flag_meanings '") + kPointStatusNames + "' or '" + kMissionStatusNames +
+           "' (a damaged file?)");
     c.max_status_ = c.status_names_ == kMissionStatusNames ? kPropellantExhausted : kDecayed;
     // From here on the spec is the run over [0, horizon], so a setting simulated with it (lookup
     // --verify and --refine, off-grid lookups) answers for the horizon the points hold.
