@@ -150,10 +150,15 @@ def catalogue(config, out, threads=None, resume=False, force=False, progress=Tru
 def open_catalogue(path):
     """A catalogue file as an ``xarray.Dataset`` (engine h5netcdf), read into memory.
 
-    Dimensions config and band; coordinates td, bbar, pbar, label (config) and band_km (km),
-    dr (r_b), eth (mu/r_b) (band); variables actband, r_min, r_max (r_b), fuel, fkt_fuel (m_b),
-    burns, slides, thrust_time (t_b), err_est (relative), status (0 ok, 1 ill_conditioned,
-    2 budget_exhausted, 3 decayed); every variable has units and long_name attributes.
+    Dimensions td, bbar, pbar, band (and horizon in a mission catalogue), each with its values as
+    its coordinate (band: the ordered band in km), so ``ds.actband.sel(td=75)`` and ``ds.interp``
+    work directly; label (bytes, on td, bbar, pbar), dr (r_b) and eth (mu/r_b) (on band) are
+    auxiliary coordinates; variables actband, r_min, r_max (r_b), fuel, fkt_fuel (m_b), burns,
+    slides (int32), thrust_time (t_b), err_est (relative; NaN when not estimated), status (int32:
+    0 ok, 1 ill_conditioned, 2 budget_exhausted, 3 decayed, 4 propellant_exhausted), on
+    (td, bbar, pbar, band[, horizon]); run_config, the resolved run file (JSON text). Every variable
+    has units and long_name attributes (README "The catalogue file"). For a large file, open it
+    with ``xarray.open_dataset(path, engine="h5netcdf")`` instead: that reads lazily, chunk by chunk.
     """
     import xarray as xr
 
@@ -162,10 +167,12 @@ def open_catalogue(path):
 
 
 class Lookup:
-    """A catalogue held in memory to answer ``orbmaint lookup`` queries.
+    """A catalogue opened to answer ``orbmaint lookup`` queries.
 
-    ``Lookup(path)`` reads the HDF5 file once (as ``orbmaint::leo::Catalogue::load``) and builds
-    the interpolants (``LookupTable``); each query then costs microseconds.
+    ``Lookup(path)`` reads the run file and coordinates (``orbmaint::leo::Catalogue::open``); each
+    query reads the values of the configurations it uses the first time one needs them (one on the
+    grid, up to 8 around an off-grid spacecraft) and builds their interpolants (``LookupTable``),
+    so a query costs microseconds once its configurations are in memory, on a file of any size.
     """
 
     def __init__(self, path, horizon=None, settled=False):

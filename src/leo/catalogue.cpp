@@ -147,7 +147,7 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
   r["max_events"] = s.options.max_events;
   r["law"] = to_string(s.options.law);
   r["integrator"] = to_string(s.options.integrator);
-  // Mission keys only when given, so a catalogue without them keeps its config_json (and file) as before.
+  // Mission keys only when given, so a catalogue without them keeps its run_config (and file) as before.
   if (!s.options.horizons.empty()) r["horizons"] = s.options.horizons;
   if (j.contains("settle_window")) r["settle_window"] = s.options.settle_window;
   if (j.contains("until_settled")) r["until_settled"] = s.options.until_settled;
@@ -215,7 +215,7 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
         s.label.push_back(label_of(a, b, c, digits));
       }
   // Resolved to nondimensional lists (B and Isp converted with the factors above), so the stored
-  // config_json reads back to the very same doubles.
+  // run_config reads back to the very same doubles.
   r["grid"] = {{"td", td}, {"bbar", bb}, {"pbar", pb}};
 
   for (std::size_t i = 0; i < v.size(); ++i) {

@@ -331,9 +331,9 @@ Catalogue Catalogue::open(const std::string& path, double horizon_orbits) {
     c.path = path;
     if (f.has_attribute("/", "config_json") || f.has("config"))
       fail(
-          "has the layout of orbmaint 0.x before the td/bbar/pbar/band dimensions (dimensions config, band): "
-          "rebuild it with `orbmaint catalogue --config RUN_FILE --out FILE` (its run file is its config_json "
-          "attribute)");
+          "has the layout of an earlier orbmaint (dimensions config and band, a config_json attribute): "
+          "rebuild it with `orbmaint catalogue --config RUN_FILE --out FILE` (its config_json attribute is the "
+          "run file)");
     if (!f.has("run_config")) fail("has no run_config dataset (not an orbmaint catalogue?)");
     std::string text;
     try {

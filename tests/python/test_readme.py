@@ -35,3 +35,19 @@ def test_readme_example(thesis_catalogue, tmp_path):
     actband, ratio, status, _ = first.split()
     assert (float(actband), float(ratio), status) == (run["actband"], run["fuel_over_fkt"], run["status"])
     assert float(second) == look["solutions"][0]["dr"]
+
+
+def test_readme_xarray_example(thesis_catalogue, tmp_path):
+    with open(os.path.join(SOURCE_DIR, "README.md")) as f:
+        text = f.read()
+    section = text[text.index("### The catalogue file"):]
+    code, printed = re.findall(r"```(?:python)?\n(.*?)```", section, re.S)[:2]
+    assert len(code.strip().splitlines()) == 3
+    (tmp_path / "out").mkdir()
+    os.symlink(thesis_catalogue[0], tmp_path / "out" / "thesis-1994.h5")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=tmp_path, timeout=300)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout == printed
+    # The value printed is the lookup's own: configuration 234's ACTBAND at the 40 km ordered band.
+    look = orbmaint.Lookup(thesis_catalogue[0]).solve(band=float(printed.split()[0]), label="234")
+    assert any(abs(s["band_km"] - 40.0) < 1e-9 for s in look["solutions"])
