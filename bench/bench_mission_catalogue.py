@@ -18,10 +18,11 @@ import sys
 import tempfile
 import time
 
-import h5py
 import numpy as np
 
 BIN, SRC = sys.argv[1], sys.argv[2]
+sys.path.insert(0, os.path.join(SRC, "scripts"))
+from figlib import read_catalogue  # noqa: E402  (one row per configuration, in label order)
 skip_timing = "--skip-timing" in sys.argv
 sample = int(sys.argv[sys.argv.index("--sample") + 1]) if "--sample" in sys.argv else 50
 CONFIG = os.path.join(SRC, "configs", "thesis-1994-mission.json")
@@ -55,10 +56,10 @@ if not skip_timing:
 # Accuracy on a sample of points spread over the grid (every k-th point, config-major).
 if shipped is None:
     _, shipped = catalogue(base, "accuracy")
-f = h5py.File(shipped, "r")
-act, status = f["actband"][()], f["status"][()]
+f = read_catalogue(shipped, ["td", "bbar", "pbar", "dr", "eth", "horizon", "actband", "status"])
+act, status = f["actband"], f["status"]
 nc, nb, nh = act.shape
-horizons = list(f["horizon"][()])
+horizons = list(f["horizon"])
 idx = np.linspace(0, nc * nb - 1, sample).astype(int)
 worst = np.zeros(nh)
 worst_ok = np.zeros(nh)
@@ -81,7 +82,7 @@ for i in idx:
             worst_ok[h] = max(worst_ok[h], e)
             n_ok[h] += 1
         elif e > 1e-8:
-            worst_not_ok[h] += f" {f['label'][c].decode() if isinstance(f['label'][c], bytes) else f['label'][c]}/b{b}:s{status[c, b, h]}:{e:.0e}"
+            worst_not_ok[h] += f" {f['label'][c]}/b{b}:s{status[c, b, h]}:{e:.0e}"
 print()
 print(f"ACTBAND at tol 1e-12 (catalogue) vs tol 1e-15 (simulate), {len(idx)} points")
 print("| horizon | median rel err | max (all points) | points ok | max (status ok) |")
