@@ -326,8 +326,9 @@ Catalogue Catalogue::open(const std::string& path, double horizon_orbits) {
   if (!std::filesystem::is_regular_file(path, ec)) fail("is not a regular file");
   if (H5Fis_hdf5(path.c_str()) <= 0) fail("is not an HDF5 file");
   try {
-    const h5::File f = h5::File::open_read(path);
     Catalogue c;
+    c.file_ = std::make_shared<const h5::File>(h5::File::open_read(path));
+    const h5::File& f = *c.file_;
     c.path = path;
     if (f.has_attribute("/", "config_json") || f.has("config"))
       fail(
@@ -420,7 +421,8 @@ void Catalogue::read(const std::vector<std::size_t>& config_indices) {
   if (todo.empty()) return;
   const std::size_t nb = spec.n_band(), nh = horizons.size();
   try {
-    const h5::File f = h5::File::open_read(path);
+    if (!file_) file_ = std::make_shared<const h5::File>(h5::File::open_read(path));
+    const h5::File& f = *file_;
     std::vector<double> row(nb * std::max<std::size_t>(nh, 1));
     for (std::size_t config : todo) {
       const std::vector<std::size_t> at = {axis_index(spec, config, 0), axis_index(spec, config, 1),

@@ -11,12 +11,17 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "orbmaint/leo/problem.hpp"
+
+namespace orbmaint::h5 {
+class File;
+}
 
 namespace orbmaint::leo {
 
@@ -186,7 +191,9 @@ struct Catalogue {
   static constexpr std::size_t kNotRead = static_cast<std::size_t>(-1);
   std::size_t slot(std::size_t config) const;
   std::vector<std::size_t> slot_;  // configuration -> its index in `configs`, or kNotRead
-  int max_status_ = kDecayed;      // the highest status the file says it can hold
+  // The file as open() opened it, kept for read() (shared by copies; none for from_points).
+  std::shared_ptr<const h5::File> file_;
+  int max_status_ = kDecayed;  // the highest status the file says it can hold
   std::string status_names_;
 };
 
