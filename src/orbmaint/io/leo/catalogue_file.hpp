@@ -1,9 +1,17 @@
 // orbmaint/io/leo/catalogue_file.hpp: the catalogue's HDF5 file, written block by block.
 //
+// The layout (README "The catalogue file"): dimensions td, bbar, pbar, band (and horizon) whose
+// scales hold their values (band: the ordered band in km); label on (td, bbar, pbar) and dr, eth
+// on band as auxiliary coordinates; every per-point variable on (td, bbar, pbar, band[, horizon]);
+// the resolved run file as the scalar string dataset run_config; CF global attributes.
+//
 // Points are computed, made durable (checkpoint) and written in blocks: one configuration and a
-// run of up to kBlockBands consecutive bands. A block is one chunk of every per-point dataset, so
-// each chunk is compressed and written once, in whatever order blocks finish (threads, MPI ranks,
-// a resumed checkpoint), and memory holds a few blocks, never the grid.
+// run of up to kBlockBands consecutive bands. A block is one chunk of every per-point dataset
+// (shuffled and deflated), so each chunk is compressed and written once, with one hyperslab per
+// dataset, in whatever order blocks finish (threads, MPI ranks, a resumed checkpoint), and memory
+// holds a block, never the grid. The values do not depend on the order; the bytes depend only on
+// it (no object carries a time). Catalogue::open/read (catalogue.hpp) read the file back, one
+// configuration's chunks at a time.
 #pragma once
 
 #include <cstddef>
