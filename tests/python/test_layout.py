@@ -1,14 +1,16 @@
 """The catalogue file as xarray users open it: selection by value on every catalogue the suite
 builds, and a catalogue of 20 001 bands (more than a compact HDF5 attribute could hold of its run
-file) written, opened, selected and looked up from."""
+file) written, opened, selected and looked up from; a lookup reads only the configurations it uses."""
 import json
+import shutil
 
+import h5py
 import numpy as np
 import pytest
 import xarray as xr
 
 import orbmaint
-from conftest import cli_json
+from conftest import cli, cli_json
 
 
 @pytest.mark.parametrize("which", ["small_catalogue", "thesis_catalogue", "mission_catalogue"])
@@ -52,3 +54,19 @@ def test_20001_bands(tmp_path):
     py = orbmaint.Lookup(out).solve(band=band, label="111")
     assert [s["dr"] for s in py["solutions"]] == [s["dr"] for s in look["solutions"]]
     assert all(np.isclose(s["actband"], band, rtol=1e-12) for s in look["solutions"])
+
+
+def test_lookup_reads_only_the_configurations_it_uses(small_catalogue, tmp_path):
+    path = tmp_path / "damaged.h5"
+    shutil.copy(small_catalogue, path)
+    with h5py.File(path, "r+") as f:  # configuration 222 (the last) gets a status that does not exist
+        d = f["status"][()]
+        d[1, 1, 1, 0] = 49
+        f["status"][...] = d
+    table = orbmaint.Lookup(path)
+    assert table.solve(band=0.004, label="111")["method"] == "catalogue"  # 222 is not read
+    with pytest.raises(ValueError, match="status at configuration 222, band 0 is not 0..3"):
+        table.solve(band=0.004, label="222")
+    # The same refusal from the command line, which reads the same configuration.
+    rc, out, err = cli("lookup", "--catalogue", path, "--label", "222", "--band", "0.004")
+    assert rc == 2 and "status at configuration 222, band 0 is not 0..3" in err
