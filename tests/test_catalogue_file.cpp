@@ -109,6 +109,7 @@ TEST_CASE("the streamed writer gives the same values for any block order, and th
   write_file(backward, s, r, true);
   { std::ofstream(memory, std::ios::binary) << encode_catalogue(s, r); }
   CHECK(bytes_of(forward) == bytes_of(again));  // no object times: the same run, the same bytes
+  CHECK(bytes_of(forward) == bytes_of(memory));  // on disk as in memory, blocks in order
   for (double h : {5.0, 10.0}) {
     const std::vector<std::string> want = read_back(memory, h);
     CHECK(read_back(forward, h) == want);
