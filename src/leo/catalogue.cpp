@@ -147,7 +147,7 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
   r["max_events"] = s.options.max_events;
   r["law"] = to_string(s.options.law);
   r["integrator"] = to_string(s.options.integrator);
-  // Mission keys only when given, so a catalogue without them keeps its config_json (and file) as before.
+  // Mission keys only when given, so a catalogue without them keeps its run_config (and file) as before.
   if (!s.options.horizons.empty()) r["horizons"] = s.options.horizons;
   if (j.contains("settle_window")) r["settle_window"] = s.options.settle_window;
   if (j.contains("until_settled")) r["until_settled"] = s.options.until_settled;
@@ -215,7 +215,7 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
         s.label.push_back(label_of(a, b, c, digits));
       }
   // Resolved to nondimensional lists (B and Isp converted with the factors above), so the stored
-  // config_json reads back to the very same doubles.
+  // run_config reads back to the very same doubles.
   r["grid"] = {{"td", td}, {"bbar", bb}, {"pbar", pb}};
 
   for (std::size_t i = 0; i < v.size(); ++i) {
@@ -329,105 +329,6 @@ PointRecord compute_point(const CatalogueSpec& spec, std::size_t config, std::si
   return rec;
 }
 
-std::string encode_catalogue(const CatalogueSpec& spec, const std::vector<PointValues>& results) {
-  h5::File f = h5::File::create_in_memory();
-  const std::size_t nc = spec.n_config(), nb = spec.n_band(), n = nc * nb;
-  const RecordLayout layout = spec.layout();
-  const std::size_t nh = layout.horizons;
-  f.add_dimension("config", nc);
-  f.add_dimension("band", nb);
-  if (nh > 0)
-    f.add_dimension("horizon", spec.horizons(), "orbits", "end of the run's part [0, horizon] the values are over");
-  f.write("td", spec.td, {"config"}, "1", "thrust capability over initial drag T/D");
-  f.write("bbar", spec.bbar, {"config"}, "1", "ballistic coefficient B/(rho_b r_b)");
-  f.write("pbar", spec.pbar, {"config"}, "1", "mass-flow parameter V_b/(g0 Isp)");
-  f.write("label", spec.label, "config", "configuration label: T/D, B, Isp indices (Gardner Table 1)");
-  f.write("band_km", spec.band_km, {"band"}, "km", "ordered band");
-  f.write("dr", spec.dr, {"band"}, "r_b", "allowed orbital decay before thrusting, r_th = r0 - dr");
-  f.write("eth", spec.eth, {"band"}, "mu/r_b", "thrust cut-off specific energy E_th");
-  struct Var {
-    PointField field;
-    const char* units;
-    const char* long_name;
-  };
-  const Var vars[] = {
-      {kActband, "r_b", "actual band achieved, max r - min r"},
-      {kRmin, "r_b", "minimum radius"},
-      {kRmax, "r_b", "maximum radius"},
-      {kFuel, "m_b", "fuel burned"},
-      {kFktFuel, "m_b", "fuel of the forced Keplerian trajectory over the same time"},
-      {kBurns, "1", "thruster firings from coast (COAST -> BURN)"},
-      {kSlides, "1", "sliding arcs holding E = E_th"},
-      {kThrustTime, "t_b", "total thrusting time"},
-      {kErrEst, "1", "estimated relative ACTBAND error (difference from a 100x tighter run)"},
-  };
-  const std::string coords = "td bbar pbar label band_km dr eth";
-  // Without horizons: [config, band] from the whole run. With them: [config, band, horizon], each
-  // horizon from its own block, except thrust_time (the whole run's, [config, band]).
-  const auto value = [&](std::size_t i, std::size_t h, std::size_t field) {
-    return results[i][(nh > 0 ? layout.horizon_offset(h) : 0) + field];
-  };
-  const std::vector<std::string> point_dims = {"config", "band"};
-  const std::vector<std::string> dims = nh > 0 ? std::vector<std::string>{"config", "band", "horizon"} : point_dims;
-  const std::size_t per_point = nh > 0 ? nh : 1;
-  for (const Var& v : vars) {
-    const bool along_horizons = nh > 0 && v.field != kThrustTime;
-    std::vector<double> data;
-    data.reserve(n * per_point);
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t h = 0; h < (along_horizons ? nh : 1); ++h)
-        data.push_back(along_horizons ? value(i, h, v.field) : results[i][v.field]);
-    const std::string name = kPointFieldNames[v.field];
-    f.write(name, data, along_horizons ? dims : point_dims, v.units,
-            nh > 0 && v.field == kThrustTime ? "total thrusting time over the whole run" : v.long_name);
-    f.set_attribute(name, "coordinates", coords);
-  }
-  std::vector<std::int32_t> status;
-  status.reserve(n * per_point);
-  bool exhausted = false;
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t h = 0; h < per_point; ++h) {
-      status.push_back(static_cast<std::int32_t>(value(i, h, kStatus)));
-      exhausted = exhausted || status.back() == kPropellantExhausted;
-    }
-  f.write("status", status, dims, "1", "point status");
-  // The fifth flag only where it can occur, so a catalogue without it keeps its attributes as before.
-  if (nh > 0 || layout.mission || exhausted) {
-    f.set_attribute("status", "flag_values",
-                    std::vector<std::int32_t>{kOk, kIllConditioned, kBudgetExhausted, kDecayed, kPropellantExhausted});
-    f.set_attribute("status", "flag_meanings", kMissionStatusNames);
-  } else {
-    f.set_attribute("status", "flag_values",
-                    std::vector<std::int32_t>{kOk, kIllConditioned, kBudgetExhausted, kDecayed});
-    f.set_attribute("status", "flag_meanings", kPointStatusNames);
-  }
-  f.set_attribute("status", "coordinates", coords);
-  if (layout.mission) {
-    const char* const units[kMissionFields] = {"orbits", "r_b", "m_b", "orbits"};
-    const char* const long_names[kMissionFields] = {
-        "last orbit at which the band envelope grew (NaN without settle detection)",
-        "ACTBAND once settled (NaN where not settled)", "fuel per orbit over the settled part (NaN where not settled)",
-        "orbit at which the propellant ran out (NaN where it did not)"};
-    for (std::size_t k = 0; k < kMissionFields; ++k) {
-      std::vector<double> data(n);
-      for (std::size_t i = 0; i < n; ++i) data[i] = results[i][layout.mission_offset() + k];
-      f.write(kMissionFieldNames[k], data, point_dims, units[k], long_names[k]);
-      f.set_attribute(kMissionFieldNames[k], "coordinates", coords);
-    }
-  }
-  f.set_attribute("/", "alpha_deg", spec.base.sc.alpha_deg);
-  f.set_attribute("/", "beta_bar", spec.base.sc.beta_bar);
-  f.set_attribute("/", "orbits", spec.base.orbits);
-  f.set_attribute("/", "r_b_km", spec.rb_km);
-  f.set_attribute("/", "law", to_string(spec.options.law));
-  f.set_attribute("/", "integrator", to_string(spec.options.integrator));
-  f.set_attribute("/", "tolerance",
-                  uses_tolerance(spec.options.integrator) ? spec.options.tol : 1.0 / spec.options.steps_per_orbit);
-  f.set_attribute("/", "orbmaint_version", kVersion);
-  f.set_attribute("/", "config_json", spec.resolved.dump());
-  return f.image();
-}
-
 bool plausible_point(const PointRecord& q) {
   const auto whole = [](double v) { return std::isfinite(v) && v >= 0.0 && v == std::floor(v) && v < 2e9; };
   if (!whole(q[kStatus]) || q[kStatus] > static_cast<double>(kPropellantExhausted) || !whole(q[kBurns]) ||
@@ -512,153 +413,6 @@ std::vector<PointRecord> build_catalogue(const CatalogueSpec& spec, const BuildO
   for (std::size_t i = 0; i < n; ++i)
     std::copy(results[i].begin(), results[i].begin() + kPointFields, points[i].begin());
   return points;
-}
-
-namespace {
-
-// A root attribute holding text, fixed-length or variable-length (as h5py writes them).
-std::string read_text_attribute(hid_t file, const char* name, const std::function<void(const std::string&)>& fail) {
-  if (H5Aexists(file, name) <= 0) fail(std::string("has no ") + name + " attribute");
-  h5::Handle attr(H5Aopen(file, name, H5P_DEFAULT), H5Aclose, std::string("opening attribute ") + name);
-  h5::Handle type(H5Aget_type(attr.get()), H5Tclose, "attribute type");
-  h5::Handle space(H5Aget_space(attr.get()), H5Sclose, "attribute space");
-  if (H5Tget_class(type.get()) != H5T_STRING || H5Sget_simple_extent_npoints(space.get()) != 1)
-    fail(std::string(name) + " must be one string");
-  if (H5Tis_variable_str(type.get()) > 0) {
-    h5::Handle mem(H5Tcopy(H5T_C_S1), H5Tclose, "string type");
-    H5Tset_size(mem.get(), H5T_VARIABLE);
-    H5Tset_cset(mem.get(), H5Tget_cset(type.get()));
-    char* text = nullptr;
-    if (H5Aread(attr.get(), mem.get(), &text) < 0 || text == nullptr) fail(std::string("cannot read ") + name);
-    std::string out(text);
-    H5free_memory(text);
-    return out;
-  }
-  std::string out(H5Tget_size(type.get()), '\0');
-  if (H5Aread(attr.get(), type.get(), out.data()) < 0) fail(std::string("cannot read ") + name);
-  const auto nul = out.find('\0');
-  if (nul != std::string::npos) out.resize(nul);
-  return out;
-}
-
-// A numeric dataset of the given shape, read as doubles.
-std::vector<double> read_numeric(const h5::File& f, const std::string& name, const std::vector<std::size_t>& shape,
-                                 bool integer, const std::function<void(const std::string&)>& fail) {
-  if (H5Lexists(f.id(), name.c_str(), H5P_DEFAULT) <= 0) fail("has no dataset " + name);
-  {
-    h5::Handle ds(H5Dopen2(f.id(), name.c_str(), H5P_DEFAULT), H5Dclose, "opening dataset " + name);
-    h5::Handle type(H5Dget_type(ds.get()), H5Tclose, "type of " + name);
-    const H5T_class_t cls = H5Tget_class(type.get());
-    if (integer ? cls != H5T_INTEGER : (cls != H5T_FLOAT && cls != H5T_INTEGER))
-      fail(name + " must be " + (integer ? "an integer" : "a numeric") + " dataset");
-  }
-  if (f.shape(name) != shape) {
-    std::string want;
-    for (std::size_t d : shape) want += (want.empty() ? "" : " x ") + std::to_string(d);
-    fail(name + " must have shape " + want + " (the grid of config_json)");
-  }
-  if (!integer) return f.read_doubles(name);
-  std::vector<double> out;
-  for (std::int32_t v : f.read_ints(name)) out.push_back(v);
-  return out;
-}
-
-}  // namespace
-
-// Everything lookup relies on is checked here, so a damaged or foreign file is refused with one
-// line (exit 2) instead of failing inside the library or answering from bad numbers: the run file
-// it was built from, every dataset's type and shape, coordinates equal to what that run file gives,
-// status values that exist, and finite values at every ok point.
-Catalogue Catalogue::load(const std::string& path, double horizon_orbits) {
-  const auto fail = [&](const std::string& what) -> void { throw InvalidInput("catalogue", "'" + path + "' " + what); };
-  if (::access(path.c_str(), R_OK) != 0) throw InvalidInput("catalogue", "cannot read '" + path + "'");
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) fail("is not a regular file");
-  if (H5Fis_hdf5(path.c_str()) <= 0) fail("is not an HDF5 file");
-  try {
-    h5::File f = h5::File::open_read(path);
-    Catalogue c;
-    const std::string text = read_text_attribute(f.id(), "config_json", fail);
-    try {
-      c.spec = read_catalogue_spec(io::parse_json_object(text, "config_json", "the attribute"), "config_json");
-    } catch (const InvalidInput& e) {
-      fail(std::string("is not an orbmaint catalogue: its config_json is not a catalogue run file (") + e.what() + ")");
-    }
-    const std::size_t nc = c.spec.n_config(), nb = c.spec.n_band(), n = nc * nb;
-    // Coordinates: exactly what config_json gives (the writer stores the very same doubles).
-    const struct {
-      const char* name;
-      const std::vector<double>* want;
-    } coords[] = {{"td", &c.spec.td},           {"bbar", &c.spec.bbar}, {"pbar", &c.spec.pbar},
-                  {"band_km", &c.spec.band_km}, {"dr", &c.spec.dr},     {"eth", &c.spec.eth}};
-    for (const auto& co : coords) {
-      const std::vector<double> got = read_numeric(f, co.name, {co.want->size()}, false, fail);
-      if (got != *co.want) fail(std::string(co.name) + " does not match its config_json (a damaged file?)");
-    }
-    // The horizon asked for: an index into the catalogue's horizons (a file without them has one, its orbits).
-    const std::vector<double>& hs = c.spec.horizons();
-    const std::size_t nh = hs.size();
-    if (horizon_orbits != 0.0) {
-      const std::vector<double> have = nh > 0 ? hs : std::vector<double>{c.spec.base.orbits};
-      const auto it = std::find(have.begin(), have.end(), horizon_orbits);
-      if (it == have.end()) {
-        std::string list;
-        for (double h : have) list += (list.empty() ? "" : ", ") + number_text(h);
-        throw InvalidInput("horizon", "must be one of the catalogue's horizons (" + list + " orbits)");
-      }
-      c.horizon = static_cast<std::size_t>(it - have.begin());
-    }
-    if (nh > 0 && read_numeric(f, "horizon", {nh}, false, fail) != hs)
-      fail("horizon does not match its config_json (a damaged file?)");
-    c.points.assign(n, PointRecord{});
-    for (std::size_t fld = 0; fld < kPointFields; ++fld) {
-      const bool along = nh > 0 && fld != kThrustTime;
-      const std::vector<double> data = read_numeric(
-          f, kPointFieldNames[fld], along ? std::vector<std::size_t>{nc, nb, nh} : std::vector<std::size_t>{nc, nb},
-          fld == kStatus, fail);
-      for (std::size_t i = 0; i < n; ++i) c.points[i][fld] = along ? data[i * nh + c.horizon] : data[i];
-    }
-    if (c.spec.mission_values()) {
-      c.mission.assign(n, {});
-      for (std::size_t k = 0; k < kMissionFields; ++k) {
-        const std::vector<double> data = read_numeric(f, kMissionFieldNames[k], {nc, nb}, false, fail);
-        for (std::size_t i = 0; i < n; ++i) c.mission[i][k] = data[i];
-      }
-    }
-    // From here on the spec is the run over [0, horizon], so a setting simulated with it (lookup
-    // --verify and --refine, off-grid lookups) answers for the horizon the points hold.
-    c.horizons = hs;
-    c.mission_run_orbits = c.spec.base.orbits;
-    c.mission_options = c.spec.options;
-    if (nh > 0) {
-      c.spec.base.orbits = hs[c.horizon];
-      c.spec.options.horizons.clear();
-      c.spec.options.settle_window = 0.0;
-      c.spec.options.until_settled = false;
-    }
-    // propellant_exhausted only in a file that says it can hold it (the writer lists it in the flags then).
-    std::string status_names;
-    try {
-      status_names = f.read_string_attribute("status", "flag_meanings");
-    } catch (const std::runtime_error&) {
-    }
-    if (status_names != kMissionStatusNames) status_names = kPointStatusNames;
-    const int max_status = status_names == kMissionStatusNames ? kPropellantExhausted : kDecayed;
-    for (std::size_t i = 0; i < n; ++i) {
-      const PointRecord& q = c.points[i];
-      const std::string at = " at configuration " + c.spec.label[i / nb] + ", band " + std::to_string(i % nb);
-      if (!(q[kStatus] >= static_cast<double>(kOk) && q[kStatus] <= static_cast<double>(max_status)))
-        fail("status" + at + " is not 0.." + std::to_string(max_status) + " (" + status_names + ")");
-      if (status_of(q) != kOk) continue;
-      for (PointField fld : {kActband, kRmin, kRmax, kFuel, kFktFuel, kBurns, kSlides, kThrustTime})
-        if (!std::isfinite(q[fld]))
-          fail(std::string(kPointFieldNames[fld]) + at + " is not finite although its status is ok");
-    }
-    return c;
-  } catch (const std::runtime_error& e) {  // an HDF5 call failed on a damaged file
-    fail(std::string("cannot be read as a catalogue (") + e.what() + ")");
-  }
-  return {};  // not reached: fail throws
 }
 
 }  // namespace orbmaint::leo
