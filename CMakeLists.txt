@@ -58,7 +58,7 @@ target_link_libraries(orbmaint_geo INTERFACE orbmaint::core Eigen3::Eigen)
 # (cmake/FindERFA.cmake) so that the exported package names it instead of its path.
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 find_package(ERFA REQUIRED)
-add_library(orbmaint_io src/config.cpp src/report.cpp src/h5file.cpp src/output_file.cpp src/sweep.cpp src/json_values.cpp src/leo/catalogue.cpp src/leo/catalogue_file.cpp
+add_library(orbmaint_io src/config.cpp src/report.cpp src/h5file.cpp src/output_file.cpp src/sweep.cpp src/json_values.cpp src/leo/catalogue.cpp src/leo/catalogue_file.cpp src/leo/catalogue_build.cpp src/block_sweep.cpp
             src/leo/lookup.cpp src/leo/cvode_sliding.cpp src/geo/study.cpp
             src/leo/lookup_request.cpp src/leo/catalogue_run.cpp src/geo/geo_run.cpp src/leo/simulate_run.cpp)
 add_library(orbmaint::io ALIAS orbmaint_io)
@@ -77,8 +77,21 @@ target_compile_options(orbmaint_io PRIVATE ${ORBMAINT_WARNINGS})
 
 if(ORBMAINT_BUILD_APPS)
   find_package(CLI11 REQUIRED)
-  add_executable(orbmaint apps/orbmaint.cpp apps/cmd_simulate.cpp apps/cmd_catalogue.cpp apps/cmd_lookup.cpp apps/cmd_geo.cpp)
+  add_executable(orbmaint apps/orbmaint.cpp apps/cmd_simulate.cpp apps/cmd_catalogue.cpp apps/cmd_lookup.cpp apps/cmd_geo.cpp
+                          apps/mpi_team.cpp)
   target_link_libraries(orbmaint PRIVATE orbmaint::io CLI11::CLI11)
+  # MPI catalogues (mpirun -np N orbmaint catalogue ...) where MPI is installed; only the command
+  # links it, so the library and its CMake package stay free of MPI.
+  find_package(MPI COMPONENTS C QUIET)
+  option(ORBMAINT_MPI "Share catalogues across MPI ranks (needs an MPI, e.g. libopenmpi-dev)" ${MPI_C_FOUND})
+  if(ORBMAINT_MPI)
+    if(NOT MPI_C_FOUND)
+      message(FATAL_ERROR "ORBMAINT_MPI is on but no MPI was found (install libopenmpi-dev or set it OFF)")
+    endif()
+    target_link_libraries(orbmaint PRIVATE MPI::MPI_C)
+    target_compile_definitions(orbmaint PRIVATE ORBMAINT_WITH_MPI=1)
+  endif()
+  message(STATUS "orbmaint: MPI catalogues ${ORBMAINT_MPI}")
   target_compile_options(orbmaint PRIVATE ${ORBMAINT_WARNINGS})
 endif()
 

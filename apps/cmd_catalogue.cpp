@@ -2,9 +2,11 @@
 
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <string>
 
 #include "commands.hpp"
+#include "mpi_team.hpp"
 #include "orbmaint/io/config.hpp"
 #include "orbmaint/io/leo/catalogue_run.hpp"
 
@@ -15,6 +17,9 @@ int run_catalogue(const std::string& config, const orbmaint::leo::BuildOptions& 
   const leo::CatalogueSpec spec = leo::read_catalogue_spec(io::read_json_file(config), "config");
   leo::BuildOptions build = opt;
   build.inputs.push_back(config);
+  // Started by mpirun: the ranks share the catalogue (rank 0 reports; the others end quietly).
+  const std::unique_ptr<sweep::Team> team = join_mpi_job();
+  build.team = team.get();
   const json out = leo::run_catalogue(spec, build);
   if (as_json) {
     std::cout << out.dump(2) << "\n";

@@ -22,6 +22,7 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
+#include "mpi_team.hpp"
 #include "orbmaint/io/leo/table1.hpp"
 #include "orbmaint/io/sweep.hpp"
 #include "orbmaint/leo/problem.hpp"
@@ -268,6 +269,8 @@ int main(int argc, char** argv) {
   geo_cmd->add_flag("--force", geo_force, "replace an existing output");
   geo_cmd->add_flag("--json", geo_json, "print the summary as one JSON object");
 
+  // Under mpirun every rank sees the same flags and files: rank 0 alone reports what is wrong.
+  const bool quiet = orbmaint::cli::secondary_rank();
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -277,7 +280,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::Success& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "orbmaint: " << parse_error_line(app, argc, argv, e) << "\n";
+    if (!quiet) std::cerr << "orbmaint: " << parse_error_line(app, argc, argv, e) << "\n";
     return 2;
   }
 
@@ -333,14 +336,16 @@ int main(int argc, char** argv) {
         throw orbmaint::leo::InvalidInput("band", "is required: --band or --band-km");
       return run_lookup(lq);
     }
+  } catch (const orbmaint::sweep::QuietExit& e) {
+    return e.status;
   } catch (const orbmaint::leo::InvalidInput& e) {
-    std::cerr << "orbmaint: " << e.what() << "\n";
+    if (!quiet) std::cerr << "orbmaint: " << e.what() << "\n";
     return 2;
   } catch (const orbmaint::sweep::Interrupted& e) {
-    std::cerr << "orbmaint: " << e.what() << "; to continue, run: " << resume_command(argc, argv) << "\n";
+    if (!quiet) std::cerr << "orbmaint: " << e.what() << "; to continue, run: " << resume_command(argc, argv) << "\n";
     return 128 + e.signal();
   } catch (const std::exception& e) {
-    std::cerr << "orbmaint: error: " << e.what() << "\n";
+    if (!quiet) std::cerr << "orbmaint: error: " << e.what() << "\n";
     return 1;
   }
   return 0;

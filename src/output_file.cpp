@@ -215,6 +215,23 @@ void OutputFiles::write(std::size_t k, const std::string& bytes) {
   write_file_synced(e.tmp, bytes);
 }
 
+const std::string& OutputFiles::begin_in_place(std::size_t k) {
+  Entry& e = entries_.at(k);
+  e.written = true;
+  if (registered_) g_cleanup[k].tmp_written = 1;
+  return e.tmp;
+}
+
+void OutputFiles::sync_in_place(std::size_t k) {
+  const Entry& e = entries_.at(k);
+  const int fd = ::open(e.tmp.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw std::runtime_error("cannot write '" + e.tmp + "': " + reason());
+  const bool ok = ::fsync(fd) == 0;
+  const std::string why = ok ? "" : reason();
+  ::close(fd);
+  if (!ok) throw std::runtime_error("cannot write '" + e.tmp + "': " + why);
+}
+
 void OutputFiles::commit() {
   for (const Entry& e : entries_)
     if (!e.written) throw std::logic_error("OutputFiles::commit: '" + e.out.path + "' was not written");

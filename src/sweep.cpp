@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -80,57 +81,72 @@ std::uint64_t fnv1a(const void* data, std::size_t size, std::uint64_t h) {
 
 std::uint64_t fingerprint(const std::string& text) { return fnv1a(text.data(), text.size()); }
 
-CheckpointLog::CheckpointLog(const std::string& path, std::uint64_t fp, std::uint64_t n_points, std::uint64_t width)
+CheckpointLog::CheckpointLog(const std::string& path, std::uint64_t fp, std::uint64_t n_points, std::uint64_t width,
+                             const RecordVisitor& on_record)
     : width_(width), path_(path) {
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
   if (fd_ < 0) throw io_error("open", path);
   try {
-    std::string bytes;
-    {
-      struct stat st {};
-      if (::fstat(fd_, &st) != 0) throw io_error("read", path);
-      bytes.resize(static_cast<std::size_t>(st.st_size));
+    // Reads up to n bytes at offset `at` (fewer only at the end of the file).
+    const auto read_at = [&](char* p, std::size_t n, std::size_t at) {
       std::size_t got = 0;
-      while (got < bytes.size()) {
-        const ssize_t r = ::pread(fd_, bytes.data() + got, bytes.size() - got, static_cast<off_t>(got));
+      while (got < n) {
+        const ssize_t r = ::pread(fd_, p + got, n - got, static_cast<off_t>(at + got));
         if (r < 0 && errno == EINTR) continue;
         if (r < 0) throw io_error("read", path);
         if (r == 0) break;
         got += static_cast<std::size_t>(r);
       }
-      bytes.resize(got);
-    }
+      return got;
+    };
+    struct stat st {};
+    if (::fstat(fd_, &st) != 0) throw io_error("read", path);
+    const std::size_t file_size = static_cast<std::size_t>(st.st_size);
     const std::string header = header_bytes(fp, n_points, width);
-    if (bytes.size() < kHeaderBytes && header.compare(0, bytes.size(), bytes) == 0) {
+    std::string head(kHeaderBytes, '\0');
+    head.resize(read_at(head.data(), kHeaderBytes, 0));
+    if (file_size < kHeaderBytes && header.compare(0, head.size(), head) == 0) {
       // Absent, empty, or a header torn by a kill as the log was created: start it afresh.
       if (::ftruncate(fd_, 0) != 0 || !write_all(fd_, header.data(), header.size()) || ::fsync(fd_) != 0)
         throw io_error("write", path);
       size_ = header.size();
       return;
     }
-    if (bytes.compare(0, kHeaderBytes, header) != 0) {
-      if (bytes.size() >= 8 && std::memcmp(bytes.data(), kOldMagic, 7) == 0 && bytes[7] != kMagic[7])
-        throw std::invalid_argument("checkpoint '" + path + "' is in an older format (" + bytes.substr(0, 8) +
+    if (head != header) {
+      if (head.size() >= 8 && std::memcmp(head.data(), kOldMagic, 7) == 0 && head[7] != kMagic[7])
+        throw std::invalid_argument("checkpoint '" + path + "' is in an older format (" + head.substr(0, 8) +
                                     ") this version cannot resume: remove it, or run with --force instead of --resume");
       throw std::invalid_argument("checkpoint '" + path +
                                   "' belongs to a different configuration; "
                                   "remove it, or run with --force instead of --resume");
     }
-    // The longest prefix of whole records with correct checksums; the rest is cut off.
+    // The longest prefix of whole records with correct checksums, streamed through a buffer of a
+    // few MiB (memory does not grow with the log); the rest is cut off.
     const std::size_t rec_bytes = 8 * (width + 2);
+    const std::size_t per_read = std::max<std::size_t>(1, (4u << 20) / rec_bytes);
+    std::string buf(per_read * rec_bytes, '\0');
     std::size_t pos = kHeaderBytes;
-    std::vector<double> values(width);
-    while (pos + rec_bytes <= bytes.size()) {
-      const char* p = bytes.data() + pos;
-      std::uint64_t index = 0, sum = 0;
-      std::memcpy(&index, p, 8);
-      std::memcpy(&sum, p + rec_bytes - 8, 8);
-      if (fnv1a(p, rec_bytes - 8) != sum || index >= n_points) break;
-      std::memcpy(values.data(), p + 8, 8 * width);
-      loaded_.push_back({index, values});
-      pos += rec_bytes;
+    bool valid = true;
+    while (valid && pos + rec_bytes <= file_size) {
+      const std::size_t got = read_at(buf.data(), std::min(buf.size(), (file_size - pos) / rec_bytes * rec_bytes), pos);
+      if (got < rec_bytes) break;
+      for (std::size_t off = 0; off + rec_bytes <= got; off += rec_bytes) {
+        const char* p = buf.data() + off;
+        std::uint64_t index = 0, sum = 0;
+        std::memcpy(&index, p, 8);
+        std::memcpy(&sum, p + rec_bytes - 8, 8);
+        if (fnv1a(p, rec_bytes - 8) != sum || index >= n_points) {
+          valid = false;
+          break;
+        }
+        // (The values are copied out: the buffer's bytes need not be aligned for doubles.)
+        values_.resize(width);
+        std::memcpy(values_.data(), p + 8, 8 * width);
+        on_record(index, values_.data());
+        pos += rec_bytes;
+      }
     }
-    if (pos != bytes.size() && (::ftruncate(fd_, static_cast<off_t>(pos)) != 0 || ::fsync(fd_) != 0))
+    if (pos != file_size && (::ftruncate(fd_, static_cast<off_t>(pos)) != 0 || ::fsync(fd_) != 0))
       throw io_error("repair", path);
     size_ = pos;
   } catch (...) {
@@ -143,15 +159,15 @@ CheckpointLog::~CheckpointLog() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-void CheckpointLog::append(const std::vector<std::size_t>& indices,
-                           const std::function<const double*(std::size_t)>& values_of) {
+void CheckpointLog::append(const std::vector<std::size_t>& indices, const double* values) {
   const std::size_t rec_bytes = 8 * (width_ + 2);
   std::string batch(indices.size() * rec_bytes, '\0');
   char* p = batch.data();
   for (std::size_t i : indices) {
     const std::uint64_t index = i;
     std::memcpy(p, &index, 8);
-    std::memcpy(p + 8, values_of(i), 8 * width_);
+    std::memcpy(p + 8, values, 8 * width_);
+    values += width_;
     const std::uint64_t sum = fnv1a(p, rec_bytes - 8);
     std::memcpy(p + rec_bytes - 8, &sum, 8);
     p += rec_bytes;

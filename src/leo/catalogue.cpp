@@ -189,18 +189,22 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
   const std::string key = one_of(bd, "band_km", "dr", where + ".bands");
   const std::vector<double> v = values(bd[key], where + ".bands." + key);
 
-  // Each axis is bounded by json_values; their product is bounded here, before anything is built.
-  const double points = static_cast<double>(td.size()) * static_cast<double>(bb.size()) *
-                        static_cast<double>(pb.size()) * static_cast<double>(v.size());
+  // Each axis is bounded by json_values; their products are bounded here, before anything is built.
+  const double configs =
+      static_cast<double>(td.size()) * static_cast<double>(bb.size()) * static_cast<double>(pb.size());
+  const double points = configs * static_cast<double>(v.size());
+  const std::string shape = std::to_string(td.size()) + " x " + std::to_string(bb.size()) + " x " +
+                            std::to_string(pb.size()) + " configurations";
+  if (configs > kMaxCatalogueConfigs)
+    throw InvalidInput(where + ".grid", "gives " + shape + ": at most 1e6 configurations in one catalogue");
   if (points > kMaxCataloguePoints)
-    throw InvalidInput(where + ".grid", "gives " + std::to_string(td.size()) + " x " + std::to_string(bb.size()) +
-                                            " x " + std::to_string(pb.size()) + " configurations x " +
-                                            std::to_string(v.size()) + " bands: at most 1e6 points in one catalogue");
-  // Each horizon adds a record of every point, held in memory until the file is written.
+    throw InvalidInput(where + ".grid", "gives " + shape + " x " + std::to_string(v.size()) +
+                                            " bands: at most 1e9 points in one catalogue");
+  // Each horizon adds a record of every point to the checkpoint.
   const double horizons = static_cast<double>(s.options.horizons.size());
   if (horizons > 0.0 && points * (1.0 + horizons) > kMaxCatalogueRecords)
     throw InvalidInput(where + ".horizons", "gives " + number_text(points) + " points x " + number_text(horizons) +
-                                                " horizons: at most 2e6 points x (1 + horizons) in one catalogue");
+                                                " horizons: at most 1e10 points x (1 + horizons) in one catalogue");
 
   s.n_td = td.size();
   s.n_b = bb.size();
@@ -450,68 +454,6 @@ bool plausible_values(const RecordLayout& layout, const PointValues& v) {
     for (std::size_t k = 0; k < kMissionFields; ++k)
       if (std::isinf(v[layout.mission_offset() + k])) return false;  // NaN where there is nothing to report
   return true;
-}
-
-std::vector<PointRecord> build_catalogue(const CatalogueSpec& spec, const BuildOptions& opt) {
-  const std::string checkpoint = opt.out + ".checkpoint";
-  // Checked and locked before any work; the checkpoint is ours to keep or remove only under the lock.
-  io::OutputFiles outputs({{"out", opt.out, {checkpoint}}}, opt.inputs);
-  const bool have_checkpoint = ::access(checkpoint.c_str(), F_OK) == 0;
-  if (outputs.exists(0) && !opt.force && !(opt.resume && have_checkpoint))
-    throw InvalidInput("out", "'" + opt.out + "' exists" +
-                                  (opt.resume ? " and there is no checkpoint '" + checkpoint + "' to resume" : "") +
-                                  ": use --force to replace it");
-  if (have_checkpoint && !opt.resume && !opt.force)
-    throw InvalidInput("out", "a checkpoint '" + checkpoint + "' exists: use --resume to continue it or --force");
-  if (have_checkpoint && opt.force && !opt.resume) {
-    if (std::remove(checkpoint.c_str()) != 0) throw std::runtime_error("cannot remove '" + checkpoint + "'");
-  }
-
-  const std::size_t n = spec.n_config() * spec.n_band();
-  const std::string config_text = spec.resolved.dump();
-  const std::uint64_t fp = sweep::fingerprint(config_text + "|" + kVersion);
-  const RecordLayout layout = spec.layout();
-  std::vector<PointValues> results(n, PointValues(layout.width(), 0.0));
-  std::vector<char> done(n, 0);
-  std::unique_ptr<sweep::CheckpointLog> log;
-  try {
-    log = std::make_unique<sweep::CheckpointLog>(checkpoint, fp, n, layout.width());
-  } catch (const std::invalid_argument& e) {
-    throw InvalidInput("resume", e.what());
-  }
-  io::sync_directory(io::directory_of(checkpoint));
-  // A record that passed its checksum but does not hold a point's values is recomputed, never used.
-  for (const sweep::CheckpointLog::Record& r : log->records()) {
-    if (!plausible_values(layout, r.values)) continue;
-    results[r.index] = r.values;
-    done[r.index] = 1;
-  }
-  std::size_t n_done = 0;
-  for (char d : done) n_done += d;
-
-  sweep::StopOnSignal stop_on_signal;
-  sweep::Progress progress(n, n_done, !opt.quiet);
-  const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
-  const std::size_t nb = spec.n_band();
-  const bool complete = sweep::run_records(
-      results, done, [&](std::size_t i) { return compute_values(spec, i / nb, i % nb); }, threads, opt.batch,
-      [&](const std::vector<std::size_t>& finished) {
-        log->append(finished, [&](std::size_t i) { return results[i].data(); });
-        n_done += finished.size();
-        progress.update(n_done);
-      },
-      [&, start = n_done](std::size_t k) { progress.update(start + k); });
-  progress.finish();
-  if (!complete) throw sweep::Interrupted(sweep::StopOnSignal::received(), n_done, n, checkpoint);
-  outputs.write(0, encode_catalogue(spec, results));
-  outputs.commit();
-  log.reset();
-  std::remove(checkpoint.c_str());
-  io::sync_directory(io::directory_of(checkpoint));
-  std::vector<PointRecord> points(n);
-  for (std::size_t i = 0; i < n; ++i)
-    std::copy(results[i].begin(), results[i].begin() + kPointFields, points[i].begin());
-  return points;
 }
 
 namespace {

@@ -12,23 +12,16 @@ namespace orbmaint::leo {
 nlohmann::json run_catalogue(const CatalogueSpec& spec, const BuildOptions& opt) {
   using nlohmann::json;
   const double t0 = sweep::wall_seconds();
-  const std::vector<PointRecord> points = build_catalogue(spec, opt);
+  const CatalogueSummary sum = build_catalogue(spec, opt);
   const double dt = sweep::wall_seconds() - t0;
-  long counts[5] = {0, 0, 0, 0, 0};
-  double worst_err = 0.0;
-  for (const PointRecord& q : points) {
-    const int status = status_of(q);
-    if (status < 0 || status > 4) throw std::logic_error("catalogue point with an impossible status");
-    ++counts[status];
-    if (status == kOk && q[kErrEst] > worst_err) worst_err = q[kErrEst];
-  }
+  const auto& counts = sum.status_counts;
   json status = {
       {"ok", counts[0]}, {"ill_conditioned", counts[1]}, {"budget_exhausted", counts[2]}, {"decayed", counts[3]}};
   // Where it can occur, so the summary of a catalogue without it reads as before.
   if (counts[4] > 0 || spec.layout().horizons > 0 || spec.layout().mission) status["propellant_exhausted"] = counts[4];
   return {{"out", opt.out},         {"configs", spec.n_config()},
-          {"bands", spec.n_band()}, {"points", points.size()},
-          {"seconds", dt},          {"max_err_est_ok", spec.error_estimate ? json(worst_err) : json(nullptr)},
+          {"bands", spec.n_band()}, {"points", sum.points},
+          {"seconds", dt},          {"max_err_est_ok", spec.error_estimate ? json(sum.max_err_est_ok) : json(nullptr)},
           {"status", status}};
 }
 

@@ -46,6 +46,11 @@ class OutputFiles {
   void refuse_existing(bool force) const;
   // The contents of output k, written to its temporary and fsync'd.
   void write(std::size_t k, const std::string& bytes);
+  // Output k written in place by the caller (a file too large to build in memory): the path of its
+  // temporary, to create and fill; from here a failure removes it. Then sync_in_place(k), once it
+  // is complete and closed.
+  const std::string& begin_in_place(std::size_t k);
+  void sync_in_place(std::size_t k);
   // Every output written: renames each temporary into place, then fsyncs the directories.
   void commit();
 

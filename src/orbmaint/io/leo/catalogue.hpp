@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "orbmaint/io/team.hpp"
 #include "orbmaint/leo/problem.hpp"
 
 namespace orbmaint::leo {
@@ -76,10 +77,12 @@ struct RecordLayout {
   std::size_t mission_offset() const { return kPointFields * (1 + horizons); }
 };
 using PointValues = std::vector<double>;  // RecordLayout::width() doubles
-// The most (configuration, band) points one catalogue may hold (each costs up to three trajectories).
-inline constexpr double kMaxCataloguePoints = 1e6;
-// With horizons, the most points x (1 + horizons) (each a record of kPointFields doubles in memory).
-inline constexpr double kMaxCatalogueRecords = 2e6;
+// The most configurations of one catalogue (each held in memory: coordinates and label), the most
+// (configuration, band) points (each up to three trajectories) and points x (1 + horizons) (each a
+// record of kPointFields doubles in the checkpoint on disk).
+inline constexpr double kMaxCatalogueConfigs = 1e6;
+inline constexpr double kMaxCataloguePoints = 1e9;
+inline constexpr double kMaxCatalogueRecords = 1e10;
 
 struct CatalogueSpec {
   // Configurations, flattened T/D-major, then B, then Isp (p_bar); label = three 1-based indices.
@@ -119,14 +122,25 @@ struct BuildOptions {
   std::vector<std::string> inputs;  // files the run reads: never to be written over
   int threads = 0;                  // 0: all cores
   bool resume = false, force = false, quiet = false;
-  std::size_t batch = 1000;  // points per checkpoint: each costs an fsync and a barrier (~15 ms)
+  std::size_t batch = 1000;     // points per checkpoint at most: each costs an fsync and a barrier (~15 ms)
+  sweep::Team* team = nullptr;  // the MPI ranks sharing the run (team.hpp); nullptr: this process alone
+};
+
+// What a finished catalogue holds, counted as its points were written (on rank 0).
+struct CatalogueSummary {
+  std::size_t points = 0;
+  std::array<long, 5> status_counts{};  // by PointStatus, of the whole run
+  double max_err_est_ok = 0.0;          // the largest err_est of an ok point (0 without error estimates)
 };
 
 // Computes the whole catalogue and writes it to opt.out (output_file.hpp: checked and locked
-// first, appearing only when complete). Progress goes to OUT.checkpoint after every batch; with
-// `resume` its valid records are used and only the rest computed. SIGINT/SIGTERM stop it after the
-// batch in flight with sweep::Interrupted, the checkpoint kept. Returns the points.
-std::vector<PointRecord> build_catalogue(const CatalogueSpec& spec, const BuildOptions& opt);
+// first, appearing only when complete), block by block (catalogue_file.hpp), so memory holds the
+// batches in flight, never the grid. Every batch goes to OUT.checkpoint before the file; with
+// `resume` the checkpoint's whole blocks are used and only the rest computed. SIGINT/SIGTERM stop
+// it after the batches in flight with sweep::Interrupted, the checkpoint kept. With a team of
+// several ranks, rank 0 checks, coordinates and writes, and returns the summary; the other ranks
+// compute and end with sweep::QuietExit carrying rank 0's exit status.
+CatalogueSummary build_catalogue(const CatalogueSpec& spec, const BuildOptions& opt);
 
 // The HDF5 file of a finished catalogue (records indexed config * n_band + band), as bytes.
 std::string encode_catalogue(const CatalogueSpec& spec, const std::vector<PointValues>& results);

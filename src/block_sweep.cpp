@@ -1,0 +1,216 @@
+// src/block_sweep.cpp: see block_sweep.hpp.
+#include "orbmaint/io/block_sweep.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdint>
+#include <cstring>
+#include <exception>
+#include <stdexcept>
+#include <string>
+
+#include "orbmaint/io/sweep.hpp"
+
+namespace orbmaint::sweep {
+
+namespace {
+
+// Message tags between rank 0 and the others.
+enum Tag : int {
+  kReport = 1,  // to rank 0: the last batch's blocks and values (empty at first), and a request for more
+  kFailed = 2,  // to rank 0: the last batch failed; the text is the reason
+  kWork = 3,    // from rank 0: the blocks of the next batch (none: stop)
+};
+
+// The values of a batch, computed on this process's pool.
+std::vector<double> compute_batch(const BlockGrid& grid, const std::vector<std::size_t>& blocks, int threads,
+                                  const std::function<void(std::size_t)>& on_point) {
+  std::vector<std::size_t> block_of_point, index_in_block;
+  for (std::size_t k : blocks)
+    for (std::size_t j = 0; j < grid.points_in(k); ++j) {
+      block_of_point.push_back(k);
+      index_in_block.push_back(j);
+    }
+  std::vector<double> values(block_of_point.size() * grid.width);
+  std::exception_ptr error;
+  std::atomic<std::size_t> finished{0};
+  const long n = static_cast<long>(block_of_point.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (long p = 0; p < n; ++p) {
+    try {
+      grid.compute(block_of_point[p], index_in_block[p], values.data() + static_cast<std::size_t>(p) * grid.width);
+    } catch (...) {
+#pragma omp critical(orbmaint_block_sweep_error)
+      if (!error) error = std::current_exception();
+    }
+    const std::size_t k = ++finished;
+    if (on_point && omp_get_thread_num() == 0) on_point(k);
+  }
+  if (error) std::rethrow_exception(error);
+  return values;
+}
+
+std::string what_of(const std::exception_ptr& e) {
+  try {
+    std::rethrow_exception(e);
+  } catch (const std::exception& x) {
+    return x.what();
+  } catch (...) {
+    return "unknown error";
+  }
+}
+
+// [count][block ids][values], native byte order (every rank runs the same build).
+std::string encode_report(const std::vector<std::size_t>& blocks, const std::vector<double>& values) {
+  const std::uint64_t count = blocks.size();
+  std::string out(8 * (1 + blocks.size()) + 8 * values.size(), '\0');
+  std::memcpy(out.data(), &count, 8);
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    const std::uint64_t k = blocks[i];
+    std::memcpy(out.data() + 8 * (1 + i), &k, 8);
+  }
+  if (!values.empty()) std::memcpy(out.data() + 8 * (1 + blocks.size()), values.data(), 8 * values.size());
+  return out;
+}
+
+void decode_report(const BlockGrid& grid, const std::string& bytes, std::vector<std::size_t>& blocks,
+                   std::vector<double>& values) {
+  std::uint64_t count = 0;
+  if (bytes.size() < 8) throw std::runtime_error("a rank sent a malformed report");
+  std::memcpy(&count, bytes.data(), 8);
+  if (bytes.size() < 8 * (1 + count)) throw std::runtime_error("a rank sent a malformed report");
+  blocks.resize(count);
+  std::size_t points = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    std::uint64_t k = 0;
+    std::memcpy(&k, bytes.data() + 8 * (1 + i), 8);
+    if (k >= grid.blocks) throw std::runtime_error("a rank reported a block that does not exist");
+    blocks[i] = k;
+    points += grid.points_in(k);
+  }
+  if (bytes.size() != 8 * (1 + count) + 8 * points * grid.width)
+    throw std::runtime_error("a rank sent a report of the wrong size");
+  values.resize(points * grid.width);
+  if (!values.empty()) std::memcpy(values.data(), bytes.data() + 8 * (1 + count), 8 * values.size());
+}
+
+std::string encode_ids(const std::vector<std::size_t>& blocks) {
+  std::string out(8 * blocks.size(), '\0');
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    const std::uint64_t k = blocks[i];
+    std::memcpy(out.data() + 8 * i, &k, 8);
+  }
+  return out;
+}
+
+std::vector<std::size_t> decode_ids(const std::string& bytes) {
+  std::vector<std::size_t> blocks(bytes.size() / 8);
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    std::uint64_t k = 0;
+    std::memcpy(&k, bytes.data() + 8 * i, 8);
+    blocks[i] = k;
+  }
+  return blocks;
+}
+
+// The next batch from `pending` (ascending): blocks until `target` points, at least one.
+std::vector<std::size_t> take_batch(const BlockGrid& grid, const std::vector<std::size_t>& pending, std::size_t& next,
+                                    std::size_t target) {
+  std::vector<std::size_t> batch;
+  std::size_t points = 0;
+  while (next < pending.size() && (batch.empty() || points + grid.points_in(pending[next]) <= target)) {
+    points += grid.points_in(pending[next]);
+    batch.push_back(pending[next++]);
+  }
+  return batch;
+}
+
+bool run_alone(const BlockGrid& grid, const std::vector<std::size_t>& pending, const BlockRun& run) {
+  std::size_t next = 0, finished = 0;
+  while (next < pending.size()) {
+    if (StopOnSignal::received()) return false;
+    const std::vector<std::size_t> batch = take_batch(grid, pending, next, run.batch_points);
+    const std::vector<double> values = compute_batch(grid, batch, run.threads, [&](std::size_t k) {
+      if (run.on_progress) run.on_progress(finished + k);
+    });
+    finished += values.size() / std::max<std::size_t>(grid.width, 1);
+    run.on_done(batch, values);
+    if (run.on_progress) run.on_progress(finished);
+  }
+  return !StopOnSignal::received();
+}
+
+bool coordinate(const BlockGrid& grid, const std::vector<std::size_t>& pending, const BlockRun& run) {
+  Team& team = *run.team;
+  const std::size_t workers = static_cast<std::size_t>(team.size() - 1);
+  std::size_t unassigned = 0;  // points of the blocks not handed out yet
+  for (std::size_t k : pending) unassigned += grid.points_in(k);
+  std::size_t next = 0, finished = 0, active = workers;
+  std::string error;
+  std::vector<std::size_t> blocks;
+  std::vector<double> values;
+  while (active > 0) {
+    int from = -1, tag = 0;
+    const std::string msg = team.receive(-1, from, tag);
+    if (tag == kFailed && error.empty()) error = msg.empty() ? "a rank failed" : msg;
+    if (tag == kReport && error.empty()) {
+      try {
+        decode_report(grid, msg, blocks, values);
+        if (!blocks.empty()) {
+          run.on_done(blocks, values);
+          finished += values.size() / std::max<std::size_t>(grid.width, 1);
+          if (run.on_progress) run.on_progress(finished);
+        }
+      } catch (...) {
+        error = what_of(std::current_exception());
+      }
+    }
+    // Guided: a quarter of each worker's share of what is left, so the last batches are small.
+    std::vector<std::size_t> batch;
+    if (error.empty() && !StopOnSignal::received() && next < pending.size()) {
+      batch = take_batch(grid, pending, next, std::clamp<std::size_t>(unassigned / (4 * workers), 1, run.batch_points));
+      for (std::size_t k : batch) unassigned -= grid.points_in(k);
+    }
+    team.send(from, kWork, encode_ids(batch));
+    if (batch.empty()) --active;
+  }
+  if (!error.empty()) throw std::runtime_error(error);
+  return next == pending.size() && !StopOnSignal::received();
+}
+
+void work(const BlockGrid& grid, const BlockRun& run) {
+  Team& team = *run.team;
+  std::string report = encode_report({}, {});
+  int tag = kReport;
+  for (;;) {
+    team.send(0, tag, report);
+    int from = 0, reply = 0;
+    const std::vector<std::size_t> batch = decode_ids(team.receive(0, from, reply));
+    if (batch.empty()) return;
+    try {
+      report = encode_report(batch, compute_batch(grid, batch, run.threads, nullptr));
+      tag = kReport;
+    } catch (...) {
+      report = what_of(std::current_exception());
+      tag = kFailed;
+    }
+  }
+}
+
+}  // namespace
+
+bool run_blocks(const BlockGrid& grid, const std::vector<char>& done, const BlockRun& run) {
+  if (run.team && run.team->size() > 1 && run.team->rank() != 0) {
+    work(grid, run);
+    return true;
+  }
+  std::vector<std::size_t> pending;
+  for (std::size_t k = 0; k < grid.blocks; ++k)
+    if (!done[k]) pending.push_back(k);
+  if (run.team && run.team->size() > 1) return coordinate(grid, pending, run);
+  return run_alone(grid, pending, run);
+}
+
+}  // namespace orbmaint::sweep
