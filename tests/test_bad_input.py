@@ -205,7 +205,7 @@ OUT_OF_RANGE = {
         # axes that each pass the per-axis limit but whose product does not
         ("grid",): [{"td": {"start": 1, "stop": 1000, "step": 1}, "bbar": {"start": 1, "stop": 1000, "step": 1},
                      "pbar": {"start": 1, "stop": 1000, "step": 1}},
-                    {"td": {"start": 1, "stop": 200000, "step": 1}, "bbar": [1], "pbar": [1]}],
+                    {"td": {"start": 1, "stop": 1000, "step": 1}, "bbar": {"start": 1, "stop": 1001, "step": 1}, "pbar": [1]}],
     },
     "geo": {
         ("elements", "a_km"): [0, -42086.0, 1e9, 6000], ("elements", "e"): [1.0, -0.1, 0.5],

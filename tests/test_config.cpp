@@ -184,7 +184,13 @@ TEST_CASE("accepted values are bounded by what can run", "[config][errors]") {
   CHECK(message_of([&] {
           leo::read_catalogue_spec(
               {{"grid", {{"td", axis}, {"bbar", axis}, {"pbar", axis}}}, {"bands", {{"dr", {0.001}}}}}, "config");
-        }) == "config.grid: gives 1000 x 1000 x 1000 configurations x 1 bands: at most 1e6 points in one catalogue");
+        }) == "config.grid: gives 1000 x 1000 x 1000 configurations: at most 1e6 configurations in one catalogue");
+  // 1e6 configurations pass; with 1001 bands the points do not.
+  const json bands = {{"start", 0}, {"stop", 0.01}, {"step", 1e-5}};
+  CHECK(message_of([&] {
+          leo::read_catalogue_spec({{"grid", {{"td", axis}, {"bbar", axis}, {"pbar", {1.0}}}}, {"bands", {{"dr", bands}}}},
+                                   "config");
+        }) == "config.grid: gives 1000 x 1000 x 1 configurations x 1001 bands: at most 1e9 points in one catalogue");
 }
 
 TEST_CASE("the ordered-band line: E_th = -1/(2(1+dr)), the energy of the circle at 1 + dr", "[config]") {

@@ -71,22 +71,24 @@ def leftovers(out):
 
 tmp = tempfile.mkdtemp()
 cfg = json.load(open(os.path.join(SRC, "tests", "data", "small-catalogue.json")))
-cfg["grid"] = {"td": [75, 100], "b_kg_m2": [150], "isp_s": [500, 1000]}  # 4 configurations x 9 bands
+# 8 configurations x 5 bands: a catalogue's checkpoint holds whole configurations (blocks), so a
+# batch of 5 points is one configuration.
+cfg["bands"] = {"band_km": {"start": 40, "stop": 20, "step": 5}}
 cfg["orbits"] = 10.0
 few = os.path.join(tmp, "few.json")
 json.dump(cfg, open(few, "w"))
-N = 36
+N = 40
 ref = os.path.join(tmp, "ref.h5")
 p = run("catalogue", "--config", few, "--out", ref, "--quiet")
 check(p.returncode == 0, f"reference run: {p.stderr}")
-# A longer run (108 points, 50 orbits) for a signal sent from outside and a checkpoint filling a disk.
+# A longer run (60 points, 50 orbits) for a signal sent from outside and a checkpoint filling a disk.
 slow = dict(cfg)
 slow["grid"] = {"td": [75, 100, 250], "b_kg_m2": [150, 300], "isp_s": [500, 1000]}
 slow["orbits"] = 50.0
 slow["tol"] = 1e-12
 slow_json = os.path.join(tmp, "slow.json")
 json.dump(slow, open(slow_json, "w"))
-N_SLOW = 108
+N_SLOW = 60
 slow_ref = os.path.join(tmp, "slow-ref.h5")
 p = run("catalogue", "--config", slow_json, "--out", slow_ref, "--quiet")
 check(p.returncode == 0, f"slow reference: {p.stderr}")
@@ -215,7 +217,7 @@ else:
         os.remove(out)
 
         # (b) the checkpoint itself fills the disk: one page holds the header and 42 records, so the
-        # ninth batch of 5 of the 108-point run does not fit.
+        # ninth batch of 5 of the 60-point run does not fit.
         out = os.path.join(mnt, "slow.h5")
         fill(4096)
         p = run("catalogue", "--config", slow_json, "--out", out, "--quiet", "--checkpoint-every", "5")
@@ -249,7 +251,7 @@ for sig, status in (("SIGINT", 130), ("SIGTERM", 143)):
         break
     p = catalogue(out, strace_inject=f"signal={sig}:when=4")
     check(p.returncode == status, f"{sig}: exit {p.returncode}, expected {status}")
-    check(p.stderr.count("\n") == 1 and f"interrupted by {sig}: 15 of 36 points are saved" in p.stderr,
+    check(p.stderr.count("\n") == 1 and f"interrupted by {sig}: 15 of {N} points are saved" in p.stderr,
           f"{sig}: one line saying what is saved: {p.stderr!r}")
     check(os.path.getsize(out + ".checkpoint") == HEADER + 15 * RECORD, f"{sig}: the batch in flight is saved")
     check(not os.path.exists(out) and not leftovers(out), f"{sig}: no output, no .tmp, no .lock")

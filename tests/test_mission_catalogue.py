@@ -211,10 +211,11 @@ bad({**cfg, "dry_mass": -0.1}, "orbmaint: config.dry_mass: must be a finite mass
 bad({**cfg, "dry_mass": 1.0}, "orbmaint: config.dry_mass: must be a finite mass with 0 <= dry_mass < m0 (0 = no dry mass)")
 bad({**cfg, "settle_window": 500}, "orbmaint: config.settle_window: must be a number of orbits in [0, orbits] (0 = no settle detection)")
 bad({**cfg, "settle_window": -1}, "orbmaint: config.settle_window: must be a number of orbits in [0, orbits] (0 = no settle detection)")
-bad({**cfg, "horizons": list(range(1, 1001)), "grid": {"td": [50, 75, 100, 250, 500], "b_kg_m2": [150, 300, 500, 600],
+bad({**cfg, "horizons": list(range(1, 1001)), "grid": {"td": {"start": 1, "stop": 1000, "step": 1},
+                                                    "b_kg_m2": {"start": 100, "stop": 1000, "step": 100},
                                                     "isp_s": {"start": 100, "stop": 1000, "step": 100}},
-     "bands": {"band_km": {"start": 50, "stop": 0, "step": 2.5}}},
-    "orbmaint: config.horizons: gives 4200 points x 1000 horizons: at most 2e6 points x (1 + horizons) in one catalogue")
+     "bands": {"band_km": {"start": 50, "stop": 0, "step": 0.25}}},
+    "orbmaint: config.horizons: gives 20100000 points x 1000 horizons: at most 1e10 points x (1 + horizons) in one catalogue")
 bad({**cfg, "law": "legacy"}, "orbmaint: config.law: must be sliding for horizons, settle_window, until_settled or dry_mass")
 
 finish()
