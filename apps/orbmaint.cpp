@@ -269,8 +269,14 @@ int main(int argc, char** argv) {
   geo_cmd->add_flag("--force", geo_force, "replace an existing output");
   geo_cmd->add_flag("--json", geo_json, "print the summary as one JSON object");
 
-  // Under mpirun every rank sees the same flags and files: rank 0 alone reports what is wrong.
+  // Under mpirun every rank sees the same flags and files: rank 0 alone reports what is wrong, each
+  // line in one write so that the launcher's forwarding cannot split it.
   const bool quiet = orbmaint::cli::secondary_rank();
+  const auto say = [](const std::string& line) {
+    const std::string text = line + "\n";
+    std::fwrite(text.data(), 1, text.size(), stderr);
+    std::fflush(stderr);
+  };
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -280,7 +286,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::Success& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    if (!quiet) std::cerr << "orbmaint: " << parse_error_line(app, argc, argv, e) << "\n";
+    if (!quiet) say("orbmaint: " + parse_error_line(app, argc, argv, e));
     return 2;
   }
 
@@ -339,13 +345,13 @@ int main(int argc, char** argv) {
   } catch (const orbmaint::sweep::QuietExit& e) {
     return e.status;
   } catch (const orbmaint::leo::InvalidInput& e) {
-    if (!quiet) std::cerr << "orbmaint: " << e.what() << "\n";
+    if (!quiet) say(std::string("orbmaint: ") + e.what());
     return 2;
   } catch (const orbmaint::sweep::Interrupted& e) {
-    if (!quiet) std::cerr << "orbmaint: " << e.what() << "; to continue, run: " << resume_command(argc, argv) << "\n";
+    if (!quiet) say(std::string("orbmaint: ") + e.what() + "; to continue, run: " + resume_command(argc, argv));
     return 128 + e.signal();
   } catch (const std::exception& e) {
-    if (!quiet) std::cerr << "orbmaint: error: " << e.what() << "\n";
+    if (!quiet) say(std::string("orbmaint: error: ") + e.what());
     return 1;
   }
   return 0;

@@ -52,6 +52,11 @@ if(ORBMAINT_BUILD_APPS)
   # The legacy law against the 1994 listing itself, compiled with gfortran: identical to the last bit.
   add_test(NAME legacy_vs_fortran_1994 COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_fortran_legacy.py
            $<TARGET_FILE:orbmaint> ${PROJECT_SOURCE_DIR})
+  # Catalogues shared across MPI ranks: identical to one process's, resumed after kill -9 on other rank counts.
+  if(ORBMAINT_MPI)
+    add_test(NAME mpi_catalogue COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi.py $<TARGET_FILE:orbmaint>
+             ${PROJECT_SOURCE_DIR} ${MPIEXEC_EXECUTABLE})
+  endif()
 endif()
 
 # The Python module against the command line of the same build (tests/python, pytest).
