@@ -45,26 +45,19 @@ class MpiTeam final : public sweep::Team {
   void send(int to, int tag, const std::string& bytes) override {
     MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD);
   }
-  std::string receive(int from, int& sender, int& tag) override {
-    // MPI_Recv would spin a core while it waits (OpenMPI polls); probing with short sleeps that
-    // grow to 2 ms leaves the core to the computing ranks and adds at most that to a hand-over.
+  bool poll(int from, int& sender, int& tag, std::string& bytes) override {
+    // (MPI_Recv would spin a core while it waits: OpenMPI polls. Team::receive sleeps between polls.)
     MPI_Status st;
     int flag = 0;
-    long pause_ns = 20000;
-    for (;;) {
-      MPI_Iprobe(from < 0 ? MPI_ANY_SOURCE : from, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
-      if (flag) break;
-      const timespec ts{0, pause_ns};
-      nanosleep(&ts, nullptr);
-      pause_ns = std::min(pause_ns * 2, 2000000L);
-    }
+    MPI_Iprobe(from < 0 ? MPI_ANY_SOURCE : from, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
+    if (!flag) return false;
     int count = 0;
     MPI_Get_count(&st, MPI_BYTE, &count);
-    std::string bytes(static_cast<std::size_t>(count), '\0');
+    bytes.assign(static_cast<std::size_t>(count), '\0');
     MPI_Recv(bytes.data(), count, MPI_BYTE, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     sender = st.MPI_SOURCE;
     tag = st.MPI_TAG;
-    return bytes;
+    return true;
   }
   int broadcast(int value) override {
     MPI_Bcast(&value, 1, MPI_INT, 0, MPI_COMM_WORLD);

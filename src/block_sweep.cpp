@@ -5,11 +5,15 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <cstdint>
 #include <cstring>
 #include <exception>
+#include <mutex>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "orbmaint/io/sweep.hpp"
 
@@ -142,18 +146,91 @@ bool run_alone(const BlockGrid& grid, const std::vector<std::size_t>& pending, c
   return !StopOnSignal::received();
 }
 
+// Rank 0's own share of the work: a thread that computes the batches handed to it, as another rank
+// would, so that rank 0's cores compute too while its main thread coordinates (only the main thread
+// calls MPI).
+class LocalWorker {
+ public:
+  LocalWorker(const BlockGrid& grid, int threads) : grid_(grid), threads_(threads), thread_([this] { loop(); }) {}
+  ~LocalWorker() {
+    give({});
+    thread_.join();
+  }
+  // The next batch (empty: stop).
+  void give(std::vector<std::size_t> batch) {
+    std::lock_guard<std::mutex> lock(m_);
+    if (stopped_) return;
+    stopped_ = batch.empty();
+    inbox_ = std::move(batch);
+    has_work_ = true;
+    cv_.notify_all();
+  }
+  // Its report, if it has one (waiting up to `pause` for it).
+  bool take(int& tag, std::string& report, std::chrono::microseconds pause) {
+    std::unique_lock<std::mutex> lock(m_);
+    if (!cv_.wait_for(lock, pause, [this] { return has_report_; })) return false;
+    tag = tag_;
+    report = std::move(report_);
+    has_report_ = false;
+    return true;
+  }
+
+ private:
+  void loop() {
+    std::string report = encode_report({}, {});  // the first "report" asks for work, as a rank's does
+    int tag = kReport;
+    for (;;) {
+      std::vector<std::size_t> batch;
+      {
+        std::unique_lock<std::mutex> lock(m_);
+        report_ = std::move(report);
+        tag_ = tag;
+        has_report_ = true;
+        cv_.notify_all();
+        cv_.wait(lock, [this] { return has_work_; });
+        has_work_ = false;
+        batch = std::move(inbox_);
+      }
+      if (batch.empty()) return;
+      try {
+        report = encode_report(batch, compute_batch(grid_, batch, threads_, nullptr));
+        tag = kReport;
+      } catch (...) {
+        report = what_of(std::current_exception());
+        tag = kFailed;
+      }
+    }
+  }
+  const BlockGrid& grid_;
+  int threads_;
+  std::mutex m_;
+  std::condition_variable cv_;
+  std::vector<std::size_t> inbox_;
+  std::string report_;
+  int tag_ = kReport;
+  bool has_work_ = false, has_report_ = false, stopped_ = false;
+  std::thread thread_;  // last: started once everything above exists
+};
+
 bool coordinate(const BlockGrid& grid, const std::vector<std::size_t>& pending, const BlockRun& run) {
   Team& team = *run.team;
-  const std::size_t workers = static_cast<std::size_t>(team.size() - 1);
-  std::size_t unassigned = 0;  // points of the blocks not handed out yet
+  constexpr int kLocal = -1;                                          // the sender id of rank 0's own worker thread
+  const std::size_t workers = static_cast<std::size_t>(team.size());  // the other ranks and rank 0's thread
+  std::size_t unassigned = 0;                                         // points of the blocks not handed out yet
   for (std::size_t k : pending) unassigned += grid.points_in(k);
   std::size_t next = 0, finished = 0, active = workers;
   std::string error;
   std::vector<std::size_t> blocks;
   std::vector<double> values;
+  LocalWorker local(grid, run.threads);
   while (active > 0) {
-    int from = -1, tag = 0;
-    const std::string msg = team.receive(-1, from, tag);
+    // The next report, from rank 0's thread or any rank, waiting without spinning.
+    int from = kLocal, tag = 0;
+    std::string msg;
+    for (auto pause = std::chrono::microseconds(20); !local.take(tag, msg, pause);) {
+      if (team.poll(-1, from, tag, msg)) break;
+      pause = std::min(pause * 2, std::chrono::microseconds(2000));
+    }
     if (tag == kFailed && error.empty()) error = msg.empty() ? "a rank failed" : msg;
     if (tag == kReport && error.empty()) {
       try {
@@ -173,8 +250,9 @@ bool coordinate(const BlockGrid& grid, const std::vector<std::size_t>& pending, 
       batch = take_batch(grid, pending, next, std::clamp<std::size_t>(unassigned / (4 * workers), 1, run.batch_points));
       for (std::size_t k : batch) unassigned -= grid.points_in(k);
     }
-    team.send(from, kWork, encode_ids(batch));
     if (batch.empty()) --active;
+    if (from == kLocal) local.give(std::move(batch));
+    else team.send(from, kWork, encode_ids(batch));
   }
   if (!error.empty()) throw std::runtime_error(error);
   return next == pending.size() && !StopOnSignal::received();

@@ -5,9 +5,9 @@
 // a batch run over an OpenMP pool with dynamic scheduling, and the batch's values go to on_done on
 // the calling thread of rank 0, which logs and writes them. Memory holds the batches in flight,
 // never the grid. On a team (MPI ranks) rank 0 coordinates: it hands out batches of not-yet-done
-// blocks in ascending order to whichever rank asks (batches shrink towards the end, so ranks finish
-// together although points differ in cost by 10x and more) and receives their values; the other
-// ranks compute. A point's values depend only on (block, point), so the results never depend on the
+// blocks in ascending order to whichever rank asks, its own computing thread included (batches
+// shrink towards the end, so ranks finish together although points differ in cost by 10x and
+// more), and receives their values. A point's values depend only on (block, point), so the results never depend on the
 // number of threads or ranks, nor on the order in which blocks finish.
 #pragma once
 
