@@ -1,5 +1,7 @@
 // orbmaint/io/sweep.hpp: the parallel sweep engine shared by the studies, with a crash-safe checkpoint log.
 //
+// (The catalogue runs in blocks on block_sweep.hpp, which streams its results out instead of
+// holding them; it shares the checkpoint log, the signal stop and the progress display from here.)
 // A sweep evaluates point i = 0..n-1 of a grid with a pure function compute(i) -> Record (a fixed
 // number of doubles). Results land in a pre-sized array indexed by i, so the output never depends
 // on the number of threads or on the order points finish. Points run in batches over an OpenMP
