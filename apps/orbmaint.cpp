@@ -184,7 +184,9 @@ int main(int argc, char** argv) {
                                        "sliding: stop once the band has settled "
                                        "(window 500 orbits unless --settle-window) or at --orbits");
 
-  CLI::App* cat = app.add_subcommand("catalogue", "Compute the band maps of a configuration grid into HDF5");
+  CLI::App* cat = app.add_subcommand("catalogue",
+                                     "Compute the band maps of a configuration grid into HDF5 (under mpirun: "
+                                     "shared by the ranks, rank 0 writing; the file is the same)");
   std::string cat_config;
   orbmaint::leo::BuildOptions build;
   bool cat_json = false;
@@ -193,13 +195,15 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   cat->add_option("--out", build.out, "output HDF5 file (written beside, renamed into place when complete)")
       ->required();
-  cat->add_option("--threads", build.threads, "OpenMP threads [all cores]")->check(CLI::Range(1, 1024));
+  cat->add_option("--threads", build.threads, "OpenMP threads (per rank under mpirun) [the cores this process may use]")
+      ->check(CLI::Range(1, 1024));
   cat->add_flag(
       "--resume", build.resume,
       "continue from the checkpoint OUT.checkpoint (an existing OUT is replaced only with a checkpoint or --force)");
   cat->add_flag("--force", build.force, "replace an existing output (and discard its checkpoint)");
   cat->add_flag("--quiet", build.quiet, "no progress bar");
-  cat->add_option("--checkpoint-every", build.batch, "points per checkpoint batch [1000]")
+  cat->add_option("--checkpoint-every", build.batch,
+                  "points per checkpoint batch at most (whole blocks: up to 1024 bands of one configuration) [1000]")
       ->check(CLI::Range(1, 1000000));
   cat->add_flag("--json", cat_json, "print the summary as JSON");
 
@@ -265,7 +269,9 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   geo_cmd->add_option("--out", geo_out, "output HDF5 file (written beside, renamed into place when complete)")
       ->required();
-  geo_cmd->add_option("--threads", geo_threads, "OpenMP threads [all cores]")->check(CLI::Range(1, 1024));
+  geo_cmd
+      ->add_option("--threads", geo_threads, "OpenMP threads (per rank under mpirun) [the cores this process may use]")
+      ->check(CLI::Range(1, 1024));
   geo_cmd->add_flag("--force", geo_force, "replace an existing output");
   geo_cmd->add_flag("--json", geo_json, "print the summary as one JSON object");
 
