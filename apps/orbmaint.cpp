@@ -22,6 +22,7 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
+#include "mpi_team.hpp"
 #include "orbmaint/io/leo/table1.hpp"
 #include "orbmaint/io/sweep.hpp"
 #include "orbmaint/leo/problem.hpp"
@@ -183,7 +184,9 @@ int main(int argc, char** argv) {
                                        "sliding: stop once the band has settled "
                                        "(window 500 orbits unless --settle-window) or at --orbits");
 
-  CLI::App* cat = app.add_subcommand("catalogue", "Compute the band maps of a configuration grid into HDF5");
+  CLI::App* cat = app.add_subcommand("catalogue",
+                                     "Compute the band maps of a configuration grid into HDF5 (under mpirun: "
+                                     "shared by the ranks, rank 0 writing; the file is the same)");
   std::string cat_config;
   orbmaint::leo::BuildOptions build;
   bool cat_json = false;
@@ -192,13 +195,15 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   cat->add_option("--out", build.out, "output HDF5 file (written beside, renamed into place when complete)")
       ->required();
-  cat->add_option("--threads", build.threads, "OpenMP threads [all cores]")->check(CLI::Range(1, 1024));
+  cat->add_option("--threads", build.threads, "OpenMP threads (per rank under mpirun) [the cores this process may use]")
+      ->check(CLI::Range(1, 1024));
   cat->add_flag(
       "--resume", build.resume,
       "continue from the checkpoint OUT.checkpoint (an existing OUT is replaced only with a checkpoint or --force)");
   cat->add_flag("--force", build.force, "replace an existing output (and discard its checkpoint)");
   cat->add_flag("--quiet", build.quiet, "no progress bar");
-  cat->add_option("--checkpoint-every", build.batch, "points per checkpoint batch [1000]")
+  cat->add_option("--checkpoint-every", build.batch,
+                  "points per checkpoint batch at most (whole blocks: up to 1024 bands of one configuration) [1000]")
       ->check(CLI::Range(1, 1000000));
   cat->add_flag("--json", cat_json, "print the summary as JSON");
 
@@ -264,10 +269,20 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   geo_cmd->add_option("--out", geo_out, "output HDF5 file (written beside, renamed into place when complete)")
       ->required();
-  geo_cmd->add_option("--threads", geo_threads, "OpenMP threads [all cores]")->check(CLI::Range(1, 1024));
+  geo_cmd
+      ->add_option("--threads", geo_threads, "OpenMP threads (per rank under mpirun) [the cores this process may use]")
+      ->check(CLI::Range(1, 1024));
   geo_cmd->add_flag("--force", geo_force, "replace an existing output");
   geo_cmd->add_flag("--json", geo_json, "print the summary as one JSON object");
 
+  // Under mpirun every rank sees the same flags and files: rank 0 alone reports what is wrong, each
+  // line in one write so that the launcher's forwarding cannot split it.
+  const bool quiet = orbmaint::cli::secondary_rank();
+  const auto say = [](const std::string& line) {
+    const std::string text = line + "\n";
+    std::fwrite(text.data(), 1, text.size(), stderr);
+    std::fflush(stderr);
+  };
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -277,7 +292,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::Success& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "orbmaint: " << parse_error_line(app, argc, argv, e) << "\n";
+    if (!quiet) say("orbmaint: " + parse_error_line(app, argc, argv, e));
     return 2;
   }
 
@@ -333,14 +348,16 @@ int main(int argc, char** argv) {
         throw orbmaint::leo::InvalidInput("band", "is required: --band or --band-km");
       return run_lookup(lq);
     }
+  } catch (const orbmaint::sweep::QuietExit& e) {
+    return e.status;
   } catch (const orbmaint::leo::InvalidInput& e) {
-    std::cerr << "orbmaint: " << e.what() << "\n";
+    if (!quiet) say(std::string("orbmaint: ") + e.what());
     return 2;
   } catch (const orbmaint::sweep::Interrupted& e) {
-    std::cerr << "orbmaint: " << e.what() << "; to continue, run: " << resume_command(argc, argv) << "\n";
+    if (!quiet) say(std::string("orbmaint: ") + e.what() + "; to continue, run: " + resume_command(argc, argv));
     return 128 + e.signal();
   } catch (const std::exception& e) {
-    std::cerr << "orbmaint: error: " << e.what() << "\n";
+    if (!quiet) say(std::string("orbmaint: error: ") + e.what());
     return 1;
   }
   return 0;

@@ -1,8 +1,8 @@
 // tests/test_catalogue_file.cpp: the streamed catalogue writer and the slice-reading Catalogue.
 //
-// The writer's file is compared with the in-memory encoding of the same records (what the
-// command's catalogue writes today), blocks written in and out of order and across several blocks
-// per configuration; a catalogue read one configuration at a time equals one read whole.
+// The writer's files for the same records, blocks written in and out of order and across several
+// blocks per configuration, hold the same values (and, for the same order, the same bytes); a
+// catalogue read one configuration at a time equals one read whole.
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
@@ -102,25 +102,20 @@ TEST_CASE("the streamed writer gives the same values for any block order, and th
   const CatalogueSpec s = spec_with(2 * kBlockBands + 5);  // three blocks per configuration, the last short
   REQUIRE(blocks_per_config(s) == 3);
   const std::vector<PointValues> r = records(s);
-  const std::string forward = temp_path("forward.h5"), again = temp_path("again.h5"), backward = temp_path("back.h5"),
-                    memory = temp_path("memory.h5");
+  const std::string forward = temp_path("forward.h5"), again = temp_path("again.h5"), backward = temp_path("back.h5");
   write_file(forward, s, r, false);
   write_file(again, s, r, false);
   write_file(backward, s, r, true);
-  { std::ofstream(memory, std::ios::binary) << encode_catalogue(s, r); }
   CHECK(bytes_of(forward) == bytes_of(again));  // no object times: the same run, the same bytes
-  CHECK(bytes_of(forward) == bytes_of(memory));  // on disk as in memory, blocks in order
   for (double h : {5.0, 10.0}) {
-    const std::vector<std::string> want = read_back(memory, h);
-    CHECK(read_back(forward, h) == want);
-    CHECK(read_back(backward, h) == want);
+    CHECK(read_back(backward, h) == read_back(forward, h));
   }
   // The values are the records' (a horizon's record, the mission values), not just equal to each other.
   const Catalogue c = Catalogue::load(forward, 10.0);
   const std::size_t last = s.n_band() - 1;
   CHECK(c.at(3, last)[kActband] == r[3 * s.n_band() + last][s.layout().horizon_offset(1) + kActband]);
   CHECK(c.mission_at(1, 2)[kSettledActband] == 0.001);
-  for (const std::string& p : {forward, again, backward, memory}) std::remove(p.c_str());
+  for (const std::string& p : {forward, again, backward}) std::remove(p.c_str());
 }
 
 TEST_CASE("a catalogue read one configuration at a time equals one read whole", "[catalogue_file]") {

@@ -266,21 +266,6 @@ void CatalogueWriter::close() {
   }
 }
 
-std::string encode_catalogue(const CatalogueSpec& spec, const std::vector<PointValues>& results) {
-  LayoutWriter out(h5::File::create_in_memory(), spec);
-  const std::size_t w = spec.layout().width();
-  std::vector<double> block;
-  for (std::size_t k = 0; k < block_count(spec); ++k) {
-    const Block b = block_of(spec, k);
-    block.resize(b.bands * w);
-    for (std::size_t j = 0; j < b.bands; ++j)
-      std::copy(results[b.config * spec.n_band() + b.first_band + j].begin(),
-                results[b.config * spec.n_band() + b.first_band + j].end(), block.begin() + static_cast<long>(j * w));
-    out.write_block(k, block.data());
-  }
-  return out.finish().image();
-}
-
 // ---- reading ---------------------------------------------------------------------------------
 
 namespace {
