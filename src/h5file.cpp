@@ -12,9 +12,11 @@ namespace {
 void check(herr_t rc, const std::string& what) {
   if (rc < 0) throw std::runtime_error("HDF5: " + what + " failed");
 }
-// HDF5 prints its own error stack by default; orbmaint reports errors itself, in one line.
+// HDF5 prints its own error stack by default; orbmaint reports errors itself, in one line. And no
+// clean-up at exit: a file whose close failed (a full disk) stays in HDF5's tables, and HDF5 1.10
+// crashes closing it again at exit; orbmaint closes its files itself, and the process is ending.
 void quiet() {
-  static const bool once = [] { return H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr) >= 0; }();
+  static const bool once = [] { return H5dont_atexit() >= 0 && H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr) >= 0; }();
   (void)once;
 }
 const bool quiet_from_start = (quiet(), true);

@@ -81,24 +81,50 @@ std::uint64_t fnv1a(const void* data, std::size_t size, std::uint64_t h) {
 
 std::uint64_t fingerprint(const std::string& text) { return fnv1a(text.data(), text.size()); }
 
-CheckpointLog::CheckpointLog(const std::string& path, std::uint64_t fp, std::uint64_t n_points, std::uint64_t width,
-                             const RecordVisitor& on_record)
-    : width_(width), path_(path) {
+std::size_t CheckpointLog::read_at(char* p, std::size_t n, std::size_t at) const {
+  std::size_t got = 0;
+  while (got < n) {
+    const ssize_t r = ::pread(fd_, p + got, n - got, static_cast<off_t>(at + got));
+    if (r < 0 && errno == EINTR) continue;
+    if (r < 0) throw io_error("read", path_);
+    if (r == 0) break;
+    got += static_cast<std::size_t>(r);
+  }
+  return got;
+}
+
+std::size_t CheckpointLog::scan(std::size_t end, const RecordVisitor* visit) const {
+  // Streamed through a buffer of a few MiB, so memory does not grow with the log.
+  const std::size_t rec_bytes = 8 * (width_ + 2);
+  const std::size_t per_read = std::max<std::size_t>(1, (4u << 20) / rec_bytes);
+  std::string buf(per_read * rec_bytes, '\0');
+  std::vector<double> values(width_);
+  std::size_t pos = kHeaderBytes;
+  while (pos + rec_bytes <= end) {
+    const std::size_t got = read_at(buf.data(), std::min(buf.size(), (end - pos) / rec_bytes * rec_bytes), pos);
+    if (got < rec_bytes) break;
+    for (std::size_t off = 0; off + rec_bytes <= got; off += rec_bytes) {
+      const char* p = buf.data() + off;
+      std::uint64_t index = 0, sum = 0;
+      std::memcpy(&index, p, 8);
+      std::memcpy(&sum, p + rec_bytes - 8, 8);
+      if (fnv1a(p, rec_bytes - 8) != sum || index >= n_points_) return pos;
+      if (visit) {
+        // (Copied out: the buffer's bytes need not be aligned for doubles.)
+        std::memcpy(values.data(), p + 8, 8 * width_);
+        (*visit)(index, values.data());
+      }
+      pos += rec_bytes;
+    }
+  }
+  return pos;
+}
+
+CheckpointLog::CheckpointLog(const std::string& path, std::uint64_t fp, std::uint64_t n_points, std::uint64_t width)
+    : width_(width), n_points_(n_points), path_(path) {
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
   if (fd_ < 0) throw io_error("open", path);
   try {
-    // Reads up to n bytes at offset `at` (fewer only at the end of the file).
-    const auto read_at = [&](char* p, std::size_t n, std::size_t at) {
-      std::size_t got = 0;
-      while (got < n) {
-        const ssize_t r = ::pread(fd_, p + got, n - got, static_cast<off_t>(at + got));
-        if (r < 0 && errno == EINTR) continue;
-        if (r < 0) throw io_error("read", path);
-        if (r == 0) break;
-        got += static_cast<std::size_t>(r);
-      }
-      return got;
-    };
     struct stat st {};
     if (::fstat(fd_, &st) != 0) throw io_error("read", path);
     const std::size_t file_size = static_cast<std::size_t>(st.st_size);
@@ -120,32 +146,8 @@ CheckpointLog::CheckpointLog(const std::string& path, std::uint64_t fp, std::uin
                                   "' belongs to a different configuration; "
                                   "remove it, or run with --force instead of --resume");
     }
-    // The longest prefix of whole records with correct checksums, streamed through a buffer of a
-    // few MiB (memory does not grow with the log); the rest is cut off.
-    const std::size_t rec_bytes = 8 * (width + 2);
-    const std::size_t per_read = std::max<std::size_t>(1, (4u << 20) / rec_bytes);
-    std::string buf(per_read * rec_bytes, '\0');
-    std::size_t pos = kHeaderBytes;
-    bool valid = true;
-    while (valid && pos + rec_bytes <= file_size) {
-      const std::size_t got = read_at(buf.data(), std::min(buf.size(), (file_size - pos) / rec_bytes * rec_bytes), pos);
-      if (got < rec_bytes) break;
-      for (std::size_t off = 0; off + rec_bytes <= got; off += rec_bytes) {
-        const char* p = buf.data() + off;
-        std::uint64_t index = 0, sum = 0;
-        std::memcpy(&index, p, 8);
-        std::memcpy(&sum, p + rec_bytes - 8, 8);
-        if (fnv1a(p, rec_bytes - 8) != sum || index >= n_points) {
-          valid = false;
-          break;
-        }
-        // (The values are copied out: the buffer's bytes need not be aligned for doubles.)
-        values_.resize(width);
-        std::memcpy(values_.data(), p + 8, 8 * width);
-        on_record(index, values_.data());
-        pos += rec_bytes;
-      }
-    }
+    // The longest prefix of whole records with correct checksums; the rest is cut off.
+    const std::size_t pos = scan(file_size, nullptr);
     if (pos != file_size && (::ftruncate(fd_, static_cast<off_t>(pos)) != 0 || ::fsync(fd_) != 0))
       throw io_error("repair", path);
     size_ = pos;
@@ -154,6 +156,8 @@ CheckpointLog::CheckpointLog(const std::string& path, std::uint64_t fp, std::uin
     throw;
   }
 }
+
+void CheckpointLog::for_each_record(const RecordVisitor& visit) const { scan(size_, &visit); }
 
 CheckpointLog::~CheckpointLog() {
   if (fd_ >= 0) ::close(fd_);

@@ -47,10 +47,10 @@ WIDTH = 10           # doubles per catalogue point
 RECORD = 8 * (WIDTH + 2)
 
 
-def run(*args, strace_inject=None, cwd=None):
+def run(*args, strace_inject=None, syscall="write", cwd=None):
     cmd = [BIN, *args]
     if strace_inject:
-        cmd = [STRACE, "-f", "-o", "/dev/null", "-e", "trace=write", "-e", "inject=write:" + strace_inject, *cmd]
+        cmd = [STRACE, "-f", "-o", "/dev/null", "-e", "trace=" + syscall, "-e", f"inject={syscall}:" + strace_inject, *cmd]
     return subprocess.run(cmd, capture_output=True, text=True, timeout=300, cwd=cwd)
 
 
@@ -115,11 +115,14 @@ def resumed_equals_reference(out, what):
 if STRACE is None:
     check(False, "strace is required (scripts/install-deps.sh installs it)")
 else:
-    # (On a resume the count restarts: write 1 is its first batch, and the output follows the last.)
-    for kills in ([3, 6], [1, 2], [10], [5, 3, 2], [4, 7], [2, 2, 2]):
+    # (On a resume the count restarts: write 1 is its first batch. "rename": killed as the complete
+    # output is about to be renamed into place; the file itself is written with pwrite, not counted.)
+    for kills in ([3, 6], [1, 2], ["rename"], [5, 3, 2], [4, "rename"], [2, 2, 2]):
         out = os.path.join(tmp, "kill-" + "-".join(map(str, kills)) + ".h5")
         for k, when in enumerate(kills):
-            p = catalogue(out, *(["--resume"] if k else []), strace_inject=f"signal=SIGKILL:when={when}")
+            at = dict(strace_inject="signal=SIGKILL:when=1", syscall="rename") if when == "rename" else \
+                dict(strace_inject=f"signal=SIGKILL:when={when}")
+            p = catalogue(out, *(["--resume"] if k else []), **at)
             check(p.returncode in (-9, 137), f"kill at write {when}: killed ({p.returncode})")
             check(not os.path.exists(out), f"kill at write {when}: no output file yet")
             size = os.path.getsize(out + ".checkpoint")
@@ -128,7 +131,7 @@ else:
 
     # A complete checkpoint (killed just before the output file was written) to damage by hand.
     full_out = os.path.join(tmp, "full.h5")
-    p = catalogue(full_out, strace_inject="signal=SIGKILL:when=10")
+    p = catalogue(full_out, strace_inject="signal=SIGKILL:when=1", syscall="rename")
     full = open(full_out + ".checkpoint", "rb").read()
     check(len(full) == HEADER + N * RECORD, f"complete checkpoint {len(full)} bytes")
 
@@ -205,7 +208,7 @@ else:
         out = os.path.join(mnt, "cat.h5")
         fill(3 * 4096)
         p = catalogue(out)
-        check(p.returncode == 1 and p.stderr.count("\n") == 1 and "No space left" in p.stderr,
+        check(p.returncode == 1 and p.stderr.count("\n") == 1 and ".tmp" in p.stderr and "disk full" in p.stderr,
               f"full disk at the output: exit 1, one line: {p.returncode} {p.stderr!r}")
         check(not os.path.exists(out) and not leftovers(out), "full disk at the output: no output, no .tmp, no .lock")
         check(os.path.getsize(out + ".checkpoint") == HEADER + N * RECORD, "full disk at the output: checkpoint complete")
@@ -217,9 +220,10 @@ else:
         os.remove(out)
 
         # (b) the checkpoint itself fills the disk: one page holds the header and 42 records, so the
-        # ninth batch of 5 of the 60-point run does not fit.
+        # ninth batch of 5 of the 60-point run does not fit (a second page holds the output file as
+        # it is created; its values reach the disk at the end).
         out = os.path.join(mnt, "slow.h5")
-        fill(4096)
+        fill(2 * 4096)
         p = run("catalogue", "--config", slow_json, "--out", out, "--quiet", "--checkpoint-every", "5")
         size = os.path.getsize(out + ".checkpoint") if os.path.exists(out + ".checkpoint") else -1
         check(p.returncode == 1 and p.stderr.count("\n") == 1 and "checkpoint" in p.stderr and "No space" in p.stderr,

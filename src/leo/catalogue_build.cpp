@@ -127,19 +127,20 @@ CatalogueSummary build_here(const CatalogueSpec& spec, const BuildOptions& opt, 
   const std::size_t n = spec.n_config() * spec.n_band();
   const std::uint64_t fp = sweep::fingerprint(spec.resolved.dump() + "|" + kVersion);
   const RecordLayout layout = spec.layout();
+  // The checkpoint first (it holds the work; on a full disk it must get the space), then the file.
+  std::unique_ptr<sweep::CheckpointLog> log;
+  try {
+    log = std::make_unique<sweep::CheckpointLog>(checkpoint, fp, n, layout.width());
+  } catch (const std::invalid_argument& e) {
+    throw InvalidInput("resume", e.what());
+  }
   CatalogueWriter writer(outputs.begin_in_place(0), spec);
   Tally tally{spec, writer, std::vector<char>(block_count(spec), 0), {}, 0};
   tally.summary.points = n;
   // The checkpoint's whole blocks go straight into the file; only the rest is computed.
-  std::unique_ptr<sweep::CheckpointLog> log;
   {
     BlockReplay replay(tally);
-    try {
-      log = std::make_unique<sweep::CheckpointLog>(checkpoint, fp, n, layout.width(),
-                                                   [&](std::uint64_t i, const double* v) { replay.add(i, v); });
-    } catch (const std::invalid_argument& e) {
-      throw InvalidInput("resume", e.what());
-    }
+    log->for_each_record([&](std::uint64_t i, const double* v) { replay.add(i, v); });
   }
   io::sync_directory(io::directory_of(checkpoint));
   started();

@@ -40,27 +40,31 @@ std::uint64_t fnv1a(const void* data, std::size_t size, std::uint64_t h = 146959
 // appended with a single write() of bytes built in memory, then fsync'd.
 class CheckpointLog {
  public:
-  // Called for each valid record found when the log is opened, in file order: its index (< n_points)
-  // and `width` values, checksum-verified (whether they make sense is for the caller to judge).
-  using RecordVisitor = std::function<void(std::uint64_t index, const double* values)>;
-  // Opens the log at `path` for appending, creating it if absent. An existing log is streamed
-  // through on_record and its invalid tail removed; std::invalid_argument if it belongs to another
+  // Opens the log at `path` for appending, creating it if absent. An existing log is checked (one
+  // streamed pass) and its invalid tail removed; std::invalid_argument if it belongs to another
   // configuration or grid or is in another format; std::runtime_error if it cannot be read or written.
-  CheckpointLog(const std::string& path, std::uint64_t fingerprint, std::uint64_t n_points, std::uint64_t width,
-                const RecordVisitor& on_record);
+  CheckpointLog(const std::string& path, std::uint64_t fingerprint, std::uint64_t n_points, std::uint64_t width);
   ~CheckpointLog();
   CheckpointLog(const CheckpointLog&) = delete;
   CheckpointLog& operator=(const CheckpointLog&) = delete;
 
+  // Each valid record of the log as opened, in file order: its index (< n_points) and `width`
+  // values, checksum-verified (whether they make sense is for the caller to judge). Streamed from
+  // the file through a buffer of a few MiB, however long the log.
+  using RecordVisitor = std::function<void(std::uint64_t index, const double* values)>;
+  void for_each_record(const RecordVisitor& visit) const;
   // Appends one record per index, `values` holding `width` doubles per index back to back, in one
   // write, and fsyncs. On failure the log is cut back to its last complete batch and runtime_error thrown.
   void append(const std::vector<std::size_t>& indices, const double* values);
 
  private:
   int fd_ = -1;
-  std::uint64_t width_, size_ = 0;  // size_: bytes of header and complete records on disk
+  std::uint64_t width_, n_points_, size_ = 0;  // size_: bytes of header and complete records on disk
   std::string path_;
-  std::vector<double> values_;
+  std::size_t read_at(char* p, std::size_t n, std::size_t at) const;
+  // Reads records from the header up to byte `end`, visiting each if asked; returns where the
+  // valid records end.
+  std::size_t scan(std::size_t end, const RecordVisitor* visit) const;
 };
 
 // While a StopOnSignal lives, SIGINT and SIGTERM do not end the process: the first is recorded
