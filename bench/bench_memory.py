@@ -8,7 +8,7 @@ process and every process it waited for (os.wait4 of the command; for mpirun, th
 Each catalogue is then run again, stopped with SIGINT once 80 % of the grid is in its checkpoint,
 and resumed: the resume column measures the streamed replay of that checkpoint plus the rest.
 
-Usage: bench_memory.py ORBMAINT [--points 1e4,1e5,1e6] [--np 3] [--mpiexec mpirun]
+Usage: bench_memory.py ORBMAINT [--points 1e4,1e5,1e6] [--np 3] [--mpiexec mpirun] [--batch 1000]
 """
 import json
 import os
@@ -23,6 +23,7 @@ args = sys.argv[2:]
 points = [int(float(x)) for x in (args[args.index("--points") + 1] if "--points" in args else "1e4,1e5,1e6").split(",")]
 ranks = int(args[args.index("--np") + 1]) if "--np" in args else 0
 mpiexec = args[args.index("--mpiexec") + 1] if "--mpiexec" in args else "mpirun"
+batch = int(float(args[args.index("--batch") + 1])) if "--batch" in args else 1000  # the default of --checkpoint-every
 env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
 tmp = tempfile.mkdtemp(dir=os.environ.get("TMPDIR", "/tmp"))
 
@@ -52,7 +53,7 @@ for n in points:
     out = os.path.join(tmp, f"grid-{n}.h5")
     launch = [mpiexec, "--oversubscribe", "-np", str(ranks)] if ranks else []
     cmd = launch + [BIN, "catalogue", "--config", path, "--out", out, "--quiet", "--force", "--threads", "2",
-                    "--checkpoint-every", "100000"]
+                    "--checkpoint-every", str(batch)]
     wall, rss, _ = peak(cmd)
     size = os.path.getsize(out) / 2**20
     # Again, stopped with SIGINT at 80 % of the grid, then resumed.

@@ -2,8 +2,8 @@
 //
 // A catalogue is ACTBAND (and fuel, switch counts, a trust figure) for every spacecraft
 // configuration of a grid (T/D x B_bar x p_bar) and every control setting of a list of ordered
-// bands, each band b giving dr = (b/2)/r_b and E_th = -1/(2(1+dr)). It is computed on the sweep
-// engine (sweep.hpp) and stored in HDF5 (catalogue_file.hpp) with dimensions `td`, `bbar`, `pbar`
+// bands, each band b giving dr = (b/2)/r_b and E_th = -1/(2(1+dr)). It is computed in blocks on
+// the block sweep (block_sweep.hpp; one process or MPI ranks) and stored in HDF5 (catalogue_file.hpp) with dimensions `td`, `bbar`, `pbar`
 // and `band`. A mission catalogue (a `horizons` list in the run file) adds a fifth dimension,
 // `horizon`: the same trajectory seen over [0, h] for each horizon h, so one run per point to the
 // last horizon gives every horizon.
@@ -147,7 +147,6 @@ struct CatalogueSummary {
 // several ranks, rank 0 checks, coordinates and writes, and returns the summary; the other ranks
 // compute and end with sweep::QuietExit carrying rank 0's exit status.
 CatalogueSummary build_catalogue(const CatalogueSpec& spec, const BuildOptions& opt);
-
 
 // Whether a record read back (from a checkpoint) can be a computed point: status one of the five,
 // counts whole and non-negative, radii, fuel and times finite. Anything else is recomputed.
