@@ -3,8 +3,8 @@
 // A catalogue is ACTBAND (and fuel, switch counts, a trust figure) for every spacecraft
 // configuration of a grid (T/D x B_bar x p_bar) and every control setting of a list of ordered
 // bands, each band b giving dr = (b/2)/r_b and E_th = -1/(2(1+dr)). It is computed in blocks on
-// the block sweep (block_sweep.hpp; one process or MPI ranks) and stored in HDF5 (catalogue_file.hpp) with dimensions `td`, `bbar`, `pbar`
-// and `band`. A mission catalogue (a `horizons` list in the run file) adds a fifth dimension,
+// the block sweep (block_sweep.hpp; one process or MPI ranks) and stored in HDF5
+// (catalogue_file.hpp) with dimensions `td`, `bbar`, `pbar` and `band`. A mission catalogue (a `horizons` list in the run file) adds a fifth dimension,
 // `horizon`: the same trajectory seen over [0, h] for each horizon h, so one run per point to the
 // last horizon gives every horizon.
 #pragma once
