@@ -11,3 +11,8 @@ target_compile_options(orbmaint_bench_lookup PRIVATE ${ORBMAINT_WARNINGS})
 add_executable(orbmaint_bench_simulate bench_simulate.cpp)
 target_link_libraries(orbmaint_bench_simulate PRIVATE orbmaint::core)
 target_compile_options(orbmaint_bench_simulate PRIVATE ${ORBMAINT_WARNINGS})
+
+# The data that validates the catalogue's trust figures (BENCHMARKS.md section 7).
+add_executable(orbmaint_bench_trust bench_trust.cpp)
+target_link_libraries(orbmaint_bench_trust PRIVATE orbmaint::io)
+target_compile_options(orbmaint_bench_trust PRIVATE ${ORBMAINT_WARNINGS})

@@ -44,6 +44,8 @@ struct HorizonResult {
   double actband = 0.0, r_min = 0.0, r_max = 0.0, fuel = 0.0;
   long burns = 0, slides = 0;
   Status status = Status::ok;
+  // DecisionMargin (decision_margin.hpp) over [0, orbits]; NaN where the loop does not track it.
+  double decision_margin = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct Result {
@@ -71,6 +73,9 @@ struct Result {
   double settled_actband = std::numeric_limits<double>::quiet_NaN();  // ACTBAND when settled
   double fuel_per_orbit = std::numeric_limits<double>::quiet_NaN();   // from settle_orbit to the end
   double lifetime_orbits = std::numeric_limits<double>::quiet_NaN();  // dry mass reached at that rate
+  // How close the run came to a different decision (decision_margin.hpp): the Runge-Kutta/Taylor
+  // loop tracks it, CVODE and the legacy law do not (NaN).
+  double decision_margin = std::numeric_limits<double>::quiet_NaN();
 };
 
 }  // namespace orbmaint::leo

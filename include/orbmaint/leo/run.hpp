@@ -11,6 +11,7 @@
 #include <cmath>
 #include <utility>
 
+#include "orbmaint/leo/decision_margin.hpp"
 #include "orbmaint/leo/hybrid.hpp"
 
 namespace orbmaint::leo::detail {
@@ -71,6 +72,7 @@ class HybridRun {
         settle_window_(o.until_settled && o.settle_window == 0.0 ? kDefaultSettleWindow : o.settle_window) {
     res_.r_min = res_.r_max = x0_[kR];
     grown_at(x0_, 0.0);
+    margin_.start(sys_.switches(x0_));
     if (const Mode m0 = initial_mode(sys_.switches(x0_)); m0 != Mode::coast) log_.change(m0, 0.0);
   }
   HybridRun(const HybridRun&) = delete;
@@ -127,6 +129,7 @@ class HybridRun {
       h.burns = res_.burns;
       h.slides = res_.slides;
       h.status = res_.status;
+      h.decision_margin = margin_tracked_ ? margin_.value() : std::nan("");
       res_.horizons.push_back(h);
     }
   }
@@ -149,7 +152,16 @@ class HybridRun {
   // What a crossing of `sw` in the current mode does, judged on the switch values g there (the
   // rules of hybrid.hpp), and the run taking that transition at time t. Returns true when the run
   // is over (decayed).
-  Transition judge(int sw, const Values& g) const { return on_crossing(mode(), sw, g); }
+  Transition judge(int sw, const Values& g) {
+    margin_.judged(mode(), sw, g);
+    return on_crossing(mode(), sw, g);
+  }
+
+  // The decision margin (decision_margin.hpp), for a loop that reports every located extremum of r
+  // (turn) and the switch values it samples, in order (sampled); others leave it NaN.
+  void track_margin() { margin_tracked_ = true; }
+  void turn(const State& x) { margin_.turn(mode(), sys_.switches(x, false)); }
+  void sampled(const Values& g) { margin_.sampled(mode(), g); }
   bool apply(Transition tr, double t) {
     if (tr == Transition::decayed) {
       // Decay after the propellant ran out is the end of that story, not a new one.
@@ -160,7 +172,10 @@ class HybridRun {
       res_.status = Status::propellant_exhausted;
       res_.exhausted_orbit = t / kTwoPi;
     }
-    if (tr != Transition::ignore) log_.change(target_mode(tr), t);
+    if (tr != Transition::ignore) {
+      log_.change(target_mode(tr), t);
+      margin_.mode_changed();
+    }
     return false;
   }
 
@@ -182,7 +197,15 @@ class HybridRun {
     // Horizons the run did not reach (it decayed or ran out of budget first) carry its end.
     while (next_horizon_ < o_.horizons.size())
       res_.horizons.push_back({o_.horizons[next_horizon_++], res_.actband, res_.r_min, res_.r_max, res_.fuel,
-                               res_.burns, res_.slides, res_.status});
+                               res_.burns, res_.slides, res_.status, std::nan("")});
+    // A horizon reached with the run still ok, shortly before it decayed or ran out of propellant,
+    // changes its status if the end moves to before it: the orbits in between are a margin too.
+    const double end_orbit = res_.status == Status::propellant_exhausted ? res_.exhausted_orbit
+                             : res_.status == Status::decayed           ? t_end / kTwoPi
+                                                                        : HUGE_VAL;
+    for (HorizonResult& h : res_.horizons)
+      if (h.status == Status::ok) h.decision_margin = std::fmin(h.decision_margin, end_orbit - h.orbits);
+    if (margin_tracked_) res_.decision_margin = margin_.value();
     if (settle_window_ > 0.0) {
       res_.settle_orbit = t_grown_ / kTwoPi;
       res_.settled = settled(t_end);
@@ -212,6 +235,8 @@ class HybridRun {
   // Settle detection: the window (orbits; 0 = none) and the envelope, time and mass at its last growth.
   double settle_window_;
   double grow_r_min_ = 0.0, grow_r_max_ = 0.0, t_grown_ = 0.0, m_grown_ = 0.0;
+  DecisionMargin margin_;
+  bool margin_tracked_ = false;
 
   void grown_at(const State& x, double t) {
     grow_r_min_ = res_.r_min;

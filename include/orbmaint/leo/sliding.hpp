@@ -46,7 +46,9 @@ requires Stepper<Integrator, ModeRhs>
 class SlidingLoop {
  public:
   SlidingLoop(const Problem& p, const Options& o, Integrator& integ, int samples_per_step)
-      : run_(p, o), integ_(integ), samples_(samples_per_step), f_{&run_}, x_(run_.initial()) {}
+      : run_(p, o), integ_(integ), samples_(samples_per_step), f_{&run_}, x_(run_.initial()) {
+    run_.track_margin();
+  }
 
   Result run() {
     if constexpr (ModelAwareStepper<Integrator>) integ_.bind(run_.system());
@@ -90,6 +92,7 @@ class SlidingLoop {
       const double tb = (j == samples_) ? t1 : t0 + (t1 - t0) * j / samples_;
       const Values gb = run_.sample(j == samples_ ? integ_.x1() : integ_.dense(tb));
       if (scan_sample(ta, ga, tb, gb)) return;
+      run_.sampled(gb);
       ta = tb;
       ga = gb;
     }
@@ -111,6 +114,7 @@ class SlidingLoop {
     run_.count_event();
     run_.pass(tm, [this](double t) { return state_at(t); });
     run_.note_extremum(xm, tm);
+    run_.turn(xm);
     return scan_piece(tm, gm, tb, gb);
   }
 

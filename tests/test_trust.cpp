@@ -1,0 +1,106 @@
+// tests/test_trust.cpp: the catalogue's trust figures. The conditioning flag from the screened test
+// (the perturbed run only where the decision margin is small) is the flag of the perturbed run at
+// every point, and err_est bounds the error against a converged reference.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "orbmaint/io/config.hpp"
+#include "orbmaint/io/leo/catalogue.hpp"
+#include "orbmaint/io/leo/cvode_sliding.hpp"
+
+using namespace orbmaint;
+using namespace orbmaint::leo;
+
+namespace {
+
+CatalogueSpec spec_of(const std::string& relative_path) {
+  return read_catalogue_spec(io::read_json_file(std::string(ORBMAINT_SOURCE_DIR) + "/" + relative_path), "config");
+}
+
+// Bitwise equality, NaN included (err_est and the mission values hold NaN where there is nothing).
+bool same_bits(const PointValues& a, const PointValues& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+struct Tally {
+  int points = 0, flagged = 0, screened_out = 0;
+};
+
+// Every stride-th point of `spec`, screened against the perturbed run at every point.
+Tally compare_screening(CatalogueSpec spec, std::size_t stride) {
+  CatalogueSpec full = spec;
+  full.screen_conditioning = false;
+  spec.screen_conditioning = true;
+  Tally t;
+  const std::size_t n = spec.n_config() * spec.n_band();
+  const RecordLayout layout = spec.layout();
+  for (std::size_t i = 0; i < n; i += stride) {
+    const std::size_t c = i / spec.n_band(), b = i % spec.n_band();
+    const PointValues screened = compute_values(spec, c, b);
+    const PointValues everywhere = compute_values(full, c, b);
+    INFO("configuration " << spec.label[c] << ", band " << b);
+    CHECK(same_bits(screened, everywhere));
+    ++t.points;
+    for (std::size_t h = 0; h <= layout.horizons; ++h) {
+      const std::size_t at = (h == 0 ? 0 : layout.horizon_offset(h - 1)) + kStatus;
+      if (everywhere[at] == static_cast<double>(kIllConditioned)) ++t.flagged;
+    }
+    const Result r = run_trajectory(spec.problem(c, b), spec.options);
+    bool wide = r.decision_margin >= 1e-6;
+    for (const HorizonResult& hr : r.horizons) wide = wide && hr.decision_margin >= 1e-6;
+    if (wide) ++t.screened_out;
+  }
+  return t;
+}
+
+}  // namespace
+
+TEST_CASE("screened conditioning flags equal the perturbed run's on the thesis grid", "[trust]") {
+  // Every 22nd point of Table 1's 2625: the 21 bands cycle, so the dr = 0 column is in (every
+  // configuration's band 20 would be; here 6 of them).
+  const Tally t = compare_screening(spec_of("configs/thesis-1994.json"), 22);
+  CHECK(t.points == 120);
+  CHECK(t.flagged >= 5);                  // dr = 0: the flag is set, by the perturbed run
+  CHECK(t.screened_out >= t.points - 10);  // and almost every other point needs no perturbed run
+}
+
+TEST_CASE("screened conditioning flags equal the perturbed run's at every horizon of a mission catalogue", "[trust]") {
+  const Tally t = compare_screening(spec_of("tests/data/mission-catalogue.json"), 1);
+  CHECK(t.points == 12);
+  CHECK(t.screened_out >= 1);
+}
+
+TEST_CASE("a loop that does not track the decision margin always gets the perturbed run", "[trust]") {
+  CatalogueSpec spec = spec_of("tests/data/small-catalogue.json");
+  spec.options.integrator = IntegratorKind::cvode;
+  const Result r = run_trajectory(spec.problem(0, 0), spec.options);
+  CHECK(std::isnan(r.decision_margin));
+  CatalogueSpec full = spec;
+  full.screen_conditioning = false;
+  // With CVODE the perturbed run is made (and its flag taken) at a well-conditioned point too.
+  CHECK(same_bits(compute_values(spec, 0, 0), compute_values(full, 0, 0)));
+}
+
+TEST_CASE("err_est bounds the ACTBAND error against a converged reference", "[trust]") {
+  // The reference: Taylor at tol 1e-15, the converged reference of BENCHMARKS.md sections 1 and 6.
+  CatalogueSpec spec = spec_of("configs/thesis-1994.json");
+  spec.conditioning = false;
+  Options ref = spec.options;
+  ref.tol = 1e-15;
+  const std::size_t n = spec.n_config() * spec.n_band();
+  int checked = 0;
+  for (std::size_t i = 0; i < n; i += 17) {
+    const std::size_t c = i / spec.n_band(), b = i % spec.n_band();
+    if (spec.dr[b] == 0.0) continue;  // ill-conditioned: no accuracy claim
+    const PointValues v = compute_values(spec, c, b);
+    const double truth = run_trajectory(spec.problem(c, b), ref).actband;
+    INFO("configuration " << spec.label[c] << ", band " << b);
+    CHECK(v[kErrEst] >= std::fabs(v[kActband] - truth) / truth);
+    CHECK(v[kErrEst] >= 1000.0 * spec.options.tol);  // the floor
+    ++checked;
+  }
+  CHECK(checked > 140);
+}
