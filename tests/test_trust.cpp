@@ -1,6 +1,6 @@
-// tests/test_trust.cpp: the catalogue's trust figures. The conditioning flag from the screened test
-// (the perturbed run only where the decision margin is small) is the flag of the perturbed run at
-// every point, and err_est bounds the error against a converged reference.
+// tests/test_trust.cpp: the catalogue's conditioning flag from the screened test (the perturbed run
+// only where the decision margin is small, decision_margin.hpp) is the flag of the perturbed run
+// made at every point, bit for bit, record by record.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -63,7 +63,7 @@ TEST_CASE("screened conditioning flags equal the perturbed run's on the thesis g
   // configuration's band 20 would be; here 6 of them).
   const Tally t = compare_screening(spec_of("configs/thesis-1994.json"), 22);
   CHECK(t.points == 120);
-  CHECK(t.flagged >= 5);                  // dr = 0: the flag is set, by the perturbed run
+  CHECK(t.flagged >= 5);                   // dr = 0: the flag is set, by the perturbed run
   CHECK(t.screened_out >= t.points - 10);  // and almost every other point needs no perturbed run
 }
 
@@ -82,25 +82,4 @@ TEST_CASE("a loop that does not track the decision margin always gets the pertur
   full.screen_conditioning = false;
   // With CVODE the perturbed run is made (and its flag taken) at a well-conditioned point too.
   CHECK(same_bits(compute_values(spec, 0, 0), compute_values(full, 0, 0)));
-}
-
-TEST_CASE("err_est bounds the ACTBAND error against a converged reference", "[trust]") {
-  // The reference: Taylor at tol 1e-15, the converged reference of BENCHMARKS.md sections 1 and 6.
-  CatalogueSpec spec = spec_of("configs/thesis-1994.json");
-  spec.conditioning = false;
-  Options ref = spec.options;
-  ref.tol = 1e-15;
-  const std::size_t n = spec.n_config() * spec.n_band();
-  int checked = 0;
-  for (std::size_t i = 0; i < n; i += 17) {
-    const std::size_t c = i / spec.n_band(), b = i % spec.n_band();
-    if (spec.dr[b] == 0.0) continue;  // ill-conditioned: no accuracy claim
-    const PointValues v = compute_values(spec, c, b);
-    const double truth = run_trajectory(spec.problem(c, b), ref).actband;
-    INFO("configuration " << spec.label[c] << ", band " << b);
-    CHECK(v[kErrEst] >= std::fabs(v[kActband] - truth) / truth);
-    CHECK(v[kErrEst] >= 1000.0 * spec.options.tol);  // the floor
-    ++checked;
-  }
-  CHECK(checked > 140);
 }

@@ -100,15 +100,13 @@ PointStatus point_status(Status s) {
 
 double relative(double a, double b) { return std::fabs(a - b) / std::fmax(std::fabs(b), 1e-300); }
 
-// The trust figures' constants (validated in BENCHMARKS.md section 7). err_est of a Taylor run:
-// max(kCompanionSafety * |A - A_c| / (kCompanionTolRatio - 1), kErrorFloorPerTol * tol), with A_c
-// from a run at kCompanionTolRatio * tol.
-constexpr double kCompanionTolRatio = 100.0;
-constexpr double kCompanionSafety = 10.0;
-constexpr double kErrorFloorPerTol = 1000.0;
-// A decision margin below this (nondimensional; a 1e-12 start change moves the state by about
-// 1e-12 per orbit at most, BENCHMARKS.md section 7) sends a point to the perturbed run.
+// The conditioning screen (validated in BENCHMARKS.md section 7 on the thesis and mission grids):
+// a run whose decision margin (decision_margin.hpp) is at least kScreenMargin over [0, h] keeps its
+// decisions under a 1e-12 change of its start, for h up to kScreenMaxOrbits. Beyond that the
+// perturbation grows enough to flip decisions taken by margins of 1e-4 (the mission grid at 500 to
+// 2000 orbits), so a longer run, or a horizon beyond it, always gets the perturbed run.
 constexpr double kScreenMargin = 1e-6;
+constexpr double kScreenMaxOrbits = 200.0;
 
 }  // namespace
 
@@ -300,47 +298,28 @@ PointValues compute_values(const CatalogueSpec& spec, std::size_t config, std::s
   }
   // The trust figures, for the whole run and for every horizon (the extra runs give all of them).
   if (spec.error_estimate) {
-    const auto err = [&](double a, double other) { return a == 0.0 ? std::fabs(other) : relative(other, a); };
-    if (spec.options.integrator == IntegratorKind::taylor && spec.options.law == Law::sliding) {
-      // A companion run 100x looser, cheaper than the run itself: the Taylor run's ACTBAND error
-      // scales with tol, so |A - A_companion| / 99 estimates it; kCompanionSafety and the floor of
-      // kErrorFloorPerTol * tol (errors that do not scale: a switch a hair to either side of a
-      // threshold) make it a bound, checked against the converged reference on every ok point of
-      // the thesis and mission catalogues (BENCHMARKS.md section 7).
-      Options loose = spec.options;
-      loose.tol = spec.options.tol * kCompanionTolRatio;
-      const Result c = run_trajectory(p, loose);
-      const double floor = kErrorFloorPerTol * spec.options.tol;
-      const auto bound = [&](double a, double other) {
-        return std::fmax(kCompanionSafety * err(a, other) / (kCompanionTolRatio - 1.0), floor);
-      };
-      q[kErrEst] = bound(r.actband, c.actband);
-      for (std::size_t h = 0; h < nh; ++h)
-        v[layout.horizon_offset(h) + kErrEst] = bound(r.horizons[h].actband, c.horizons[h].actband);
-    } else {
-      // The same run with a 100x tighter tolerance, or 4x the fixed steps (RK4 error / 256, legacy / 4).
-      Options tight = spec.options;
-      tight.tol = std::fmax(spec.options.tol / 100.0, 1e-15);
-      tight.steps_per_orbit = std::fmin(spec.options.steps_per_orbit * 4.0, 1e7);
-      tight.max_steps *= 4;
-      const Result t = run_trajectory(p, tight);
-      q[kErrEst] = err(r.actband, t.actband);
-      for (std::size_t h = 0; h < nh; ++h)
-        v[layout.horizon_offset(h) + kErrEst] = err(r.horizons[h].actband, t.horizons[h].actband);
-    }
+    // The same run with a 100x tighter tolerance, or 4x the fixed steps (RK4 error / 256, legacy / 4).
+    Options tight = spec.options;
+    tight.tol = std::fmax(spec.options.tol / 100.0, 1e-15);
+    tight.steps_per_orbit = std::fmin(spec.options.steps_per_orbit * 4.0, 1e7);
+    tight.max_steps *= 4;
+    const Result t = run_trajectory(p, tight);
+    const auto err = [&](double a, double ref) { return a == 0.0 ? std::fabs(ref) : relative(a, ref); };
+    q[kErrEst] = err(r.actband, t.actband);
+    for (std::size_t h = 0; h < nh; ++h)
+      v[layout.horizon_offset(h) + kErrEst] = err(r.horizons[h].actband, t.horizons[h].actband);
   }
   if (spec.conditioning) {
     const bool any_ok = q[kStatus] == static_cast<double>(kOk) ||
                         std::any_of(r.horizons.begin(), r.horizons.end(),
                                     [](const HorizonResult& h) { return h.status == Status::ok; });
-    // Screening: a run whose decisions were all taken by a wide margin (decision_margin.hpp) keeps
-    // them under a 1e-12 change of its start, so its flag is known without the perturbed run. NaN
-    // (a loop that does not track the margin) counts as close.
+    // Screening: a short run whose decisions were all taken by a wide margin keeps them under a
+    // 1e-12 change of its start, so its flag (and every horizon's) is known without the perturbed
+    // run. NaN (a loop that does not track the margin) counts as close.
     const auto close = [](double margin) { return !(margin >= kScreenMargin); };
-    const bool suspect = close(r.decision_margin) || std::any_of(r.horizons.begin(), r.horizons.end(),
-                                                                 [&](const HorizonResult& h) {
-                                                                   return close(h.decision_margin);
-                                                                 });
+    const bool suspect = !(p.orbits <= kScreenMaxOrbits) || close(r.decision_margin) ||
+                         std::any_of(r.horizons.begin(), r.horizons.end(),
+                                     [&](const HorizonResult& h) { return close(h.decision_margin); });
     if (any_ok && (suspect || !spec.screen_conditioning)) {
       Problem pert = p;
       pert.r_perturbation = 1e-12;

@@ -201,8 +201,8 @@ class HybridRun {
     // A horizon reached with the run still ok, shortly before it decayed or ran out of propellant,
     // changes its status if the end moves to before it: the orbits in between are a margin too.
     const double end_orbit = res_.status == Status::propellant_exhausted ? res_.exhausted_orbit
-                             : res_.status == Status::decayed           ? t_end / kTwoPi
-                                                                        : HUGE_VAL;
+                             : res_.status == Status::decayed            ? t_end / kTwoPi
+                                                                         : HUGE_VAL;
     for (HorizonResult& h : res_.horizons)
       if (h.status == Status::ok) h.decision_margin = std::fmin(h.decision_margin, end_orbit - h.orbits);
     if (margin_tracked_) res_.decision_margin = margin_.value();

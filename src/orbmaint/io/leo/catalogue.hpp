@@ -91,14 +91,13 @@ struct CatalogueSpec {
   double rb_km = 6638.137;
   Problem base;                // alpha, beta_bar, r0, m0, orbits (td/bbar/pbar/dr/eth are set per point)
   Options options;             // law, integrator, tolerance, budgets
-  bool error_estimate = true;  // err_est from a second run: 100x looser tol with a safety factor and a
-                               // floor (taylor), 100x tighter tol (dopri5, cvode) or 4x the fixed steps
-                               // (rk4, legacy)
+  bool error_estimate = true;  // err_est from a second run: 100x tighter tol (taylor, dopri5, cvode)
+                               // or 4x the fixed steps (rk4, legacy)
   bool conditioning = true;    // ill_conditioned test: start radius perturbed by 1e-12
-  // The perturbed run only where the run's decision margin is small (decision_margin.hpp); false
-  // runs it at every point (the tests compare the two; not a run-file key).
+  // The perturbed run only where the run's decision margin is small (decision_margin.hpp) or the
+  // run is long; false runs it at every point (the tests compare the two; not a run-file key).
   bool screen_conditioning = true;
-  nlohmann::json resolved;     // the fully resolved run file (stored as config_json)
+  nlohmann::json resolved;  // the fully resolved run file (stored as config_json)
   // Mission settings live in base (dry_mass) and options (horizons, settle_window, until_settled).
 
   std::size_t n_config() const { return td.size(); }
