@@ -6,8 +6,8 @@
 // each tolerance of --companions (the candidates for err_est); the decision margin of the run
 // (decision_margin.hpp); and the full conditioning test, the run with its start moved by 1e-12,
 // as the catalogue made it before screening: changed = 1 where ACTBAND moved by more than 1e-6
-// relative or the status changed. scripts or a Python one-liner then check that the screen never
-// misses a changed point and how the companions' estimates compare with the true error.
+// relative or the status changed. bench/check_trust.py then checks that the screen never misses a
+// changed point, and how err_est (from a catalogue file) and the companions compare with the true error.
 //
 //   orbmaint_bench_trust CONFIG.json OUT.csv [--companions 1e-10,1e-8] [--reference-tol 1e-15] [--stride K]
 //
