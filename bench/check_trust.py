@@ -6,9 +6,10 @@ Per horizon (0: the whole run), over the points whose run has status ok there:
   or the status), how many of those the screen would miss (decision margin >= --margin, 1e-6), and
   how many points the screen sends to the perturbed run;
 - with --catalogue F.h5 (a catalogue of the same run file): how often its err_est is below the
-  true error |ACTBAND - reference| / reference, the median and largest of both.
+  true error |ACTBAND - reference| / reference, the median and largest of both, how many true
+  errors exceed 1e-8, and how often max(S * err_est, F) (--bound S,F) is below the true error.
 
-  check_trust.py TRUST.csv [--margin 1e-6] [--catalogue F.h5]
+  check_trust.py TRUST.csv [--margin 1e-6] [--catalogue F.h5] [--bound 2,1e-9]
 """
 import argparse
 import csv
@@ -20,6 +21,7 @@ ap = argparse.ArgumentParser()
 ap.add_argument("csv")
 ap.add_argument("--margin", type=float, default=1e-6)
 ap.add_argument("--catalogue")
+ap.add_argument("--bound", default="2,1e-9", help="S,F: also count where max(S * err_est, F) is below the true error")
 a = ap.parse_args()
 
 rows = defaultdict(list)
@@ -33,7 +35,8 @@ if a.catalogue:
     err_est = e.reshape(e.shape[0] * e.shape[1], -1)
 
 print(f"{'horizon':>7} {'ok':>5} {'changed':>7} {'missed':>6} {'screened in':>11} {'max margin changed':>18}"
-      + ("  err_est<true  median true  max true  median est  max est" if a.catalogue else ""))
+      + ("  err_est<true  median true  max true  true>1e-8  median est  max est  bound<true" if a.catalogue else ""))
+bound_s, bound_f = (float(x) for x in a.bound.split(","))
 for h in sorted(rows):
     ok = [r for r in rows[h] if r["status"] == "ok"]
     if not ok:
@@ -50,5 +53,7 @@ for h in sorted(rows):
         true = np.array([abs(float(r["actband"]) - float(r["ref_actband"])) / abs(float(r["ref_actband"])) for r in ok])
         est = np.array([err_est[int(r["point"]), col] for r in ok])
         t, e = true[keep], est[keep]
-        line += f"  {int(np.sum(e < t)):5d} of {len(t):4d}  {np.median(t):.2e}  {t.max():.2e}  {np.median(e):.2e}  {e.max():.2e}"
+        b = np.maximum(bound_s * e, bound_f)
+        line += (f"  {int(np.sum(e < t)):5d} of {len(t):4d}  {np.median(t):.2e}  {t.max():.2e}  {int(np.sum(t > 1e-8)):9d}"
+                 f"  {np.median(e):.2e}  {e.max():.2e}  {int(np.sum(b < t)):9d}")
     print(line)

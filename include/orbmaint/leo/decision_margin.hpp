@@ -6,7 +6,7 @@
 // falls to r_th, r > r_th when E reaches E_th, holdable or not), the mode at the start, or a
 // switch function that comes close to zero and turns back (r grazing r_th at an extremum, the
 // saturation margin grazing zero in SLIDE, E grazing E_th in BURN), or the propellant running out
-// just after a horizon. DecisionMargin keeps the smallest such distance (nondimensional: r_b, the
+// (or the orbit decaying) just after a horizon or the end. DecisionMargin keeps the smallest such distance (nondimensional: r_b, the
 // energy and force units of the model, orbits). A run whose margin is large cannot flip a
 // decision under a 1e-12 change of its start; only runs with a small margin need the perturbed
 // run that decides the flag (src/leo/catalogue.cpp, BENCHMARKS.md section 7 for the validation).

@@ -204,7 +204,14 @@ class HybridRun {
                              : res_.status == Status::decayed            ? t_end / kTwoPi
                                                                          : HUGE_VAL;
     for (HorizonResult& h : res_.horizons)
-      if (h.status == Status::ok) h.decision_margin = std::fmin(h.decision_margin, end_orbit - h.orbits);
+      if (margin_tracked_ && h.status == Status::ok)
+        h.decision_margin = std::fmin(h.decision_margin, end_orbit - h.orbits);
+    // A run that ends ok could have run out of propellant or decayed just after its end.
+    if (res_.status == Status::ok) {
+      const Values g = sys_.switches(x, false);
+      margin_.note(g[kSwPropellant]);
+      margin_.note(g[kSwFloor]);
+    }
     if (margin_tracked_) res_.decision_margin = margin_.value();
     if (settle_window_ > 0.0) {
       res_.settle_orbit = t_grown_ / kTwoPi;
