@@ -103,8 +103,8 @@ double relative(double a, double b) { return std::fabs(a - b) / std::fmax(std::f
 // The conditioning screen (validated in BENCHMARKS.md section 7 on the thesis and mission grids):
 // a run whose decision margin (decision_margin.hpp) is at least kScreenMargin over [0, h] keeps its
 // decisions under a 1e-12 change of its start, for h up to kScreenMaxOrbits. Beyond that the
-// perturbation grows enough to flip decisions taken by margins of 1e-4 (the mission grid at 500 to
-// 2000 orbits), so a longer run, or a horizon beyond it, always gets the perturbed run.
+// perturbation grows enough to flip decisions taken by margins of 1e-5 (the mission grid at 500
+// orbits) to 1e-4 (1000 and 2000 orbits), so a longer run always gets the perturbed run.
 constexpr double kScreenMargin = 1e-6;
 constexpr double kScreenMaxOrbits = 200.0;
 

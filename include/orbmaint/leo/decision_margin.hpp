@@ -25,7 +25,10 @@ class DecisionMargin {
   void note(double distance) { margin_ = std::fmin(margin_, std::fabs(distance)); }
 
   // The mode at the start is decided by the signs of r - r_th and E - E_th.
-  void start(const Values& g) { note(std::fmin(g[kSwRadius], g[kSwEnergy])); }
+  void start(const Values& g) {
+    note(g[kSwRadius]);
+    note(g[kSwEnergy]);
+  }
 
   // A crossing of `sw` in `mode` judged on g (on_crossing in hybrid.hpp): the signs it reads.
   void judged(Mode mode, int sw, const Values& g) {
