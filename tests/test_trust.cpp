@@ -60,10 +60,10 @@ Tally compare_screening(CatalogueSpec spec, std::size_t stride) {
 
 TEST_CASE("screened conditioning flags equal the perturbed run's on the thesis grid", "[trust]") {
   // Every 22nd point of Table 1's 2625: the 21 bands cycle, so the dr = 0 column is in (every
-  // configuration's band 20 would be; here 6 of them).
+  // configuration's band 20 would be; here 5 of them).
   const Tally t = compare_screening(spec_of("configs/thesis-1994.json"), 22);
   CHECK(t.points == 120);
-  CHECK(t.flagged >= 5);                   // dr = 0: the flag is set, by the perturbed run
+  CHECK(t.flagged == 5);                   // exactly the dr = 0 points, flagged by the perturbed run
   CHECK(t.screened_out >= t.points - 10);  // and almost every other point needs no perturbed run
 }
 
