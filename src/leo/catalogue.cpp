@@ -100,6 +100,14 @@ PointStatus point_status(Status s) {
 
 double relative(double a, double b) { return std::fabs(a - b) / std::fmax(std::fabs(b), 1e-300); }
 
+// The conditioning screen (validated in BENCHMARKS.md section 7 on the thesis and mission grids):
+// a run whose decision margin (decision_margin.hpp) is at least kScreenMargin over [0, h] keeps its
+// decisions under a 1e-12 change of its start, for h up to kScreenMaxOrbits. Beyond that the
+// perturbation grows enough to flip decisions taken by margins of 1e-5 (the mission grid at 500
+// orbits) to 1e-4 (1000 and 2000 orbits), so a longer run always gets the perturbed run.
+constexpr double kScreenMargin = 1e-6;
+constexpr double kScreenMaxOrbits = 200.0;
+
 }  // namespace
 
 Problem CatalogueSpec::problem(std::size_t config, std::size_t band) const {
@@ -309,7 +317,14 @@ PointValues compute_values(const CatalogueSpec& spec, std::size_t config, std::s
     const bool any_ok = q[kStatus] == static_cast<double>(kOk) ||
                         std::any_of(r.horizons.begin(), r.horizons.end(),
                                     [](const HorizonResult& h) { return h.status == Status::ok; });
-    if (any_ok) {
+    // Screening: a short run whose decisions were all taken by a wide margin keeps them under a
+    // 1e-12 change of its start, so its flag (and every horizon's) is known without the perturbed
+    // run. NaN (a loop that does not track the margin) counts as close.
+    const auto close = [](double margin) { return !(margin >= kScreenMargin); };
+    const bool suspect = !(p.orbits <= kScreenMaxOrbits) || close(r.decision_margin) ||
+                         std::any_of(r.horizons.begin(), r.horizons.end(),
+                                     [&](const HorizonResult& h) { return close(h.decision_margin); });
+    if (any_ok && (suspect || !spec.screen_conditioning)) {
       Problem pert = p;
       pert.r_perturbation = 1e-12;
       const Result c = run_trajectory(pert, spec.options);

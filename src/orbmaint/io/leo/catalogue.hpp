@@ -103,7 +103,10 @@ struct CatalogueSpec {
   bool error_estimate = true;  // err_est from a second run: 100x tighter tol (taylor, dopri5, cvode)
                                // or 4x the fixed steps (rk4, legacy)
   bool conditioning = true;    // ill_conditioned test: start radius perturbed by 1e-12
-  nlohmann::json resolved;     // the fully resolved run file (stored as run_config)
+  // The perturbed run only where the run's decision margin is small (decision_margin.hpp) or the
+  // run is long; false runs it at every point (the tests compare the two; not a run-file key).
+  bool screen_conditioning = true;
+  nlohmann::json resolved;  // the fully resolved run file (stored as run_config)
   // Mission settings live in base (dry_mass) and options (horizons, settle_window, until_settled).
 
   std::size_t n_config() const { return td.size(); }
