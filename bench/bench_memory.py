@@ -58,7 +58,7 @@ for n in points:
     size = os.path.getsize(out) / 2**20
     # Again, stopped with SIGINT at 80 % of the grid, then resumed.
     os.remove(out)
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env)
     ck = out + ".checkpoint"
     target = 40 + 0.8 * n * 96
     while proc.poll() is None:
@@ -66,7 +66,7 @@ for n in points:
             proc.send_signal(2)
             break
         time.sleep(0.01)
-    proc.wait()
+    proc.communicate()
     rwall, rrss = float("nan"), float("nan")
     if os.path.exists(ck) and not os.path.exists(out):
         rwall, rrss, _ = peak([c for c in cmd if c != "--force"] + ["--resume"])
