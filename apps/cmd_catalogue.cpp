@@ -26,8 +26,12 @@ int run_catalogue(const std::string& config, const orbmaint::leo::BuildOptions& 
     return 0;
   }
   const json& status = out["status"];
-  std::printf("orbmaint catalogue: %zu configurations x %zu bands = %zu points in %.2f s -> %s\n", spec.n_config(),
-              spec.n_band(), out["points"].get<std::size_t>(), out["seconds"].get<double>(), opt.out.c_str());
+  const std::size_t resumed = out["resumed_points"].get<std::size_t>();
+  const std::string from_checkpoint =
+      resumed > 0 ? " (" + std::to_string(resumed) + " of them from the checkpoint)" : std::string();
+  std::printf("orbmaint catalogue: %zu configurations x %zu bands = %zu points%s in %.2f s -> %s\n", spec.n_config(),
+              spec.n_band(), out["points"].get<std::size_t>(), from_checkpoint.c_str(), out["seconds"].get<double>(),
+              opt.out.c_str());
   std::printf("  status: %ld ok, %ld ill_conditioned, %ld budget_exhausted, %ld decayed", status["ok"].get<long>(),
               status["ill_conditioned"].get<long>(), status["budget_exhausted"].get<long>(),
               status["decayed"].get<long>());

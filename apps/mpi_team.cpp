@@ -72,6 +72,7 @@ class MpiTeam final : public sweep::Team {
 }  // namespace
 
 bool secondary_rank() { return launcher_rank() != 0; }
+bool several_ranks() { return launcher_size() > 1; }
 
 std::unique_ptr<sweep::Team> join_mpi_job() {
   if (launcher_size() <= 1) return nullptr;

@@ -286,17 +286,21 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
+    return quiet ? 0 : app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
+    return quiet ? 0 : app.exit(e);
   } catch (const CLI::Success& e) {
-    return app.exit(e);
+    return quiet ? 0 : app.exit(e);
   } catch (const CLI::ParseError& e) {
     if (!quiet) say("orbmaint: " + parse_error_line(app, argc, argv, e));
     return 2;
   }
 
   try {
+    // Only the catalogue is shared by ranks; anything else would run once per rank, each the same.
+    if (!cat->parsed() && orbmaint::cli::several_ranks())
+      throw orbmaint::leo::InvalidInput("mpi", "only `orbmaint catalogue` runs across MPI ranks: run " +
+                                                   app.get_subcommands().front()->get_name() + " as one process");
     if (sim->parsed()) {
       json flags = json::object();
       for (const NumberFlag& n : numbers)

@@ -143,7 +143,7 @@ bool run_alone(const BlockGrid& grid, const std::vector<std::size_t>& pending, c
     run.on_done(batch, values);
     if (run.on_progress) run.on_progress(finished);
   }
-  return !StopOnSignal::received();
+  return true;  // every block done (a signal after the last batch does not stop the file)
 }
 
 // Rank 0's own share of the work: a thread that computes the batches handed to it, as another rank
@@ -255,7 +255,7 @@ bool coordinate(const BlockGrid& grid, const std::vector<std::size_t>& pending, 
     else team.send(from, kWork, encode_ids(batch));
   }
   if (!error.empty()) throw std::runtime_error(error);
-  return next == pending.size() && !StopOnSignal::received();
+  return next == pending.size();  // every block handed out came back: all done
 }
 
 void work(const BlockGrid& grid, const BlockRun& run) {

@@ -139,7 +139,8 @@ def catalogue(config, out, threads=None, resume=False, force=False, progress=Tru
       force: replace an existing OUT; progress: a progress bar on a terminal's stderr;
       checkpoint_every: points per checkpoint batch.
 
-    Returns the summary of ``--json`` as a dict: out, configs, bands, points, seconds (wall time
+    Returns the summary of ``--json`` as a dict: out, configs, bands, points, resumed_points (of
+    them, taken from the checkpoint by resume), seconds (wall time
     of the build), max_err_est_ok (relative ACTBAND), status (counts of ok, ill_conditioned,
     budget_exhausted, decayed). Open the file with open_catalogue() or Lookup().
     """

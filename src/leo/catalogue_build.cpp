@@ -147,6 +147,7 @@ CatalogueSummary build_here(const CatalogueSpec& spec, const BuildOptions& opt, 
 
   sweep::Progress progress(n, tally.points_done, !opt.quiet);
   const std::size_t resumed = tally.points_done;
+  tally.summary.resumed = resumed;
   sweep::BlockRun run;
   run.threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
   run.batch_points = opt.batch;

@@ -19,9 +19,13 @@ nlohmann::json run_catalogue(const CatalogueSpec& spec, const BuildOptions& opt)
       {"ok", counts[0]}, {"ill_conditioned", counts[1]}, {"budget_exhausted", counts[2]}, {"decayed", counts[3]}};
   // Where it can occur, so the summary of a catalogue without it reads as before.
   if (counts[4] > 0 || spec.layout().horizons > 0 || spec.layout().mission) status["propellant_exhausted"] = counts[4];
-  return {{"out", opt.out},         {"configs", spec.n_config()},
-          {"bands", spec.n_band()}, {"points", sum.points},
-          {"seconds", dt},          {"max_err_est_ok", spec.error_estimate ? json(sum.max_err_est_ok) : json(nullptr)},
+  return {{"out", opt.out},
+          {"configs", spec.n_config()},
+          {"bands", spec.n_band()},
+          {"points", sum.points},
+          {"resumed_points", sum.resumed},
+          {"seconds", dt},
+          {"max_err_est_ok", spec.error_estimate ? json(sum.max_err_est_ok) : json(nullptr)},
           {"status", status}};
 }
 

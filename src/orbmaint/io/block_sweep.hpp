@@ -39,8 +39,8 @@ struct BlockRun {
 };
 
 // Computes every block k with done[k] == 0 (done: rank 0's; other ranks pass anything). Returns
-// false if a StopOnSignal recorded a signal (the batches in flight finished and handed to on_done
-// first), true when every block is done. An exception from compute (any rank) or on_done stops the
+// false if a StopOnSignal recorded a signal before the last batch was handed out (the batches in
+// flight are finished and handed to on_done first), true when every block is done. An exception from compute (any rank) or on_done stops the
 // handing out; once every rank is back it is rethrown on rank 0 as std::runtime_error (the other
 // ranks return).
 bool run_blocks(const BlockGrid& grid, const std::vector<char>& done, const BlockRun& run);

@@ -138,6 +138,7 @@ struct BuildOptions {
 // What a finished catalogue holds, counted as its points were written (on rank 0).
 struct CatalogueSummary {
   std::size_t points = 0;
+  std::size_t resumed = 0;              // of them, taken from the checkpoint rather than computed
   std::array<long, 5> status_counts{};  // by PointStatus, of the whole run
   double max_err_est_ok = 0.0;          // the largest err_est of an ok point (0 without error estimates)
 };
