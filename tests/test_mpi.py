@@ -117,9 +117,12 @@ check((size - HEADER) % RECORD == 0 and HEADER < size < HEADER + 2625 * RECORD,
 check(killed_part_way(3, 1, ["--resume"]), "-np 3 --resume: a worker killed with SIGKILL part way")
 check(not os.path.exists(killed_out), "after the second kill: no output file")
 check(os.path.getsize(killed_out + ".checkpoint") > size, "the second run added to the checkpoint")
-p = run([BIN, "catalogue", "--config", thesis, "--out", killed_out, "--threads", "2", "--quiet", "--resume"])
+p = run([BIN, "catalogue", "--config", thesis, "--out", killed_out, "--threads", "2", "--quiet", "--resume", "--json"])
 check(p.returncode == 0 and same_datasets(ref, killed_out),
       f"resumed as one process after two killed MPI runs: datasets identical ({p.stderr[-300:]!r})")
+resumed = json.loads(p.stdout).get("resumed_points", -1) if p.returncode == 0 else -1
+check(210 <= resumed < 2625 and resumed % 21 == 0,
+      f"the summary counts the points taken from the checkpoint, whole configurations: {resumed}")
 check(not leftovers(killed_out), f"after the resume only the output remains: {leftovers(killed_out)}")
 
 # --- bad input: one line, from rank 0 only ------------------------------------------------------------------
@@ -134,6 +137,13 @@ for args, want in (
     check(p.returncode == 2 and len(lines) == 1 and want in lines[0],
           f"{args}: exit 2 and one orbmaint line naming {want}: {p.returncode} {lines!r}")
     check(not os.path.exists(bad_out) and not leftovers(bad_out), f"{args}: nothing written")
+# --help once, from rank 0; the other commands refuse to run as several ranks.
+p = run(mpi(2, "catalogue", "--help"))
+check(p.returncode == 0 and p.stdout.count("Usage:") == 1, f"--help printed once: {p.stdout.count('Usage:')}")
+p = run(mpi(2, "simulate", "--label", "234", "--orbits", "1"))
+lines = orbmaint_lines(p.stderr)
+check(p.returncode == 2 and len(lines) == 1 and "only `orbmaint catalogue` runs across MPI ranks" in lines[0]
+      and not p.stdout, f"simulate under mpirun refused: {p.returncode} {lines!r}")
 # An existing output, refused by rank 0 before any work; the other ranks follow it quietly.
 p = run(mpi(3, "catalogue", "--config", thesis, "--out", ref, "--quiet"))
 lines = orbmaint_lines(p.stderr)
