@@ -87,6 +87,25 @@ json parse_horizons(const std::string& text) {
   return out;
 }
 
+// CLI11's Range says "Value abc not in range 1 to 1024" for "abc" and "1.5" alike: say what is allowed.
+CLI::Validator whole_number(long lo, long hi) {
+  const std::string allowed = "a whole number from " + std::to_string(lo) + " to " + std::to_string(hi);
+  return CLI::Validator(
+      [lo, hi, allowed](std::string& text) -> std::string {
+        std::size_t used = 0;
+        long v = 0;
+        try {
+          v = std::stol(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (text.empty() || used != text.size() || v < lo || v > hi)
+          return "must be " + allowed + " (got '" + text + "')";
+        return "";
+      },
+      "in [" + std::to_string(lo) + " - " + std::to_string(hi) + "]");
+}
+
 // CLI11's messages for the two commonest slips, a misspelled command and a misspelled flag, name
 // neither what was typed nor what is allowed: say both.
 std::string parse_error_line(CLI::App& app, int argc, char** argv, const CLI::ParseError& e) {
@@ -196,7 +215,7 @@ int main(int argc, char** argv) {
   cat->add_option("--out", build.out, "output HDF5 file (written beside, renamed into place when complete)")
       ->required();
   cat->add_option("--threads", build.threads, "OpenMP threads (per rank under mpirun) [the cores this process may use]")
-      ->check(CLI::Range(1, 1024));
+      ->check(whole_number(1, 1024));
   cat->add_flag(
       "--resume", build.resume,
       "continue from the checkpoint OUT.checkpoint (an existing OUT is replaced only with a checkpoint or --force)");
@@ -204,7 +223,7 @@ int main(int argc, char** argv) {
   cat->add_flag("--quiet", build.quiet, "no progress bar");
   cat->add_option("--checkpoint-every", build.batch,
                   "points per checkpoint batch at most (whole blocks: up to 1024 bands of one configuration) [1000]")
-      ->check(CLI::Range(1, 1000000));
+      ->check(whole_number(1, 1000000));
   cat->add_flag("--json", cat_json, "print the summary as JSON");
 
   CLI::App* look = app.add_subcommand(
@@ -271,7 +290,7 @@ int main(int argc, char** argv) {
       ->required();
   geo_cmd
       ->add_option("--threads", geo_threads, "OpenMP threads (per rank under mpirun) [the cores this process may use]")
-      ->check(CLI::Range(1, 1024));
+      ->check(whole_number(1, 1024));
   geo_cmd->add_flag("--force", geo_force, "replace an existing output");
   geo_cmd->add_flag("--json", geo_json, "print the summary as one JSON object");
 

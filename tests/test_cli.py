@@ -108,6 +108,11 @@ bad_input(["simulate", "--td", "1e400"], "orbmaint: --td: '1e400' is out of rang
 bad_input(["simulate", "--max-steps", "1e13"], "orbmaint: flag.max_steps: must be a whole number in [1, 1e12]")
 bad_input(["simulate", "--rb-km", "-1"], "orbmaint: flag.rb_km: must be > 0")
 bad_input(["simulate", "--frobnicate", "3"], "orbmaint: --frobnicate: unknown option of orbmaint simulate (see orbmaint simulate --help)")
+cat_cfg = os.path.join(SRC, "tests", "data", "small-catalogue.json")
+bad_input(["catalogue", "--config", cat_cfg, "--out", "never.h5", "--threads", "1.5"],
+          "orbmaint: --threads: must be a whole number from 1 to 1024 (got '1.5')")
+bad_input(["catalogue", "--config", cat_cfg, "--out", "never.h5", "--checkpoint-every", "x"],
+          "orbmaint: --checkpoint-every: must be a whole number from 1 to 1000000 (got 'x')")
 bad_input(["simualte", "--td", "75"],
           "orbmaint: 'simualte' is not a command (allowed: simulate, catalogue, lookup, geo; see orbmaint --help)")
 bad_input(["simulate", "--law", "legacy", "--dry-mass", "0.5"],
