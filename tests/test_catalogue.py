@@ -138,8 +138,8 @@ bad({**base, "orbitz": 5}, "orbmaint: config.orbitz: unknown key (allowed: alpha
 bad({**base, "orbits": "many"}, "orbmaint: config.orbits: must be a number")
 bad({**base, "grid": {**base["grid"], "td": []}}, "orbmaint: config.grid.td: must not be empty")
 bad({**base, "grid": {**base["grid"], "b_kg_m2": [150, -3]}}, "orbmaint: config.grid.b_kg_m2[1]: must be > 0")
-bad({**base, "alpha_deg": 95}, "orbmaint: config.alpha_deg: must be a finite angle with |alpha| < 90 degrees "
-                               "(configuration 111)")
+bad({**base, "alpha_deg": 95}, "orbmaint: config.alpha_deg: must be a finite angle with |alpha| < 90 degrees")
+bad({**base, "orbits": -5}, "orbmaint: config.orbits: must be a number in (0, 1e5]")
 bad({**base, "bands": {"band_km": {"start": 40, "stop": 0, "step": 3}}},
     "orbmaint: config.bands.band_km.step: must divide stop - start into whole steps")
 p = run("catalogue", "--config", small, "--out", out1, "--quiet")

@@ -246,8 +246,10 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
     try {
       validate(s.problem(c, 0), s.options);
     } catch (const InvalidInput& e) {
-      throw InvalidInput(where + "." + e.param(),
-                         std::string(e.what()).substr(e.param().size() + 2) + " (configuration " + s.label[c] + ")");
+      // Name the configuration only where the fault is its own (a run-wide key fails at the first).
+      const bool own = e.param() == "td" || e.param() == "bbar" || e.param() == "pbar";
+      throw InvalidInput(where + "." + e.param(), std::string(e.what()).substr(e.param().size() + 2) +
+                                                      (own ? " (configuration " + s.label[c] + ")" : ""));
     }
   }
   for (std::size_t b = 0; b < s.n_band(); ++b) {
