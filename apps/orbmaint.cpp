@@ -371,8 +371,8 @@ int main(int argc, char** argv) {
         throw orbmaint::leo::InvalidInput("band", "is required: --band or --band-km");
       return run_lookup(lq);
     }
-  } catch (const orbmaint::sweep::QuietExit& e) {
-    return e.status;
+  } catch (const orbmaint::sweep::QuietExit&) {
+    return 0;
   } catch (const orbmaint::leo::InvalidInput& e) {
     if (!quiet) say(std::string("orbmaint: ") + e.what());
     return 2;

@@ -147,6 +147,7 @@ check(p.returncode == 2 and len(lines) == 1 and "only `orbmaint catalogue` runs 
 # An existing output, refused by rank 0 before any work; the other ranks follow it quietly.
 p = run(mpi(3, "catalogue", "--config", thesis, "--out", ref, "--quiet"))
 lines = orbmaint_lines(p.stderr)
-check(p.returncode == 2 and len(lines) == 1 and "exists" in lines[0], f"existing output: one line {lines!r}")
+check(p.returncode == 2 and len(lines) == 1 and "exists" in lines[0],
+      f"existing output: one line: {p.returncode} {lines!r} {p.stderr[-400:]!r}")
 
 finish()

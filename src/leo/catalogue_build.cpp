@@ -4,7 +4,6 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <limits>
@@ -21,19 +20,6 @@
 namespace orbmaint::leo {
 
 namespace {
-
-// The exit status an exception ends the command with (apps/orbmaint.cpp maps them the same way).
-int exit_status_of(const std::exception_ptr& e) {
-  try {
-    std::rethrow_exception(e);
-  } catch (const InvalidInput&) {
-    return 2;
-  } catch (const sweep::Interrupted& i) {
-    return 128 + i.signal();
-  } catch (...) {
-    return 1;
-  }
-}
 
 // The per-block bookkeeping of rank 0: written, counted, done.
 struct Tally {
@@ -186,22 +172,23 @@ CatalogueSummary build_catalogue(const CatalogueSpec& spec, const BuildOptions& 
   sweep::Team* team = opt.team && opt.team->size() > 1 ? opt.team : nullptr;
   if (!team) return build_here(spec, opt, nullptr, [] {});
   if (team->rank() != 0) {
-    // Rank 0 checks the outputs and reads the checkpoint; the others go on only if it could, and
-    // end with its outcome (which it reports).
-    const int start = team->broadcast(0);
-    if (start != 0) throw sweep::QuietExit{start};
+    // Rank 0 checks the outputs and reads the checkpoint; the others start only if it could. They
+    // end quietly with status 0: rank 0 reports, and its status is the job's (mpirun returns the
+    // first non-zero one, and a non-zero one from here could end the job before rank 0 said why).
+    if (team->broadcast(0) != 0) throw sweep::QuietExit{};
     sweep::run_blocks(
         grid_of(spec), {},
         sweep::BlockRun{opt.threads > 0 ? opt.threads : omp_get_max_threads(), opt.batch, team, nullptr, nullptr});
-    throw sweep::QuietExit{team->broadcast(0)};
+    team->broadcast(0);  // the end, with rank 0's
+    throw sweep::QuietExit{};
   }
   try {
     CatalogueSummary s = build_here(spec, opt, team, [&] { team->broadcast(0); });
     team->broadcast(0);
     return s;
   } catch (...) {
-    // Before the sweep the others wait for the start, after it (every rank is back) for the outcome.
-    team->broadcast(exit_status_of(std::current_exception()));
+    // Before the sweep the others wait for the start, after it (every rank is back) for the end.
+    team->broadcast(1);
     throw;
   }
 }

@@ -32,10 +32,9 @@ class Team {
   std::string receive(int from, int& sender, int& tag);
 };
 
-// Ends a rank other than 0 with `status` and nothing printed: rank 0 has reported the reason.
-struct QuietExit {
-  int status;
-};
+// Ends a rank other than 0 with status 0 and nothing printed: rank 0 reports, and its exit
+// status is the job's.
+struct QuietExit {};
 
 inline std::string Team::receive(int from, int& sender, int& tag) {
   std::string bytes;

@@ -149,7 +149,7 @@ struct CatalogueSummary {
 // `resume` the checkpoint's whole blocks are used and only the rest computed. SIGINT/SIGTERM stop
 // it after the batches in flight with sweep::Interrupted, the checkpoint kept. With a team of
 // several ranks, rank 0 checks, coordinates and writes, and returns the summary; the other ranks
-// compute and end with sweep::QuietExit carrying rank 0's exit status.
+// compute and end with sweep::QuietExit (status 0: rank 0's status is the job's).
 CatalogueSummary build_catalogue(const CatalogueSpec& spec, const BuildOptions& opt);
 
 // Whether a record read back (from a checkpoint) can be a computed point: status one of the five,
