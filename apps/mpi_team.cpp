@@ -1,9 +1,7 @@
 // apps/mpi_team.cpp: see mpi_team.hpp. Built with MPI when CMake finds it (ORBMAINT_WITH_MPI).
 #include "mpi_team.hpp"
 
-#include <algorithm>
 #include <cstdlib>
-#include <ctime>
 #include <initializer_list>
 #include <string>
 

@@ -204,11 +204,6 @@ void File::write(const std::string& name, const std::vector<double>& data, const
   write_numeric(name, data.data(), H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, dims, units, long_name);
 }
 
-void File::write(const std::string& name, const std::vector<std::int32_t>& data, const std::vector<std::string>& dims,
-                 const std::string& units, const std::string& long_name) {
-  write_numeric(name, data.data(), H5T_STD_I32LE, H5T_NATIVE_INT32, dims, units, long_name);
-}
-
 void File::write(const std::string& name, const std::vector<std::string>& data, const std::string& dim,
                  const std::string& long_name) {
   Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "string type");
@@ -325,15 +320,6 @@ std::vector<double> File::read_doubles(const std::string& name) const {
   std::vector<double> out(n);
   Handle ds(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), H5Dclose, "opening dataset " + name);
   check(H5Dread(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "reading " + name);
-  return out;
-}
-
-std::vector<std::int32_t> File::read_ints(const std::string& name) const {
-  std::size_t n = 1;
-  for (std::size_t d : shape(name)) n *= d;
-  std::vector<std::int32_t> out(n);
-  Handle ds(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), H5Dclose, "opening dataset " + name);
-  check(H5Dread(ds.get(), H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "reading " + name);
   return out;
 }
 

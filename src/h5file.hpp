@@ -63,8 +63,6 @@ class File {
   // Variables along dimensions (names of earlier add_dimension calls).
   void write(const std::string& name, const std::vector<double>& data, const std::vector<std::string>& dims,
              const std::string& units, const std::string& long_name);
-  void write(const std::string& name, const std::vector<std::int32_t>& data, const std::vector<std::string>& dims,
-             const std::string& units, const std::string& long_name);
   void write(const std::string& name, const std::vector<std::string>& data, const std::string& dim,
              const std::string& long_name);
   // Fixed-length strings (as long as the longest, NUL-padded) along several dimensions, data in C
@@ -91,7 +89,6 @@ class File {
   void set_attribute(const std::string& object, const std::string& name, const std::vector<std::int32_t>& value);
 
   std::vector<double> read_doubles(const std::string& name) const;
-  std::vector<std::int32_t> read_ints(const std::string& name) const;
   std::string read_string_attribute(const std::string& object, const std::string& name) const;
   // A scalar (or one-element) string dataset, fixed-length or variable-length.
   std::string read_scalar_string(const std::string& name) const;

@@ -4,21 +4,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <functional>
-#include <memory>
 #include <set>
 #include <stdexcept>
 
-#include <omp.h>
-#include <unistd.h>
-
-#include "h5file.hpp"
 #include "json_values.hpp"
 #include "orbmaint/io/leo/cvode_sliding.hpp"
-#include "orbmaint/io/output_file.hpp"
-#include "orbmaint/io/sweep.hpp"
-#include "orbmaint/version.hpp"
 
 namespace orbmaint::leo {
 
