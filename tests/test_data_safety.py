@@ -75,23 +75,23 @@ cfg = json.load(open(os.path.join(SRC, "tests", "data", "small-catalogue.json"))
 # batch of 5 points is one configuration.
 cfg["bands"] = {"band_km": {"start": 40, "stop": 20, "step": 5}}
 cfg["orbits"] = 10.0
-few = os.path.join(tmp, "few.json")
-json.dump(cfg, open(few, "w"))
+
+
+def reference(spec, name):
+    """Writes run file NAME.json and its uninterrupted catalogue NAME-ref.h5; returns both paths."""
+    path, out = os.path.join(tmp, name + ".json"), os.path.join(tmp, name + "-ref.h5")
+    json.dump(spec, open(path, "w"))
+    p = run("catalogue", "--config", path, "--out", out, "--quiet")
+    check(p.returncode == 0, f"{name} reference run: {p.stderr}")
+    return path, out
+
+
+few, ref = reference(cfg, "few")
 N = 40
-ref = os.path.join(tmp, "ref.h5")
-p = run("catalogue", "--config", few, "--out", ref, "--quiet")
-check(p.returncode == 0, f"reference run: {p.stderr}")
 # A longer run (60 points, 50 orbits) for a signal sent from outside and a checkpoint filling a disk.
-slow = dict(cfg)
-slow["grid"] = {"td": [75, 100, 250], "b_kg_m2": [150, 300], "isp_s": [500, 1000]}
-slow["orbits"] = 50.0
-slow["tol"] = 1e-12
-slow_json = os.path.join(tmp, "slow.json")
-json.dump(slow, open(slow_json, "w"))
+slow_json, slow_ref = reference({**cfg, "grid": {"td": [75, 100, 250], "b_kg_m2": [150, 300], "isp_s": [500, 1000]},
+                                 "orbits": 50.0, "tol": 1e-12}, "slow")
 N_SLOW = 60
-slow_ref = os.path.join(tmp, "slow-ref.h5")
-p = run("catalogue", "--config", slow_json, "--out", slow_ref, "--quiet")
-check(p.returncode == 0, f"slow reference: {p.stderr}")
 geo_json = os.path.join(tmp, "geo.json")
 shutil.copy(os.path.join(SRC, "configs", "chouw-2013-run-a.json"), geo_json)
 sim_json = os.path.join(tmp, "sim.json")

@@ -164,16 +164,23 @@ big = write_json("big.json", big_cfg)
 ref = os.path.join(tmp, "ref.h5")
 p = run("catalogue", "--config", big, "--out", ref, "--quiet")
 check(p.returncode == 0, f"reference run: {p.stderr}")
-killed = os.path.join(tmp, "killed.h5")
-proc = subprocess.Popen([BIN, "catalogue", "--config", big, "--out", killed, "--quiet", "--threads", "1",
-                         "--checkpoint-every", "2"])
 record = 8 * (10 * (1 + len(horizons)) + 4 + 2)  # index, the values, checksum
-deadline = time.time() + 60
-while time.time() < deadline and (not os.path.exists(killed + ".checkpoint")
-                                  or os.path.getsize(killed + ".checkpoint") < 40 + 4 * record):
-    time.sleep(0.005)
-proc.send_signal(signal.SIGKILL)
-proc.wait()
+
+
+def kill_after(out, records):
+    """Runs the big catalogue into `out` and kills it (SIGKILL) once its checkpoint holds `records` records."""
+    proc = subprocess.Popen([BIN, "catalogue", "--config", big, "--out", out, "--quiet", "--threads", "1",
+                             "--checkpoint-every", "2"])
+    deadline = time.time() + 60
+    while time.time() < deadline and (not os.path.exists(out + ".checkpoint")
+                                      or os.path.getsize(out + ".checkpoint") < 40 + records * record):
+        time.sleep(0.005)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+
+
+killed = os.path.join(tmp, "killed.h5")
+kill_after(killed, 4)
 check(not os.path.exists(killed) and os.path.exists(killed + ".checkpoint"), "kill -9 left only the checkpoint")
 p = run("catalogue", "--config", big, "--out", killed, "--resume", "--quiet")
 check(p.returncode == 0, f"resume exit {p.returncode}: {p.stderr}")
@@ -181,14 +188,7 @@ check(same_datasets(ref, killed), "kill -9 + --resume gives the identical missio
 
 # A checkpoint of other horizons (another record width and resolved run file) is refused.
 other = os.path.join(tmp, "other.h5")
-proc = subprocess.Popen([BIN, "catalogue", "--config", big, "--out", other, "--quiet", "--threads", "1",
-                         "--checkpoint-every", "2"])
-deadline = time.time() + 60
-while time.time() < deadline and (not os.path.exists(other + ".checkpoint")
-                                  or os.path.getsize(other + ".checkpoint") < 40 + 2 * record):
-    time.sleep(0.005)
-proc.send_signal(signal.SIGKILL)
-proc.wait()
+kill_after(other, 2)
 check(os.path.exists(other + ".checkpoint") and not os.path.exists(other), "second kill -9 left a checkpoint")
 p = run("catalogue", "--config", write_json("big-other.json", {**big_cfg, "horizons": [50, 200]}), "--out", other,
         "--resume", "--quiet")
