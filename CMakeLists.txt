@@ -60,7 +60,21 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 find_package(ERFA REQUIRED)
 add_library(orbmaint_io src/config.cpp src/report.cpp src/h5file.cpp src/output_file.cpp src/sweep.cpp src/json_values.cpp src/leo/catalogue.cpp src/leo/catalogue_file.cpp src/leo/catalogue_build.cpp src/block_sweep.cpp
             src/leo/lookup.cpp src/leo/cvode_sliding.cpp src/geo/study.cpp
-            src/leo/lookup_request.cpp src/leo/catalogue_run.cpp src/geo/geo_run.cpp src/leo/simulate_run.cpp)
+            src/leo/lookup_request.cpp src/leo/catalogue_run.cpp src/geo/geo_run.cpp src/leo/simulate_run.cpp
+            src/leo/taylor_lanes.cpp src/leo/taylor_lanes_2.cpp src/leo/taylor_lanes_4.cpp src/leo/taylor_lanes_8.cpp)
+# The side-by-side Taylor jet (src/leo/taylor_lanes.hpp): one kernel per instruction set, picked at
+# run time, so the build stays portable. No fused multiply-add anywhere in them: each lane must
+# round exactly as the scalar jet does.
+set(ORBMAINT_LANES_2_FLAGS -ffp-contract=off)
+set(ORBMAINT_LANES_4_FLAGS -ffp-contract=off)
+set(ORBMAINT_LANES_8_FLAGS -ffp-contract=off)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  list(APPEND ORBMAINT_LANES_4_FLAGS -mavx2)
+  list(APPEND ORBMAINT_LANES_8_FLAGS -mavx512f)
+endif()
+foreach(w 2 4 8)
+  set_source_files_properties(src/leo/taylor_lanes_${w}.cpp PROPERTIES COMPILE_OPTIONS "${ORBMAINT_LANES_${w}_FLAGS}")
+endforeach()
 add_library(orbmaint::io ALIAS orbmaint_io)
 set_target_properties(orbmaint_io PROPERTIES EXPORT_NAME io)
 target_include_directories(orbmaint_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>

@@ -31,25 +31,35 @@ enum Tag : int {
 // The values of a batch, computed on this process's pool.
 std::vector<double> compute_batch(const BlockGrid& grid, const std::vector<std::size_t>& blocks, int threads,
                                   const std::function<void(std::size_t)>& on_point) {
-  std::vector<std::size_t> block_of_point, index_in_block;
-  for (std::size_t k : blocks)
-    for (std::size_t j = 0; j < grid.points_in(k); ++j) {
-      block_of_point.push_back(k);
-      index_in_block.push_back(j);
+  // The batch as calls of up to grid.group points of one block, each call's values at its place.
+  struct Call {
+    std::size_t block, first, count, at;
+  };
+  std::vector<Call> calls;
+  std::size_t total = 0;
+  for (std::size_t k : blocks) {
+    const std::size_t n = grid.points_in(k), group = std::max<std::size_t>(grid.group, 1);
+    const std::size_t parts = (n + group - 1) / group;
+    for (std::size_t i = 0; i < parts; ++i) {
+      const std::size_t first = n * i / parts, last = n * (i + 1) / parts;
+      calls.push_back({k, first, last - first, total + first});
     }
-  std::vector<double> values(block_of_point.size() * grid.width);
+    total += n;
+  }
+  std::vector<double> values(total * grid.width);
   std::exception_ptr error;
   std::atomic<std::size_t> finished{0};
-  const long n = static_cast<long>(block_of_point.size());
+  const long n = static_cast<long>(calls.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-  for (long p = 0; p < n; ++p) {
+  for (long c = 0; c < n; ++c) {
+    const Call& call = calls[static_cast<std::size_t>(c)];
     try {
-      grid.compute(block_of_point[p], index_in_block[p], values.data() + static_cast<std::size_t>(p) * grid.width);
+      grid.compute(call.block, call.first, call.count, values.data() + call.at * grid.width);
     } catch (...) {
 #pragma omp critical(orbmaint_block_sweep_error)
       if (!error) error = std::current_exception();
     }
-    const std::size_t k = ++finished;
+    const std::size_t k = finished += call.count;
     if (on_point && omp_get_thread_num() == 0) on_point(k);
   }
   if (error) std::rethrow_exception(error);

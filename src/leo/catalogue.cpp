@@ -9,6 +9,7 @@
 
 #include "json_values.hpp"
 #include "orbmaint/io/leo/cvode_sliding.hpp"
+#include "taylor_lanes.hpp"
 
 namespace orbmaint::leo {
 
@@ -252,11 +253,11 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
   return s;
 }
 
-PointValues compute_values(const CatalogueSpec& spec, std::size_t config, std::size_t band) {
-  const Problem p = spec.problem(config, band);
-  const RecordLayout layout = spec.layout();
+namespace {
+
+// A point's record from its run, the trust figures not yet in (err_est NaN).
+PointValues record_of(const RecordLayout& layout, const Result& r) {
   const std::size_t nh = layout.horizons;
-  const Result r = run_trajectory(p, spec.options);
   PointValues v(layout.width(), 0.0);
   // Block 0: the whole run, as a catalogue without horizons has always stored it.
   double* q = v.data();
@@ -292,45 +293,96 @@ PointValues compute_values(const CatalogueSpec& spec, std::size_t config, std::s
     m[kFuelPerOrbit] = r.fuel_per_orbit;
     m[kExhaustedOrbit] = r.exhausted_orbit;
   }
-  // The trust figures, for the whole run and for every horizon (the extra runs give all of them).
-  if (spec.error_estimate) {
-    // The same run with a 100x tighter tolerance, or 4x the fixed steps (RK4 error / 256, legacy / 4).
-    Options tight = spec.options;
-    tight.tol = std::fmax(spec.options.tol / 100.0, 1e-15);
-    tight.steps_per_orbit = std::fmin(spec.options.steps_per_orbit * 4.0, 1e7);
-    tight.max_steps *= 4;
-    const Result t = run_trajectory(p, tight);
-    const auto err = [&](double a, double ref) { return a == 0.0 ? std::fabs(ref) : relative(a, ref); };
-    q[kErrEst] = err(r.actband, t.actband);
-    for (std::size_t h = 0; h < nh; ++h)
-      v[layout.horizon_offset(h) + kErrEst] = err(r.horizons[h].actband, t.horizons[h].actband);
-  }
-  if (spec.conditioning) {
-    const bool any_ok = q[kStatus] == static_cast<double>(kOk) ||
-                        std::any_of(r.horizons.begin(), r.horizons.end(),
-                                    [](const HorizonResult& h) { return h.status == Status::ok; });
-    // Screening: a short run whose decisions were all taken by a wide margin keeps them under a
-    // 1e-12 change of its start, so its flag (and every horizon's) is known without the perturbed
-    // run. NaN (a loop that does not track the margin) counts as close.
-    const auto close = [](double margin) { return !(margin >= kScreenMargin); };
-    const bool suspect = !(p.orbits <= kScreenMaxOrbits) || close(r.decision_margin) ||
-                         std::any_of(r.horizons.begin(), r.horizons.end(),
-                                     [&](const HorizonResult& h) { return close(h.decision_margin); });
-    if (any_ok && (suspect || !spec.screen_conditioning)) {
-      Problem pert = p;
-      pert.r_perturbation = 1e-12;
-      const Result c = run_trajectory(pert, spec.options);
-      if (q[kStatus] == static_cast<double>(kOk) && (relative(c.actband, r.actband) > 1e-6 || c.status != r.status))
-        q[kStatus] = kIllConditioned;
-      for (std::size_t h = 0; h < nh; ++h) {
-        double& st = v[layout.horizon_offset(h) + kStatus];
-        if (st == static_cast<double>(kOk) && (relative(c.horizons[h].actband, r.horizons[h].actband) > 1e-6 ||
-                                               c.horizons[h].status != r.horizons[h].status))
-          st = kIllConditioned;
-      }
-    }
-  }
   return v;
+}
+
+// The run of err_est: the same run with a 100x tighter tolerance, or 4x the fixed steps (RK4 error
+// / 256, legacy / 4).
+Options tight_options(const Options& o) {
+  Options tight = o;
+  tight.tol = std::fmax(o.tol / 100.0, 1e-15);
+  tight.steps_per_orbit = std::fmin(o.steps_per_orbit * 4.0, 1e7);
+  tight.max_steps *= 4;
+  return tight;
+}
+
+// err_est, for the whole run and for every horizon, from the tighter run t.
+void add_error_estimate(const RecordLayout& layout, const Result& r, const Result& t, PointValues& v) {
+  const auto err = [&](double a, double ref) { return a == 0.0 ? std::fabs(ref) : relative(a, ref); };
+  v[kErrEst] = err(r.actband, t.actband);
+  for (std::size_t h = 0; h < layout.horizons; ++h)
+    v[layout.horizon_offset(h) + kErrEst] = err(r.horizons[h].actband, t.horizons[h].actband);
+}
+
+// Whether the conditioning test needs the perturbed run: some record is ok, and either the screen
+// does not apply or a decision was close.
+bool needs_perturbed_run(const CatalogueSpec& spec, const Problem& p, const Result& r, const PointValues& v) {
+  const bool any_ok =
+      v[kStatus] == static_cast<double>(kOk) ||
+      std::any_of(r.horizons.begin(), r.horizons.end(), [](const HorizonResult& h) { return h.status == Status::ok; });
+  // Screening: a short run whose decisions were all taken by a wide margin keeps them under a
+  // 1e-12 change of its start, so its flag (and every horizon's) is known without the perturbed
+  // run. NaN (a loop that does not track the margin) counts as close.
+  const auto close = [](double margin) { return !(margin >= kScreenMargin); };
+  const bool suspect = !(p.orbits <= kScreenMaxOrbits) || close(r.decision_margin) ||
+                       std::any_of(r.horizons.begin(), r.horizons.end(),
+                                   [&](const HorizonResult& h) { return close(h.decision_margin); });
+  return any_ok && (suspect || !spec.screen_conditioning);
+}
+
+// The ill_conditioned flags from the perturbed run c.
+void add_conditioning(const RecordLayout& layout, const Result& r, const Result& c, PointValues& v) {
+  if (v[kStatus] == static_cast<double>(kOk) && (relative(c.actband, r.actband) > 1e-6 || c.status != r.status))
+    v[kStatus] = kIllConditioned;
+  for (std::size_t h = 0; h < layout.horizons; ++h) {
+    double& st = v[layout.horizon_offset(h) + kStatus];
+    if (st == static_cast<double>(kOk) &&
+        (relative(c.horizons[h].actband, r.horizons[h].actband) > 1e-6 || c.horizons[h].status != r.horizons[h].status))
+      st = kIllConditioned;
+  }
+}
+
+Problem perturbed(Problem p) {
+  p.r_perturbation = 1e-12;
+  return p;
+}
+
+}  // namespace
+
+std::vector<PointValues> compute_band_range(const CatalogueSpec& spec, std::size_t config, std::size_t first,
+                                            std::size_t count) {
+  const RecordLayout layout = spec.layout();
+  // The runs of every point side by side (taylor_lanes.hpp): first each point's run and its
+  // tighter run, then the perturbed runs the first ones ask for.
+  std::vector<RunJob> jobs;
+  for (std::size_t b = 0; b < count; ++b) {
+    jobs.push_back({spec.problem(config, first + b), spec.options});
+    if (spec.error_estimate) jobs.push_back({spec.problem(config, first + b), tight_options(spec.options)});
+  }
+  const std::vector<Result> runs = run_side_by_side(jobs);
+  const std::size_t per_point = spec.error_estimate ? 2 : 1;
+  std::vector<PointValues> values;
+  for (std::size_t b = 0; b < count; ++b) {
+    const Result& r = runs[b * per_point];
+    values.push_back(record_of(layout, r));
+    if (spec.error_estimate) add_error_estimate(layout, r, runs[b * per_point + 1], values.back());
+  }
+  if (!spec.conditioning) return values;
+  std::vector<RunJob> again;
+  std::vector<std::size_t> of_point;
+  for (std::size_t b = 0; b < count; ++b)
+    if (needs_perturbed_run(spec, jobs[b * per_point].problem, runs[b * per_point], values[b])) {
+      again.push_back({perturbed(jobs[b * per_point].problem), spec.options});
+      of_point.push_back(b);
+    }
+  const std::vector<Result> checks = run_side_by_side(again);
+  for (std::size_t i = 0; i < checks.size(); ++i)
+    add_conditioning(layout, runs[of_point[i] * per_point], checks[i], values[of_point[i]]);
+  return values;
+}
+
+PointValues compute_values(const CatalogueSpec& spec, std::size_t config, std::size_t band) {
+  return std::move(compute_band_range(spec, config, band, 1).front());
 }
 
 PointRecord compute_point(const CatalogueSpec& spec, std::size_t config, std::size_t band) {

@@ -21,6 +21,10 @@ namespace orbmaint::leo {
 
 namespace {
 
+// Points per compute call: enough runs to keep the lanes of run_side_by_side busy to the end of a
+// call (runs differ in length), few enough to share a block of 1024 bands among the threads.
+constexpr std::size_t kPointsPerCall = 32;
+
 // The per-block bookkeeping of rank 0: written, counted, done.
 struct Tally {
   const CatalogueSpec& spec;
@@ -85,11 +89,13 @@ sweep::BlockGrid grid_of(const CatalogueSpec& spec) {
   g.blocks = block_count(spec);
   g.width = spec.layout().width();
   g.points_in = [&spec](std::size_t k) { return block_of(spec, k).bands; };
-  g.compute = [&spec](std::size_t k, std::size_t j, double* out) {
+  g.compute = [&spec](std::size_t k, std::size_t j, std::size_t count, double* out) {
     const Block b = block_of(spec, k);
-    const PointValues v = compute_values(spec, b.config, b.first_band + j);
-    std::copy(v.begin(), v.end(), out);
+    for (const PointValues& v : compute_band_range(spec, b.config, b.first_band + j, count))
+      out = std::copy(v.begin(), v.end(), out);
   };
+  // Enough points per call to keep the lanes of run_side_by_side full while the pool stays balanced.
+  g.group = kPointsPerCall;
   return g;
 }
 

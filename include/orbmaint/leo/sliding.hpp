@@ -51,22 +51,42 @@ class SlidingLoop {
   }
 
   Result run() {
+    begin();
+    while (wants_step()) {
+      integ_.step(f_, run_.t_final());
+      after_step();
+    }
+    return finish();
+  }
+
+  // The loop of run() in parts, for a caller that takes the steps of several runs side by side
+  // (src/leo/taylor_lanes.cpp): begin(); while (wants_step()) { a step of integrator() up to
+  // t_final(); after_step(); } finish().
+  void begin() {
     if constexpr (ModelAwareStepper<Integrator>) integ_.bind(run_.system());
     restart(0.0, x_);
-    while (!stop_ && integ_.t1() < run_.t_final()) {
-      if (integ_.steps() >= run_.options().max_steps || run_.events_exhausted()) {
-        run_.out_of_budget();
-        break;
-      }
-      integ_.step(f_, run_.t_final());
-      scan_step();
-      if (switched_) take_switch();
-      else end_step();
-      if (run_.done_settling(integ_.t1())) break;
+  }
+  bool wants_step() {
+    if (over_) return false;
+    if (!stop_ && integ_.t1() < run_.t_final()) {
+      if (integ_.steps() < run_.options().max_steps && !run_.events_exhausted()) return true;
+      run_.out_of_budget();
     }
+    over_ = true;
+    return false;
+  }
+  void after_step() {
+    scan_step();
+    if (switched_) take_switch();
+    else end_step();
+    if (run_.done_settling(integ_.t1())) over_ = true;
+  }
+  Result finish() {
     if (!stop_) x_ = integ_.x1();
     return run_.finish(x_, stop_ ? t_sw_ : integ_.t1(), integ_.steps(), integ_.rhs_evals());
   }
+  Integrator& integrator() { return integ_; }
+  double t_final() const { return run_.t_final(); }
 
  private:
   // Start integrating at (t, x) in the current mode.
@@ -222,7 +242,7 @@ class SlidingLoop {
   ModeRhs f_;
   State x_;
   PreSideGuard guard_;
-  bool stop_ = false, switched_ = false, g_start_valid_ = false;
+  bool stop_ = false, switched_ = false, g_start_valid_ = false, over_ = false;
   double t_sw_ = 0.0;
   State x_sw_{};
   Values g_start_{}, g_end_{};

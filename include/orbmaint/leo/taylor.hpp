@@ -68,13 +68,23 @@ class TaylorLeo {
 
   template <class F>
   void step(F&, double t_limit) {
+    begin_step();
+    used_ = jet(x0_, abs_tol());
+    end_step(t_limit);
+  }
+
+  // A step in three parts, for a caller that computes the jets of several runs side by side
+  // (src/leo/taylor_lanes.cpp): begin_step(), the jet (jet() here, or the caller's, which must
+  // give the same coefficients bit for bit, through jet_task() and jet_done()), end_step().
+  void begin_step() {
     if (!sys_) throw std::logic_error("TaylorLeo: bind() the model before stepping");
     t0_ = t1_;
     x0_ = x1_;
-    // Step size from the last two orders (absolute-relative mix on r, u, w, m).
-    const double scale = std::max(1.0, std::max(std::fabs(x0_[kR]), std::fabs(x0_[kMass])));
-    used_ = jet(x0_, tol_ * scale);
+  }
+  void end_step(double t_limit) {
     hint_ = 0.0;
+    // Step size from the last two orders (absolute-relative mix on r, u, w, m).
+    const double atol = abs_tol();
     double h = h_max_;
     for (int j = used_ - 1; j <= used_; ++j) {
       const double nj = norm(j);
@@ -82,7 +92,7 @@ class TaylorLeo {
       // Near a singularity of the model, such as m -> 0, the ratio can underflow a float; double
       // precision then keeps the step from collapsing to zero.)
       if (nj > 0.0) {
-        const double q = tol_ * scale / nj;
+        const double q = atol / nj;
         const float qf = static_cast<float>(q);
         h = std::min(h, qf > 0.0f ? 0.9 * std::exp(std::log(qf) / j) : 0.9 * std::exp(std::log(q) / j));
       }
@@ -93,6 +103,25 @@ class TaylorLeo {
     ++steps_;
     evals_ += used_ + 1;
   }
+
+  // What a jet of the current step needs: the start, the tolerance, the hint, the order, the mode
+  // and the model's constants (the same expressions as jet()).
+  struct JetTask {
+    State x0;
+    double abs_tol, hint;
+    int order;
+    Mode mode;
+    double sin_alpha, cos_alpha, c_drag, beta, pbar, thrust_cap;
+  };
+  JetTask jet_task() const {
+    const Spacecraft& sc = sys_->problem().sc;
+    return {
+        x0_,     abs_tol(),         hint_, order_, mode_, sin_alpha_, cos_alpha_, 1.0 / (2.0 * sc.bbar), sc.beta_bar,
+        sc.pbar, sys_->thrust_cap()};
+  }
+  // The state's coefficients of orders 0..used of component i are written here, then jet_done(used).
+  double* coefficients(std::size_t i) { return s_[i].c.data(); }
+  void jet_done(int used) { used_ = used; }
 
   double t0() const { return t0_; }
   double t1() const { return t1_; }
@@ -238,6 +267,9 @@ class TaylorLeo {
                (even_n ? term(List[k], n / 2, n) : 0.0);
   }
 
+  // The tolerance of the step from t0 in absolute terms (relative on r and m above 1).
+  double abs_tol() const { return tol_ * std::max(1.0, std::max(std::fabs(x0_[kR]), std::fabs(x0_[kMass]))); }
+
   // The largest order-j coefficient of r, rdot, thetadot, m (std::max, not fmax: the values are
   // finite, a NaN fails the callers' tests, and fmax is a call).
   double norm(int j) const {
@@ -246,8 +278,8 @@ class TaylorLeo {
   }
 
   // Taylor coefficients s_[component][0..p] of the solution through x0 in the current mode, with
-  // p = order_, or lower under a step hint (see set_step_hint); returns p. abs_tol: tol * scale.
-  int jet(const State& x0, double abs_tol) {
+  // p = order_, or lower under a step hint (see set_step_hint); returns p. atol: abs_tol().
+  int jet(const State& x0, double atol) {
     const Spacecraft& sc = sys_->problem().sc;
     const double sa = sin_alpha_, ca = cos_alpha_;
     const double c_drag = 1.0 / (2.0 * sc.bbar), beta = sc.beta_bar, pbar = sc.pbar, tcap = sys_->thrust_cap();
@@ -336,7 +368,7 @@ class TaylorLeo {
       put(kMass, n + 1, coast ? 0.0 : -pbar * thrust_n * inv);
       if (hint_ > 0.0) {
         hint_pow *= hint_;  // hint^(n + 1)
-        if (n + 1 >= kMinHintedOrder && norm(n + 1) * hint_pow <= abs_tol && norm(n) * hint_pow <= abs_tol * hint_)
+        if (n + 1 >= kMinHintedOrder && norm(n + 1) * hint_pow <= atol && norm(n) * hint_pow <= atol * hint_)
           return n + 1;
       }
     }

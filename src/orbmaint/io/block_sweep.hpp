@@ -23,8 +23,13 @@ struct BlockGrid {
   std::size_t blocks = 0;
   std::size_t width = 0;                              // doubles per point
   std::function<std::size_t(std::size_t)> points_in;  // points of block k
-  // Point j of block k into out[0, width). Pure; runs on the pool's threads, on any rank.
-  std::function<void(std::size_t k, std::size_t j, double* out)> compute;
+  // Points j .. j + count - 1 of block k into out[0, count * width). Pure (each point's values
+  // depend only on (k, its index), never on how points are grouped); runs on the pool's threads,
+  // on any rank.
+  std::function<void(std::size_t k, std::size_t j, std::size_t count, double* out)> compute;
+  // Points per compute call at most: a block is split into calls of equal size up to this (a
+  // compute that makes several runs side by side wants many).
+  std::size_t group = 1;
 };
 
 // Finished blocks, ascending, with their values back to back (points_in(k) * width doubles each).

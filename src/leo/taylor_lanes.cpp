@@ -1,0 +1,159 @@
+// src/leo/taylor_lanes.cpp: see taylor_lanes.hpp.
+#include "taylor_lanes.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "orbmaint/io/leo/cvode_sliding.hpp"
+#include "orbmaint/leo/simulate.hpp"
+
+namespace orbmaint::leo {
+
+namespace {
+
+int lanes_from_cpu() {
+#if defined(__x86_64__)
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f")) return 8;
+  if (__builtin_cpu_supports("avx2")) return 4;
+#endif
+  return 2;  // SSE2 on x86-64; elsewhere the compiler's generic vectors
+}
+
+// ORBMAINT_LANES, if set to a width this CPU can run; otherwise the CPU's widest.
+int choose_lanes() {
+  const int widest = widest_lanes();
+  if (const char* env = std::getenv("ORBMAINT_LANES")) {
+    const std::string v = env;
+    for (int w : {1, 2, 4, 8})
+      if (v == std::to_string(w) && w <= widest) return w;
+  }
+  return widest;
+}
+
+using Loop = detail::SlidingLoop<TaylorLeo>;
+
+// Runs in flight per lane (see run_side_by_side).
+constexpr int kRunsPerLane = 4;
+
+// One lane: a run in progress, with its own integrator and loop.
+struct Lane {
+  std::size_t job;
+  std::unique_ptr<TaylorLeo> integ;
+  std::unique_ptr<Loop> loop;
+  LaneJet jet{};
+};
+
+int lane_mode(Mode m) { return m == Mode::burn ? kLaneBurn : (m == Mode::slide ? kLaneSlide : kLaneCoast); }
+
+bool goes_in_lanes(const RunJob& j) {
+  return j.options.law == Law::sliding && j.options.integrator == IntegratorKind::taylor;
+}
+
+}  // namespace
+
+int widest_lanes() {
+  static const int w = lanes_from_cpu();
+  return w;
+}
+
+int lane_width() {
+  static const int w = choose_lanes();
+  return w;
+}
+
+std::vector<Result> run_side_by_side(const std::vector<RunJob>& jobs, int width) {
+  if (!(width == 1 || width == 2 || width == 4 || width == 8) || width > widest_lanes())
+    throw std::invalid_argument("run_side_by_side: width must be 1, 2, 4 or 8 and at most " +
+                                std::to_string(widest_lanes()) + " on this CPU");
+  std::vector<Result> results(jobs.size());
+  if (width == 1) {
+    for (std::size_t i = 0; i < jobs.size(); ++i) results[i] = run_trajectory(jobs[i].problem, jobs[i].options);
+    return results;
+  }
+  void (*kernel)(LaneJet* const*, int) = width == 8 ? jet_lanes_8 : (width == 4 ? jet_lanes_4 : jet_lanes_2);
+
+  // Up to kRunsPerLane * width runs are in flight. Each round takes one step of every one of them:
+  // their jets are sorted by what the kernel has to compute (the mode's formulas, whether a step
+  // hint may stop the jet early, the order) and handed over width at a time, so that a pass rarely
+  // mixes modes or leaves lanes idle.
+  const std::size_t in_flight = static_cast<std::size_t>(kRunsPerLane * width);
+  std::vector<std::unique_ptr<Lane>> lanes;
+  std::size_t next = 0;
+  // Fill free places with the next runs; runs that cannot go in a lane, or end before their first
+  // step, are made at once.
+  const auto refill = [&] {
+    while (next < jobs.size() && lanes.size() < in_flight) {
+      const std::size_t i = next++;
+      const RunJob& j = jobs[i];
+      if (!goes_in_lanes(j)) {
+        results[i] = run_trajectory(j.problem, j.options);
+        continue;
+      }
+      validate(j.problem, j.options);  // as simulate() does
+      auto lane = std::make_unique<Lane>();
+      lane->job = i;
+      lane->integ = std::make_unique<TaylorLeo>(j.options.tol, kTaylorMaxStep);
+      lane->loop = std::make_unique<Loop>(j.problem, j.options, *lane->integ, kTaylorSamplesPerStep);
+      lane->loop->begin();
+      if (!lane->loop->wants_step()) {
+        results[i] = lane->loop->finish();
+        continue;
+      }
+      lanes.push_back(std::move(lane));
+    }
+  };
+
+  refill();
+  std::vector<LaneJet*> pointers;
+  while (!lanes.empty()) {
+    pointers.clear();
+    for (auto& lane : lanes) {
+      TaylorLeo& integ = *lane->integ;
+      integ.begin_step();
+      const TaylorLeo::JetTask t = integ.jet_task();
+      LaneJet& j = lane->jet;
+      for (std::size_t i = 0; i < kStateSize; ++i) {
+        j.x0[i] = t.x0[i];
+        j.out[i] = integ.coefficients(i);
+      }
+      j.abs_tol = t.abs_tol;
+      j.hint = t.hint;
+      j.order = t.order;
+      j.mode = lane_mode(t.mode);
+      j.sin_alpha = t.sin_alpha;
+      j.cos_alpha = t.cos_alpha;
+      j.c_drag = t.c_drag;
+      j.beta = t.beta;
+      j.pbar = t.pbar;
+      j.thrust_cap = t.thrust_cap;
+      pointers.push_back(&j);
+    }
+    std::stable_sort(pointers.begin(), pointers.end(), [](const LaneJet* a, const LaneJet* b) {
+      const auto key = [](const LaneJet* j) { return (j->mode * 2 + (j->hint > 0.0 ? 1 : 0)) * 64 + j->order; };
+      return key(a) < key(b);
+    });
+    for (std::size_t at = 0; at < pointers.size(); at += static_cast<std::size_t>(width))
+      kernel(pointers.data() + at, static_cast<int>(std::min(pointers.size() - at, static_cast<std::size_t>(width))));
+    // Each run finishes its step on its own; a finished run leaves its place to the next.
+    for (std::size_t k = 0; k < lanes.size();) {
+      Lane& lane = *lanes[k];
+      lane.integ->jet_done(lane.jet.used);
+      lane.integ->end_step(lane.loop->t_final());
+      lane.loop->after_step();
+      if (lane.loop->wants_step()) {
+        ++k;
+        continue;
+      }
+      results[lane.job] = lane.loop->finish();
+      lanes.erase(lanes.begin() + static_cast<long>(k));
+    }
+    refill();
+  }
+  return results;
+}
+
+}  // namespace orbmaint::leo
