@@ -31,35 +31,28 @@ enum Tag : int {
 // The values of a batch, computed on this process's pool.
 std::vector<double> compute_batch(const BlockGrid& grid, const std::vector<std::size_t>& blocks, int threads,
                                   const std::function<void(std::size_t)>& on_point) {
-  // The batch as calls of up to grid.group points of one block, each call's values at its place.
-  struct Call {
-    std::size_t block, first, count, at;
-  };
-  std::vector<Call> calls;
-  std::size_t total = 0;
-  for (std::size_t k : blocks) {
-    const std::size_t n = grid.points_in(k), group = std::max<std::size_t>(grid.group, 1);
-    const std::size_t parts = (n + group - 1) / group;
-    for (std::size_t i = 0; i < parts; ++i) {
-      const std::size_t first = n * i / parts, last = n * (i + 1) / parts;
-      calls.push_back({k, first, last - first, total + first});
-    }
-    total += n;
-  }
+  // The batch's points in order, cut into calls of equal size up to grid.group points.
+  std::vector<PointRef> points;
+  for (std::size_t k : blocks)
+    for (std::size_t j = 0; j < grid.points_in(k); ++j) points.push_back({k, j});
+  const std::size_t total = points.size(), group = std::max<std::size_t>(grid.group, 1);
+  const std::size_t calls = (total + group - 1) / group;
   std::vector<double> values(total * grid.width);
   std::exception_ptr error;
   std::atomic<std::size_t> finished{0};
-  const long n = static_cast<long>(calls.size());
+  const long n = static_cast<long>(calls);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (long c = 0; c < n; ++c) {
-    const Call& call = calls[static_cast<std::size_t>(c)];
+    const std::size_t first = total * static_cast<std::size_t>(c) / calls,
+                      last = total * static_cast<std::size_t>(c + 1) / calls;
     try {
-      grid.compute(call.block, call.first, call.count, values.data() + call.at * grid.width);
+      grid.compute(std::vector<PointRef>(points.begin() + static_cast<long>(first), points.begin() + static_cast<long>(last)),
+                   values.data() + first * grid.width);
     } catch (...) {
 #pragma omp critical(orbmaint_block_sweep_error)
       if (!error) error = std::current_exception();
     }
-    const std::size_t k = finished += call.count;
+    const std::size_t k = finished += last - first;
     if (on_point && omp_get_thread_num() == 0) on_point(k);
   }
   if (error) std::rethrow_exception(error);

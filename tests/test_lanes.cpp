@@ -196,16 +196,18 @@ TEST_CASE("runs side by side equal the runs made alone, bit for bit, at every la
   }
 }
 
-TEST_CASE("a catalogue block computed side by side equals its points computed one by one", "[lanes]") {
+TEST_CASE("catalogue points computed together equal the points computed one by one", "[lanes]") {
   const CatalogueSpec spec = spec_of("tests/data/mission-catalogue.json");
-  const std::size_t config = spec.n_config() - 1;
-  const std::vector<PointValues> range = compute_band_range(spec, config, 0, spec.n_band());
-  REQUIRE(range.size() == spec.n_band());
-  for (std::size_t b = 0; b < spec.n_band(); ++b) {
-    const PointValues one = compute_values(spec, config, b);
-    INFO("band " << b);
-    REQUIRE(one.size() == range[b].size());
-    CHECK(std::memcmp(one.data(), range[b].data(), one.size() * sizeof(double)) == 0);
+  std::vector<PointIndex> points;  // every point, across configurations, in one call
+  for (std::size_t c = 0; c < spec.n_config(); ++c)
+    for (std::size_t b = 0; b < spec.n_band(); ++b) points.push_back({c, b});
+  const std::vector<PointValues> together = compute_points(spec, points);
+  REQUIRE(together.size() == points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const PointValues one = compute_values(spec, points[i].config, points[i].band);
+    INFO("point " << i);
+    REQUIRE(one.size() == together[i].size());
+    CHECK(std::memcmp(one.data(), together[i].data(), one.size() * sizeof(double)) == 0);
   }
 }
 

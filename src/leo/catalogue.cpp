@@ -349,15 +349,16 @@ Problem perturbed(Problem p) {
 
 }  // namespace
 
-std::vector<PointValues> compute_band_range(const CatalogueSpec& spec, std::size_t config, std::size_t first,
-                                            std::size_t count) {
+std::vector<PointValues> compute_points(const CatalogueSpec& spec, const std::vector<PointIndex>& points) {
+  const std::size_t count = points.size();
   const RecordLayout layout = spec.layout();
   // The runs of every point side by side (taylor_lanes.hpp): first each point's run and its
   // tighter run, then the perturbed runs the first ones ask for.
   std::vector<RunJob> jobs;
   for (std::size_t b = 0; b < count; ++b) {
-    jobs.push_back({spec.problem(config, first + b), spec.options});
-    if (spec.error_estimate) jobs.push_back({spec.problem(config, first + b), tight_options(spec.options)});
+    const Problem p = spec.problem(points[b].config, points[b].band);
+    jobs.push_back({p, spec.options});
+    if (spec.error_estimate) jobs.push_back({p, tight_options(spec.options)});
   }
   const std::vector<Result> runs = run_side_by_side(jobs);
   const std::size_t per_point = spec.error_estimate ? 2 : 1;
@@ -382,7 +383,7 @@ std::vector<PointValues> compute_band_range(const CatalogueSpec& spec, std::size
 }
 
 PointValues compute_values(const CatalogueSpec& spec, std::size_t config, std::size_t band) {
-  return std::move(compute_band_range(spec, config, band, 1).front());
+  return std::move(compute_points(spec, {{config, band}}).front());
 }
 
 PointRecord compute_point(const CatalogueSpec& spec, std::size_t config, std::size_t band) {

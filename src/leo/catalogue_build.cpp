@@ -22,8 +22,8 @@ namespace orbmaint::leo {
 namespace {
 
 // Points per compute call: enough runs to keep the lanes of run_side_by_side busy to the end of a
-// call (runs differ in length), few enough to share a block of 1024 bands among the threads.
-constexpr std::size_t kPointsPerCall = 32;
+// call (runs differ in length), few enough to share a batch among the threads.
+constexpr std::size_t kPointsPerCall = 64;
 
 // The per-block bookkeeping of rank 0: written, counted, done.
 struct Tally {
@@ -89,10 +89,13 @@ sweep::BlockGrid grid_of(const CatalogueSpec& spec) {
   g.blocks = block_count(spec);
   g.width = spec.layout().width();
   g.points_in = [&spec](std::size_t k) { return block_of(spec, k).bands; };
-  g.compute = [&spec](std::size_t k, std::size_t j, std::size_t count, double* out) {
-    const Block b = block_of(spec, k);
-    for (const PointValues& v : compute_band_range(spec, b.config, b.first_band + j, count))
-      out = std::copy(v.begin(), v.end(), out);
+  g.compute = [&spec](const std::vector<sweep::PointRef>& refs, double* out) {
+    std::vector<PointIndex> points;
+    for (const sweep::PointRef& r : refs) {
+      const Block b = block_of(spec, r.block);
+      points.push_back({b.config, b.first_band + r.index});
+    }
+    for (const PointValues& v : compute_points(spec, points)) out = std::copy(v.begin(), v.end(), out);
   };
   // Enough points per call to keep the lanes of run_side_by_side full while the pool stays balanced.
   g.group = kPointsPerCall;

@@ -37,7 +37,7 @@ int choose_lanes() {
 using Loop = detail::SlidingLoop<TaylorLeo>;
 
 // Runs in flight per lane (see run_side_by_side).
-constexpr int kRunsPerLane = 4;
+constexpr int kRunsPerLane = 2;
 
 // One lane: a run in progress, with its own integrator and loop.
 struct Lane {

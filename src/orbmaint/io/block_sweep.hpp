@@ -19,16 +19,21 @@
 
 namespace orbmaint::sweep {
 
+// A point of a block grid: the block and its index in the block.
+struct PointRef {
+  std::size_t block, index;
+};
+
 struct BlockGrid {
   std::size_t blocks = 0;
   std::size_t width = 0;                              // doubles per point
   std::function<std::size_t(std::size_t)> points_in;  // points of block k
-  // Points j .. j + count - 1 of block k into out[0, count * width). Pure (each point's values
-  // depend only on (k, its index), never on how points are grouped); runs on the pool's threads,
-  // on any rank.
-  std::function<void(std::size_t k, std::size_t j, std::size_t count, double* out)> compute;
-  // Points per compute call at most: a block is split into calls of equal size up to this (a
-  // compute that makes several runs side by side wants many).
+  // The values of points (block, index in block), each into its width doubles of out, back to
+  // back. Pure (a point's values depend only on its block and index, never on the points it is
+  // computed with); runs on the pool's threads, on any rank.
+  std::function<void(const std::vector<PointRef>& points, double* out)> compute;
+  // Points per compute call at most (a compute that makes several runs side by side wants many):
+  // a batch is cut into calls of equal size up to this, across blocks.
   std::size_t group = 1;
 };
 

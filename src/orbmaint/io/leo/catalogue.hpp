@@ -125,10 +125,12 @@ CatalogueSpec read_catalogue_spec(const nlohmann::json& j, const std::string& wh
 // compute_values gives the whole record (RecordLayout); compute_point its first PointRecord.
 PointValues compute_values(const CatalogueSpec& spec, std::size_t config, std::size_t band);
 PointRecord compute_point(const CatalogueSpec& spec, std::size_t config, std::size_t band);
-// The points first .. first + count - 1 of one configuration, each exactly as compute_values gives
-// it; their runs are made side by side (src/leo/taylor_lanes.hpp), which is faster.
-std::vector<PointValues> compute_band_range(const CatalogueSpec& spec, std::size_t config, std::size_t first,
-                                            std::size_t count);
+// Several points, each exactly as compute_values gives it; their runs are made side by side
+// (src/leo/taylor_lanes.hpp), which is faster.
+struct PointIndex {
+  std::size_t config, band;
+};
+std::vector<PointValues> compute_points(const CatalogueSpec& spec, const std::vector<PointIndex>& points);
 
 struct BuildOptions {
   std::string out;
