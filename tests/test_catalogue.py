@@ -90,6 +90,13 @@ with h5py.File(out1) as f:
 out2 = os.path.join(tmp, "two.h5")
 p = run("catalogue", "--config", small, "--out", out2, "--threads", "2", "--quiet")
 check(p.returncode == 0 and same_datasets(out1, out2), "1 and 2 threads give identical datasets")
+# Every SIMD lane width this CPU has (ORBMAINT_LANES; 1: no lanes) gives the same datasets; a
+# width the CPU lacks falls back to its widest.
+for lanes in ("1", "2", "4", "8"):
+    out_l = os.path.join(tmp, f"lanes{lanes}.h5")
+    p = run("catalogue", "--config", small, "--out", out_l, "--threads", "2", "--quiet",
+            env={**os.environ, "ORBMAINT_LANES": lanes})
+    check(p.returncode == 0 and same_datasets(out1, out_l), f"ORBMAINT_LANES={lanes} gives identical datasets")
 
 # --- kill -9, then --resume: identical -----------------------------------------------------------
 big = os.path.join(tmp, "big.json")
