@@ -38,6 +38,27 @@ namespace detail {
 enum Switch : int { kSwRadius, kSwEnergy, kSwRdot, kSwSaturation, kSwFloor, kSwPropellant, kSwCount };
 using Values = std::array<double, kSwCount>;
 
+// A set of state components (bit i: StateIndex i), for evaluating only part of a dense output.
+using Components = unsigned;
+inline constexpr Components component(StateIndex i) { return 1u << i; }
+inline constexpr Components kAllComponents = (1u << kStateSize) - 1u;
+
+// The components each switch function reads (HybridLeo::switch_value): a loop that needs one
+// switch on a dense output evaluates only these. No switch reads theta.
+inline constexpr std::array<Components, kSwCount> kSwitchReads{
+    component(kR),                                               // radius
+    component(kR) | component(kRdot) | component(kThetadot),     // energy (v)
+    component(kRdot),                                            // rdot
+    component(kR) | component(kRdot) | component(kThetadot),     // saturation (v, along, density)
+    component(kR),                                               // floor
+    component(kMass)};                                           // propellant
+// The components any switch reads.
+inline constexpr Components kAnySwitchReads = [] {
+  Components c = 0;
+  for (Components r : kSwitchReads) c |= r;
+  return c;
+}();
+
 // Which side of zero counts as "after the switch", including or excluding zero.
 enum class Crossing { none, down_incl, down_strict, up_incl, up_strict };
 
@@ -119,18 +140,36 @@ class HybridLeo {
     return derivatives(p_.sc, axis_, x, dp, thrust(m, x, dp));
   }
 
-  // All switch values. The saturation margin T_cap*along - D*v is the only one that needs the
-  // density (an exp); with_saturation = false leaves it 0 for modes that do not watch it.
-  Values switches(const State& x, bool with_saturation = true) const {
-    const double v = std::sqrt(x[kRdot] * x[kRdot] + (x[kR] * x[kThetadot]) * (x[kR] * x[kThetadot]));
-    double margin = 0.0;
-    if (with_saturation) {
-      const DragPoint dp = drag_at(p_.sc, x);
-      const double along = x[kRdot] * axis_.sin_alpha + x[kR] * x[kThetadot] * axis_.cos_alpha;
-      margin = t_cap_ * along - dp.drag * dp.v;
+  // Switch function `sw` at x, reading only the components kSwitchReads[sw] of x. This is the one
+  // expression of each switch: switches() is built from it, so a single value computed on a
+  // partly evaluated state is bit for bit the entry switches() gives on the whole state.
+  double switch_value(int sw, const State& x) const {
+    switch (sw) {
+      case kSwRadius: return x[kR] - r_th_;
+      case kSwEnergy: {
+        const double v = std::sqrt(x[kRdot] * x[kRdot] + (x[kR] * x[kThetadot]) * (x[kR] * x[kThetadot]));
+        return specific_energy(v, x[kR]) - p_.eth;
+      }
+      case kSwRdot: return x[kRdot];
+      case kSwSaturation: {  // T_cap*along - D*v, the only switch that needs the density (an exp)
+        const DragPoint dp = drag_at(p_.sc, x);
+        const double along = x[kRdot] * axis_.sin_alpha + x[kR] * x[kThetadot] * axis_.cos_alpha;
+        return t_cap_ * along - dp.drag * dp.v;
+      }
+      case kSwFloor: return x[kR] - o_.decay_floor;
+      default: return x[kMass] - m_limit_;  // kSwPropellant
     }
-    return {x[kR] - r_th_,      specific_energy(v, x[kR]) - p_.eth, x[kRdot], margin, x[kR] - o_.decay_floor,
-            x[kMass] - m_limit_};
+  }
+
+  // All switch values; with_saturation = false leaves the saturation margin (an exp) 0 for modes
+  // that do not watch it.
+  Values switches(const State& x, bool with_saturation = true) const {
+    return {switch_value(kSwRadius, x),
+            switch_value(kSwEnergy, x),
+            switch_value(kSwRdot, x),
+            with_saturation ? switch_value(kSwSaturation, x) : 0.0,
+            switch_value(kSwFloor, x),
+            switch_value(kSwPropellant, x)};
   }
 
   // One series record of a consistent state (every column from x), at time t labelled `orbit`.

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <utility>
 
@@ -34,8 +35,8 @@ class PreSideGuard {
   // The values g at the end of a scanned piece in mode m: a disarmed switch seen on its pre side
   // (or no longer watched) is armed again.
   void seen(Mode m, const Values& g) {
-    for (int sw = 0; sw < kSwCount; ++sw) {
-      if (!blocks(sw)) continue;
+    for (unsigned d = disarmed_; d != 0; d &= d - 1) {  // the disarmed switches only, in order
+      const int sw = std::countr_zero(d);
       const Crossing c = watched(m, sw);
       if (c == Crossing::none || !is_post(c, g[sw])) disarmed_ &= ~(1u << sw);
     }
@@ -89,6 +90,10 @@ class HybridRun {
   // margin, the one value that costs an exp, only where it is watched).
   State rhs(const State& x) const { return sys_.rhs(mode(), x); }
   Values sample(const State& x) const { return sys_.switches(x, mode() == Mode::slide); }
+  // Entry `sw` of sample(x) alone, reading only the components kSwitchReads[sw] of x.
+  double sample(int sw, const State& x) const {
+    return sw == kSwSaturation && mode() != Mode::slide ? 0.0 : sys_.switch_value(sw, x);
+  }
 
   // Budgets. The step budget is the integrator's; the event budget is the run's.
   bool events_exhausted() const { return res_.events >= o_.max_events; }

@@ -17,6 +17,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <type_traits>
+#include <utility>
 
 #include "orbmaint/leo/hybrid.hpp"
 #include "orbmaint/leo/run.hpp"
@@ -32,6 +34,17 @@ namespace orbmaint::leo {
 inline constexpr double kExtremumTimeTol = 1e-9;
 
 namespace detail {
+
+// The switches each mode watches (watch_list), in switch order: the scan below tries them in this
+// order, and candidates at the same time keep it (the sort is stable), so the order is part of
+// the result.
+inline constexpr auto kWatchedInOrder = [] {
+  std::array<WatchList, kModeCount> t{};
+  for (int m = 0; m < kModeCount; ++m)
+    for (int sw = 0; sw < kSwCount; ++sw)
+      if (const Crossing c = kWatchTable[m][sw]; c != Crossing::none) t[m].items[t[m].n++] = {sw, c};
+  return t;
+}();
 
 // The right-hand side handed to the stepper: the model in the run's current mode.
 struct ModeRhs {
@@ -79,18 +92,47 @@ class SlidingLoop {
   // The accurate state at t inside the last step (the dense output at its start).
   State state_at(double t) { return t <= integ_.t0() ? integ_.dense(t) : integ_.advance_to(f_, t); }
 
+  // The components C of the dense output at t (the others are not to be read): a stepper that can
+  // evaluate them alone does, any other evaluates the whole state.
+  template <Components C>
+  State dense_part(double t) {
+    if constexpr (ComponentDenseStepper<Integrator>) return integ_.template dense_components<C>(t);
+    else return integ_.dense(t);
+  }
+
+  // run_.sample(integ_.dense(t))[Sw], from the components that switch reads.
+  template <int Sw>
+  double switch_at(double t) {
+    return run_.sample(Sw, dense_part<kSwitchReads[Sw]>(t));
+  }
+  // f(std::integral_constant<int, sw>{}): a switch known at run time as a compile-time constant.
+  template <class F>
+  static decltype(auto) with_switch(int sw, F&& f) {
+    switch (sw) {
+      case kSwRadius: return f(std::integral_constant<int, kSwRadius>{});
+      case kSwEnergy: return f(std::integral_constant<int, kSwEnergy>{});
+      case kSwRdot: return f(std::integral_constant<int, kSwRdot>{});
+      case kSwSaturation: return f(std::integral_constant<int, kSwSaturation>{});
+      case kSwFloor: return f(std::integral_constant<int, kSwFloor>{});
+      default: return f(std::integral_constant<int, kSwPropellant>{});
+    }
+  }
+  double switch_at(int sw, double t) {
+    return with_switch(sw, [&](auto s) { return switch_at<decltype(s)::value>(t); });
+  }
+
   // Scan the step piece by piece, from the switch values at its start (kept from the previous
   // step's end unless the step restarted after a switch), splitting at extrema of r.
   void scan_step() {
     const double t0 = integ_.t0(), t1 = integ_.t1();
-    if (!g_start_valid_) g_start_ = run_.sample(integ_.dense(t0));
+    if (!g_start_valid_) g_start_ = run_.sample(dense_part<kAnySwitchReads>(t0));
     double ta = t0;
     Values ga = g_start_;
     switched_ = false;
     t_sw_ = t1;
     for (int j = 1; j <= samples_; ++j) {
       const double tb = (j == samples_) ? t1 : t0 + (t1 - t0) * j / samples_;
-      const Values gb = run_.sample(j == samples_ ? integ_.x1() : integ_.dense(tb));
+      const Values gb = run_.sample(j == samples_ ? integ_.x1() : dense_part<kAnySwitchReads>(tb));
       if (scan_sample(ta, ga, tb, gb)) return;
       run_.sampled(gb);
       ta = tb;
@@ -104,7 +146,7 @@ class SlidingLoop {
     const double ra = ga[kSwRdot], rb = gb[kSwRdot];
     if (!((ra < 0.0 && rb >= 0.0) || (ra > 0.0 && rb <= 0.0))) return scan_piece(ta, ga, tb, gb);
     const Crossing c = ra < 0.0 ? Crossing::up_incl : Crossing::down_incl;
-    auto g = [&](double t) { return integ_.dense(t)[kRdot]; };
+    auto g = [&](double t) { return dense_part<component(kRdot)>(t)[kRdot]; };
     const Bracket br = locate_root(
         g, [c](double v) { return is_post(c, v); }, ta, ra, tb, rb, kExtremumTimeTol);
     const double tm = br.post;
@@ -119,24 +161,49 @@ class SlidingLoop {
   }
 
   // One piece [ts, te] on which r is monotone: the earliest switch whose crossing changes the run
-  // wins. True if one did.
+  // wins. True if one did. The scan is compiled for each mode, so that the switches it watches and
+  // their sides are constants; most pieces have no crossing and cost only those sign tests.
   bool scan_piece(double ts, const Values& gs, double te, const Values& ge) {
-    struct Candidate {
-      int sw;
-      double t;
-    };
-    std::array<Candidate, kSwCount> cand{};
-    int n = 0;
-    const Mode mode = run_.mode();
-    for (int sw = 0; sw < kSwCount; ++sw) {
-      const Crossing c = watched(mode, sw);
-      if (c == Crossing::none || guard_.blocks(sw)) continue;
-      if (is_post(c, gs[sw]) || !is_post(c, ge[sw])) continue;
-      auto g = [&](double t) { return run_.sample(integ_.dense(t))[sw]; };
-      const Bracket br = locate_root(
-          g, [c](double v) { return is_post(c, v); }, ts, gs[sw], te, ge[sw]);
-      cand[n++] = {sw, br.post};
+    switch (run_.mode()) {
+      case Mode::coast: return scan_piece<Mode::coast>(ts, gs, te, ge);
+      case Mode::burn: return scan_piece<Mode::burn>(ts, gs, te, ge);
+      case Mode::slide: return scan_piece<Mode::slide>(ts, gs, te, ge);
+      default: return scan_piece<Mode::spent>(ts, gs, te, ge);
     }
+  }
+
+  struct Candidate {
+    int sw;
+    double t;
+  };
+  using Candidates = std::array<Candidate, kSwCount>;
+
+  template <Mode M>
+  bool scan_piece(double ts, const Values& gs, double te, const Values& ge) {
+    constexpr int m = static_cast<int>(M);
+    Candidates cand;  // [0, n) are set
+    int n = 0;
+    [&]<int... K>(std::integer_sequence<int, K...>) {
+      (find_crossing<kWatchedInOrder[m].items[K].sw, kWatchedInOrder[m].items[K].c>(ts, gs, te, ge, cand, n), ...);
+    }(std::make_integer_sequence<int, kWatchedInOrder[m].n>{});
+    if (n > 0 && take_earliest(M, cand, n, ts, te)) return true;
+    guard_.seen(M, ge);
+    return false;
+  }
+
+  // A crossing of switch Sw (watched on side C) inside the piece, located and added to cand.
+  template <int Sw, Crossing C>
+  void find_crossing(double ts, const Values& gs, double te, const Values& ge, Candidates& cand, int& n) {
+    if (guard_.blocks(Sw)) return;
+    if (is_post(C, gs[Sw]) || !is_post(C, ge[Sw])) return;
+    const Bracket br = locate_root([this](double t) { return switch_at<Sw>(t); },
+                                   [](double v) { return is_post(C, v); }, ts, gs[Sw], te, ge[Sw]);
+    cand[n++] = {Sw, br.post};
+  }
+
+  // The candidates cand[0, n) of a piece [ts, te] in `mode`, earliest first: land on each until one
+  // changes the run. True if one did.
+  [[gnu::noinline]] bool take_earliest(Mode mode, Candidates& cand, int n, double ts, double te) {
     for (int i = 1; i < n; ++i)  // at most kSwCount entries: insertion sort by time
       for (int k = i; k > 0 && cand[k].t < cand[k - 1].t; --k) std::swap(cand[k], cand[k - 1]);
     for (int i = 0; i < n; ++i) {
@@ -157,12 +224,10 @@ class SlidingLoop {
       guard_.fired(sw, run_.mode());
       return true;
     }
-    guard_.seen(mode, ge);
     return false;
   }
 
   // Whether the propellant switch is among the candidates [first, last).
-  template <class Candidate>
   static bool later_candidate(const Candidate* first, const Candidate* last) {
     for (; first != last; ++first)
       if (first->sw == kSwPropellant) return true;
@@ -178,9 +243,8 @@ class SlidingLoop {
     gc = run_.system().switches(xc);
     if (is_post(c, gc[sw])) return xc;
     const double d = 1e-3 * (te - ts);
-    const double slope =
-        (run_.sample(integ_.dense(std::fmin(tc + d, te)))[sw] - run_.sample(integ_.dense(std::fmax(tc - d, ts)))[sw]) /
-        (std::fmin(tc + d, te) - std::fmax(tc - d, ts));
+    const double slope = (switch_at(sw, std::fmin(tc + d, te)) - switch_at(sw, std::fmax(tc - d, ts))) /
+                         (std::fmin(tc + d, te) - std::fmax(tc - d, ts));
     const double tiny = 4.0 * std::numeric_limits<double>::epsilon() * std::fmax(1.0, tc);
     for (int k = 0; k < 3 && !is_post(c, gc[sw]) && slope != 0.0; ++k) {
       const double dt = std::fmax(std::fabs(gc[sw] / slope) * 1.01, tiny);

@@ -26,6 +26,14 @@ concept Stepper = requires(S s, const S cs, F& f, double t, const State& x) {
   { cs.rhs_evals() } -> std::convertible_to<long>;
 };
 
+// A stepper whose dense output can be evaluated for some components C alone (the others are not
+// to be read), with the same bits as dense(t)[i] for i in C; the propagator falls back on dense(t)
+// for any other.
+template <class S>
+concept ComponentDenseStepper = requires(const S cs, double t) {
+  { cs.template dense_components<detail::kAllComponents>(t) } -> std::convertible_to<State>;
+};
+
 // A stepper that evaluates the model itself (the Taylor jet) rather than through F: before each
 // start() it is bound to the model, told the mode, and given the length the propagator expects the
 // next arc to last (0: no expectation), which it may use to pick a cheaper first step.

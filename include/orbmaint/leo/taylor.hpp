@@ -98,6 +98,13 @@ class TaylorLeo {
   double t1() const { return t1_; }
   const State& x1() const { return x1_; }
   State dense(double t) const { return t == t1_ ? x1_ : eval(t - t0_); }
+  // The components C of dense(t), bit for bit (the others are 0, or at t1 those of x1()): the
+  // event scan needs one switch, of one to three components, far more often than the whole state.
+  template <detail::Components C>
+  State dense_components(double t) const {
+    if (t == t1_) return x1_;
+    return eval_components<C>(t - t0_);
+  }
   template <class F>
   State advance_to(F&, double t) const {
     return dense(t);
@@ -114,23 +121,27 @@ class TaylorLeo {
   };
 
   // The polynomial at dt as even and odd parts, P(dt) = E(dt^2) + dt O(dt^2), each by Horner's rule
-  // in dt^2, for the five components side by side: ten independent chains of half the length in
-  // flight instead of one long one, since each multiply-add waits on the one before.
-  State eval(double dt) const {
+  // in dt^2: ten independent chains of half the length in flight instead of one long one, since
+  // each multiply-add waits on the one before. A component's even and odd chains share one vector
+  // operation, their coefficients j and j + 1 being adjacent; the lanes are independent, so the
+  // bits are those of the scalar chains.
+  State eval(double dt) const { return eval_components<detail::kAllComponents>(dt); }
+  // The same for the components C only (the others 0). Each component's arithmetic does not
+  // depend on C, so every subset gives the bits of the whole evaluation.
+  template <detail::Components C>
+  State eval_components(double dt) const {
     const double dt2 = dt * dt;
+    const Pair dt2s = {dt2, dt2};
     const int top = used_ & ~1;  // highest even index
-    State even, odd;
-    for (std::size_t i = 0; i < kStateSize; ++i) {
-      even[i] = s_[i][top];
-      odd[i] = top + 1 <= used_ ? s_[i][top + 1] : 0.0;
-    }
+    std::array<Pair, kStateSize> eo{};  // (even, odd) of each component
+    for (std::size_t i = 0; i < kStateSize; ++i)
+      if ((C >> i) & 1u) eo[i] = Pair{s_[i][top], top + 1 <= used_ ? s_[i][top + 1] : 0.0};
     for (int j = top - 2; j >= 0; j -= 2)
-      for (std::size_t i = 0; i < kStateSize; ++i) {
-        even[i] = even[i] * dt2 + s_[i][j];
-        odd[i] = odd[i] * dt2 + s_[i][j + 1];
-      }
-    State x;
-    for (std::size_t i = 0; i < kStateSize; ++i) x[i] = even[i] + dt * odd[i];
+      for (std::size_t i = 0; i < kStateSize; ++i)  // unrolled: the components' chains interleave
+        if ((C >> i) & 1u) eo[i] = eo[i] * dt2s + fwd(static_cast<int>(i), j);
+    State x{};
+    for (std::size_t i = 0; i < kStateSize; ++i)
+      if ((C >> i) & 1u) x[i] = eo[i][0] + dt * eo[i][1];
     return x;
   }
 
