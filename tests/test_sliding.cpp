@@ -1,7 +1,10 @@
 // tests/test_sliding.cpp: the continuous-time law, integrated two independent ways, and its limits.
 #include <catch2/catch.hpp>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 #include "orbmaint/leo/simulate.hpp"
 
@@ -27,6 +30,26 @@ Result run(const Problem& p, IntegratorKind k, double tol_or_steps) {
 }
 
 double rel(double a, double b) { return std::fabs(a - b) / std::fabs(b); }
+
+std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+
+// x with only the components C kept, the others NaN (a read of one shows in the result).
+State only(const State& x, orbmaint::leo::detail::Components c) {
+  State y;
+  for (std::size_t i = 0; i < kStateSize; ++i) y[i] = (c >> i) & 1u ? x[i] : std::numeric_limits<double>::quiet_NaN();
+  return y;
+}
+
+// The dense_components<C>(t) entries of C against dense(t), bit for bit.
+template <orbmaint::leo::detail::Components C>
+void check_components(const TaylorLeo& t, double at) {
+  const State part = t.dense_components<C>(at), whole = t.dense(at);
+  for (std::size_t i = 0; i < kStateSize; ++i)
+    if ((C >> i) & 1u) {
+      INFO("components " << C << ", component " << i << ", t " << at);
+      CHECK(bits(part[i]) == bits(whole[i]));
+    }
+}
 
 }  // namespace
 
@@ -271,4 +294,52 @@ TEST_CASE("a first threshold crossing inside the very first step is found", "[sl
   CHECK(rk.arcs.front().t_begin < kTwoPi / 1000.0);
   CHECK(dp.arcs.front().t_begin < kTwoPi / 1000.0);
   CHECK(std::fabs(dp.arcs.front().t_begin - rk.arcs.front().t_begin) <= 1e-6);
+}
+
+TEST_CASE("each switch reads only the components it lists, with the bits of switches()", "[sliding][events]") {
+  namespace d = orbmaint::leo::detail;
+  const Problem p = sample(70.0);
+  const Options o;
+  const d::HybridLeo sys(p, o);
+  // About the start, near r_th and E_th, and with the propellant partly spent.
+  for (const State& x : {State{1.0, 0.0, 0.0, 1.0, 1.0}, State{1.0021, 1.5e-3, 0.3, 0.9957, 0.97},
+                         State{0.99897, -2e-4, 2.0, 1.0016, 0.61}}) {
+    const d::Values g = sys.switches(x), g_no_sat = sys.switches(x, false);
+    for (int sw = 0; sw < d::kSwCount; ++sw) {
+      INFO("switch " << sw);
+      CHECK(bits(sys.switch_value(sw, only(x, d::kSwitchReads[sw]))) == bits(g[sw]));
+      if (sw != d::kSwSaturation) CHECK(bits(g_no_sat[sw]) == bits(g[sw]));
+      CHECK((d::kSwitchReads[sw] & d::kAnySwitchReads) == d::kSwitchReads[sw]);
+    }
+    CHECK(g_no_sat[d::kSwSaturation] == 0.0);
+  }
+}
+
+TEST_CASE("Taylor dense output evaluated for some components has the bits of the whole", "[sliding][taylor]") {
+  namespace d = orbmaint::leo::detail;
+  const Problem p = sample(70.0);
+  const Options o;
+  const d::HybridLeo sys(p, o);
+  const State x0{1.0021, 1.5e-3, 0.3, 0.9957, 0.97};
+  for (Mode mode : {Mode::coast, Mode::burn, Mode::slide}) {
+    for (double hint : {0.0, 0.05}) {  // the full order, and a lower one
+      auto f = [&](const State& x) { return sys.rhs(mode, x); };
+      TaylorLeo t(1e-12, kTwoPi / 4.0);
+      t.bind(sys);
+      t.set_mode(mode);
+      t.start(f, 0.0, x0);
+      t.set_step_hint(hint);
+      t.step(f, 10.0);
+      INFO(to_string(mode) << ", hint " << hint << ", step " << t.t1());
+      for (double s : {0.0, 0.1, 0.25, 1.0 / 3.0, 0.5, 0.75, 0.999, 1.0}) {
+        const double at = t.t0() + s * (t.t1() - t.t0());
+        check_components<d::component(kR)>(t, at);
+        check_components<d::component(kRdot)>(t, at);
+        check_components<d::component(kMass)>(t, at);
+        check_components<d::kSwitchReads[d::kSwEnergy]>(t, at);
+        check_components<d::kAnySwitchReads>(t, at);
+        check_components<d::kAllComponents>(t, at);
+      }
+    }
+  }
 }

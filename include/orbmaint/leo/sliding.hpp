@@ -17,7 +17,6 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <type_traits>
 #include <utility>
 
 #include "orbmaint/leo/hybrid.hpp"
@@ -105,20 +104,16 @@ class SlidingLoop {
   double switch_at(double t) {
     return run_.sample(Sw, dense_part<kSwitchReads[Sw]>(t));
   }
-  // f(std::integral_constant<int, sw>{}): a switch known at run time as a compile-time constant.
-  template <class F>
-  static decltype(auto) with_switch(int sw, F&& f) {
-    switch (sw) {
-      case kSwRadius: return f(std::integral_constant<int, kSwRadius>{});
-      case kSwEnergy: return f(std::integral_constant<int, kSwEnergy>{});
-      case kSwRdot: return f(std::integral_constant<int, kSwRdot>{});
-      case kSwSaturation: return f(std::integral_constant<int, kSwSaturation>{});
-      case kSwFloor: return f(std::integral_constant<int, kSwFloor>{});
-      default: return f(std::integral_constant<int, kSwPropellant>{});
-    }
-  }
+  // The same for a switch known at run time.
   double switch_at(int sw, double t) {
-    return with_switch(sw, [&](auto s) { return switch_at<decltype(s)::value>(t); });
+    switch (sw) {
+      case kSwRadius: return switch_at<kSwRadius>(t);
+      case kSwEnergy: return switch_at<kSwEnergy>(t);
+      case kSwRdot: return switch_at<kSwRdot>(t);
+      case kSwSaturation: return switch_at<kSwSaturation>(t);
+      case kSwFloor: return switch_at<kSwFloor>(t);
+      default: return switch_at<kSwPropellant>(t);
+    }
   }
 
   // Scan the step piece by piece, from the switch values at its start (kept from the previous
@@ -131,14 +126,35 @@ class SlidingLoop {
     switched_ = false;
     t_sw_ = t1;
     for (int j = 1; j <= samples_; ++j) {
-      const double tb = (j == samples_) ? t1 : t0 + (t1 - t0) * j / samples_;
-      const Values gb = run_.sample(j == samples_ ? integ_.x1() : dense_part<kAnySwitchReads>(tb));
+      const double tb = sample_time(j, t0, t1);
+      const Values gb = run_.sample(j == samples_ ? integ_.x1() : inner_sample(j, t0, t1));
       if (scan_sample(ta, ga, tb, gb)) return;
       run_.sampled(gb);
       ta = tb;
       ga = gb;
     }
     g_end_ = ga;  // the values at t1: the last piece ended there
+  }
+
+  // Sample j of samples_ in the step [t0, t1].
+  double sample_time(int j, double t0, double t1) const { return j == samples_ ? t1 : t0 + (t1 - t0) * j / samples_; }
+
+  // The switches' components of the dense output at sample j < samples_ of the step [t0, t1], asked
+  // for in order j = 1, 2, ... A stepper that evaluates several times in one pass gets them kBatch
+  // at a time (a batch may hold samples the scan does not reach: it stops at a switch).
+  static constexpr int kBatch = 3;
+  State inner_sample(int j, double t0, double t1) {
+    if constexpr (ComponentDenseStepper<Integrator>) {
+      const int k = (j - 1) % kBatch;
+      if (k == 0) {
+        std::array<double, kBatch> t;
+        for (int q = 0; q < kBatch; ++q) t[q] = j + q < samples_ ? sample_time(j + q, t0, t1) : t0;
+        batch_ = integ_.template dense_components<kAnySwitchReads>(t);
+      }
+      return batch_[k];
+    } else {
+      return integ_.dense(sample_time(j, t0, t1));
+    }
   }
 
   // One sample interval [ta, tb]: split at an extremum of r inside it, if any. True if a switch fired.
@@ -290,6 +306,7 @@ class SlidingLoop {
   double t_sw_ = 0.0;
   State x_sw_{};
   Values g_start_{}, g_end_{};
+  std::array<State, kBatch> batch_{};
 };
 
 }  // namespace detail

@@ -6,6 +6,7 @@
 // propagator passes by reference on every call (it follows the current mode).
 #pragma once
 
+#include <array>
 #include <concepts>
 
 #include "orbmaint/leo/hybrid.hpp"
@@ -27,11 +28,12 @@ concept Stepper = requires(S s, const S cs, F& f, double t, const State& x) {
 };
 
 // A stepper whose dense output can be evaluated for some components C alone (the others are not
-// to be read), with the same bits as dense(t)[i] for i in C; the propagator falls back on dense(t)
-// for any other.
+// to be read), with the same bits as dense(t)[i] for i in C, at one time or at several together;
+// the propagator falls back on dense(t), time by time, for any other.
 template <class S>
-concept ComponentDenseStepper = requires(const S cs, double t) {
+concept ComponentDenseStepper = requires(const S cs, double t, const std::array<double, 3>& ts) {
   { cs.template dense_components<detail::kAllComponents>(t) } -> std::convertible_to<State>;
+  { cs.template dense_components<detail::kAllComponents>(ts) } -> std::convertible_to<std::array<State, 3>>;
 };
 
 // A stepper that evaluates the model itself (the Taylor jet) rather than through F: before each

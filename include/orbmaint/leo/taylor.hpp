@@ -103,7 +103,17 @@ class TaylorLeo {
   template <detail::Components C>
   State dense_components(double t) const {
     if (t == t1_) return x1_;
-    return eval_components<C>(t - t0_);
+    return eval_components<C>(std::array<double, 1>{t - t0_})[0];
+  }
+  // The same at N times together, one pass over the coefficients for all of them.
+  template <detail::Components C, std::size_t N>
+  std::array<State, N> dense_components(const std::array<double, N>& t) const {
+    std::array<double, N> dt;
+    for (std::size_t p = 0; p < N; ++p) dt[p] = t[p] - t0_;
+    std::array<State, N> x = eval_components<C>(dt);
+    for (std::size_t p = 0; p < N; ++p)
+      if (t[p] == t1_) x[p] = x1_;
+    return x;
   }
   template <class F>
   State advance_to(F&, double t) const {
@@ -125,23 +135,34 @@ class TaylorLeo {
   // each multiply-add waits on the one before. A component's even and odd chains share one vector
   // operation, their coefficients j and j + 1 being adjacent; the lanes are independent, so the
   // bits are those of the scalar chains.
-  State eval(double dt) const { return eval_components<detail::kAllComponents>(dt); }
-  // The same for the components C only (the others 0). Each component's arithmetic does not
-  // depend on C, so every subset gives the bits of the whole evaluation.
-  template <detail::Components C>
-  State eval_components(double dt) const {
-    const double dt2 = dt * dt;
-    const Pair dt2s = {dt2, dt2};
+  State eval(double dt) const { return eval_components<detail::kAllComponents>(std::array<double, 1>{dt})[0]; }
+  // The same for the components C only (the others 0), at N points dt side by side (each pair of
+  // coefficients loaded once for all). The arithmetic of one component at one point depends on
+  // neither C nor the other points, so every subset and batch gives the bits of eval().
+  template <detail::Components C, std::size_t N>
+  std::array<State, N> eval_components(const std::array<double, N>& dt) const {
+    std::array<Pair, N> dt2s;
+    for (std::size_t p = 0; p < N; ++p) {
+      const double dt2 = dt[p] * dt[p];
+      dt2s[p] = Pair{dt2, dt2};
+    }
     const int top = used_ & ~1;  // highest even index
-    std::array<Pair, kStateSize> eo{};  // (even, odd) of each component
+    std::array<std::array<Pair, kStateSize>, N> eo{};  // (even, odd) of each component at each point
     for (std::size_t i = 0; i < kStateSize; ++i)
-      if ((C >> i) & 1u) eo[i] = Pair{s_[i][top], top + 1 <= used_ ? s_[i][top + 1] : 0.0};
+      if ((C >> i) & 1u) {
+        const Pair c = {s_[i][top], top + 1 <= used_ ? s_[i][top + 1] : 0.0};
+        for (std::size_t p = 0; p < N; ++p) eo[p][i] = c;
+      }
     for (int j = top - 2; j >= 0; j -= 2)
-      for (std::size_t i = 0; i < kStateSize; ++i)  // unrolled: the components' chains interleave
-        if ((C >> i) & 1u) eo[i] = eo[i] * dt2s + fwd(static_cast<int>(i), j);
-    State x{};
-    for (std::size_t i = 0; i < kStateSize; ++i)
-      if ((C >> i) & 1u) x[i] = eo[i][0] + dt * eo[i][1];
+      for (std::size_t i = 0; i < kStateSize; ++i)  // unrolled: the chains interleave
+        if ((C >> i) & 1u) {
+          const Pair c = fwd(static_cast<int>(i), j);
+          for (std::size_t p = 0; p < N; ++p) eo[p][i] = eo[p][i] * dt2s[p] + c;
+        }
+    std::array<State, N> x{};
+    for (std::size_t p = 0; p < N; ++p)
+      for (std::size_t i = 0; i < kStateSize; ++i)
+        if ((C >> i) & 1u) x[p][i] = eo[p][i][0] + dt[p] * eo[p][i][1];
     return x;
   }
 
