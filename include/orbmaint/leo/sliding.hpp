@@ -9,7 +9,9 @@
 // inside one step cannot hide two crossings); a crossing is located with locate_root, which lands
 // on the post-switch side; the state there comes from a partial step (full method accuracy); the
 // function that caused a switch is disarmed until it is seen back on its pre side, so no root fires
-// twice (PreSideGuard in run.hpp). Any Stepper (stepper.hpp: rk4.hpp, dopri5.hpp, taylor.hpp) plugs
+// twice (PreSideGuard in run.hpp). A root search evaluates only the state components its function
+// reads (kSwitchReads; TaylorLeo::dense_components, with the bits of the whole dense output, or
+// any other stepper's dense(t)). Any Stepper (stepper.hpp: rk4.hpp, dopri5.hpp, taylor.hpp) plugs
 // in; the mode, the result, the extrema, the series and the transitions are the HybridRun's.
 #pragma once
 
@@ -218,7 +220,7 @@ class SlidingLoop {
   }
 
   // The candidates cand[0, n) of a piece [ts, te] in `mode`, earliest first: land on each until one
-  // changes the run. True if one did.
+  // changes the run. True if one did. (Out of line: most pieces have none, and their scan stays small.)
   [[gnu::noinline]] bool take_earliest(Mode mode, Candidates& cand, int n, double ts, double te) {
     for (int i = 1; i < n; ++i)  // at most kSwCount entries: insertion sort by time
       for (int k = i; k > 0 && cand[k].t < cand[k - 1].t; --k) std::swap(cand[k], cand[k - 1]);
