@@ -9,7 +9,9 @@
 // inside one step cannot hide two crossings); a crossing is located with locate_root, which lands
 // on the post-switch side; the state there comes from a partial step (full method accuracy); the
 // function that caused a switch is disarmed until it is seen back on its pre side, so no root fires
-// twice (PreSideGuard in run.hpp). Any Stepper (stepper.hpp: rk4.hpp, dopri5.hpp, taylor.hpp) plugs
+// twice (PreSideGuard in run.hpp). A root search evaluates only the state components its function
+// reads (kSwitchReads; TaylorLeo::dense_components, with the bits of the whole dense output, or
+// any other stepper's dense(t)). Any Stepper (stepper.hpp: rk4.hpp, dopri5.hpp, taylor.hpp) plugs
 // in; the mode, the result, the extrema, the series and the transitions are the HybridRun's.
 #pragma once
 
@@ -17,6 +19,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "orbmaint/leo/hybrid.hpp"
 #include "orbmaint/leo/run.hpp"
@@ -32,6 +35,17 @@ namespace orbmaint::leo {
 inline constexpr double kExtremumTimeTol = 1e-9;
 
 namespace detail {
+
+// The switches each mode watches (watch_list), in switch order: the scan below tries them in this
+// order, and candidates at the same time keep it (the sort is stable), so the order is part of
+// the result.
+inline constexpr auto kWatchedInOrder = [] {
+  std::array<WatchList, kModeCount> t{};
+  for (int m = 0; m < kModeCount; ++m)
+    for (int sw = 0; sw < kSwCount; ++sw)
+      if (const Crossing c = kWatchTable[m][sw]; c != Crossing::none) t[m].items[t[m].n++] = {sw, c};
+  return t;
+}();
 
 // The right-hand side handed to the stepper: the model in the run's current mode.
 struct ModeRhs {
@@ -99,18 +113,43 @@ class SlidingLoop {
   // The accurate state at t inside the last step (the dense output at its start).
   State state_at(double t) { return t <= integ_.t0() ? integ_.dense(t) : integ_.advance_to(f_, t); }
 
+  // The components C of the dense output at t (the others are not to be read): a stepper that can
+  // evaluate them alone does, any other evaluates the whole state.
+  template <Components C>
+  State dense_part(double t) {
+    if constexpr (ComponentDenseStepper<Integrator>) return integ_.template dense_components<C>(t);
+    else return integ_.dense(t);
+  }
+
+  // run_.sample(integ_.dense(t))[Sw], from the components that switch reads.
+  template <int Sw>
+  double switch_at(double t) {
+    return run_.sample(Sw, dense_part<kSwitchReads[Sw]>(t));
+  }
+  // The same for a switch known at run time.
+  double switch_at(int sw, double t) {
+    switch (sw) {
+      case kSwRadius: return switch_at<kSwRadius>(t);
+      case kSwEnergy: return switch_at<kSwEnergy>(t);
+      case kSwRdot: return switch_at<kSwRdot>(t);
+      case kSwSaturation: return switch_at<kSwSaturation>(t);
+      case kSwFloor: return switch_at<kSwFloor>(t);
+      default: return switch_at<kSwPropellant>(t);
+    }
+  }
+
   // Scan the step piece by piece, from the switch values at its start (kept from the previous
   // step's end unless the step restarted after a switch), splitting at extrema of r.
   void scan_step() {
     const double t0 = integ_.t0(), t1 = integ_.t1();
-    if (!g_start_valid_) g_start_ = run_.sample(integ_.dense(t0));
+    if (!g_start_valid_) g_start_ = run_.sample(dense_part<kAnySwitchReads>(t0));
     double ta = t0;
     Values ga = g_start_;
     switched_ = false;
     t_sw_ = t1;
     for (int j = 1; j <= samples_; ++j) {
-      const double tb = (j == samples_) ? t1 : t0 + (t1 - t0) * j / samples_;
-      const Values gb = run_.sample(j == samples_ ? integ_.x1() : integ_.dense(tb));
+      const double tb = sample_time(j, t0, t1);
+      const Values gb = run_.sample(j == samples_ ? integ_.x1() : inner_sample(j, t0, t1));
       if (scan_sample(ta, ga, tb, gb)) return;
       run_.sampled(gb);
       ta = tb;
@@ -119,12 +158,33 @@ class SlidingLoop {
     g_end_ = ga;  // the values at t1: the last piece ended there
   }
 
+  // Sample j of samples_ in the step [t0, t1].
+  double sample_time(int j, double t0, double t1) const { return j == samples_ ? t1 : t0 + (t1 - t0) * j / samples_; }
+
+  // The switches' components of the dense output at sample j < samples_ of the step [t0, t1], asked
+  // for in order j = 1, 2, ... A stepper that evaluates several times in one pass gets them kBatch
+  // at a time (a batch may hold samples the scan does not reach: it stops at a switch).
+  static constexpr int kBatch = 3;
+  State inner_sample(int j, double t0, double t1) {
+    if constexpr (ComponentDenseStepper<Integrator>) {
+      const int k = (j - 1) % kBatch;
+      if (k == 0) {
+        std::array<double, kBatch> t;
+        for (int q = 0; q < kBatch; ++q) t[q] = j + q < samples_ ? sample_time(j + q, t0, t1) : t0;
+        batch_ = integ_.template dense_components<kAnySwitchReads>(t);
+      }
+      return batch_[k];
+    } else {
+      return integ_.dense(sample_time(j, t0, t1));
+    }
+  }
+
   // One sample interval [ta, tb]: split at an extremum of r inside it, if any. True if a switch fired.
   bool scan_sample(double ta, const Values& ga, double tb, const Values& gb) {
     const double ra = ga[kSwRdot], rb = gb[kSwRdot];
     if (!((ra < 0.0 && rb >= 0.0) || (ra > 0.0 && rb <= 0.0))) return scan_piece(ta, ga, tb, gb);
     const Crossing c = ra < 0.0 ? Crossing::up_incl : Crossing::down_incl;
-    auto g = [&](double t) { return integ_.dense(t)[kRdot]; };
+    auto g = [&](double t) { return dense_part<component(kRdot)>(t)[kRdot]; };
     const Bracket br = locate_root(
         g, [c](double v) { return is_post(c, v); }, ta, ra, tb, rb, kExtremumTimeTol);
     const double tm = br.post;
@@ -139,24 +199,49 @@ class SlidingLoop {
   }
 
   // One piece [ts, te] on which r is monotone: the earliest switch whose crossing changes the run
-  // wins. True if one did.
+  // wins. True if one did. The scan is compiled for each mode, so that the switches it watches and
+  // their sides are constants; most pieces have no crossing and cost only those sign tests.
   bool scan_piece(double ts, const Values& gs, double te, const Values& ge) {
-    struct Candidate {
-      int sw;
-      double t;
-    };
-    std::array<Candidate, kSwCount> cand{};
-    int n = 0;
-    const Mode mode = run_.mode();
-    for (int sw = 0; sw < kSwCount; ++sw) {
-      const Crossing c = watched(mode, sw);
-      if (c == Crossing::none || guard_.blocks(sw)) continue;
-      if (is_post(c, gs[sw]) || !is_post(c, ge[sw])) continue;
-      auto g = [&](double t) { return run_.sample(integ_.dense(t))[sw]; };
-      const Bracket br = locate_root(
-          g, [c](double v) { return is_post(c, v); }, ts, gs[sw], te, ge[sw]);
-      cand[n++] = {sw, br.post};
+    switch (run_.mode()) {
+      case Mode::coast: return scan_piece<Mode::coast>(ts, gs, te, ge);
+      case Mode::burn: return scan_piece<Mode::burn>(ts, gs, te, ge);
+      case Mode::slide: return scan_piece<Mode::slide>(ts, gs, te, ge);
+      default: return scan_piece<Mode::spent>(ts, gs, te, ge);
     }
+  }
+
+  struct Candidate {
+    int sw;
+    double t;
+  };
+  using Candidates = std::array<Candidate, kSwCount>;
+
+  template <Mode M>
+  bool scan_piece(double ts, const Values& gs, double te, const Values& ge) {
+    constexpr int m = static_cast<int>(M);
+    Candidates cand;  // [0, n) are set
+    int n = 0;
+    [&]<int... K>(std::integer_sequence<int, K...>) {
+      (find_crossing<kWatchedInOrder[m].items[K].sw, kWatchedInOrder[m].items[K].c>(ts, gs, te, ge, cand, n), ...);
+    }(std::make_integer_sequence<int, kWatchedInOrder[m].n>{});
+    if (n > 0 && take_earliest(M, cand, n, ts, te)) return true;
+    guard_.seen(M, ge);
+    return false;
+  }
+
+  // A crossing of switch Sw (watched on side C) inside the piece, located and added to cand.
+  template <int Sw, Crossing C>
+  void find_crossing(double ts, const Values& gs, double te, const Values& ge, Candidates& cand, int& n) {
+    if (guard_.blocks(Sw)) return;
+    if (is_post(C, gs[Sw]) || !is_post(C, ge[Sw])) return;
+    const Bracket br = locate_root([this](double t) { return switch_at<Sw>(t); },
+                                   [](double v) { return is_post(C, v); }, ts, gs[Sw], te, ge[Sw]);
+    cand[n++] = {Sw, br.post};
+  }
+
+  // The candidates cand[0, n) of a piece [ts, te] in `mode`, earliest first: land on each until one
+  // changes the run. True if one did. (Out of line: most pieces have none, and their scan stays small.)
+  [[gnu::noinline]] bool take_earliest(Mode mode, Candidates& cand, int n, double ts, double te) {
     for (int i = 1; i < n; ++i)  // at most kSwCount entries: insertion sort by time
       for (int k = i; k > 0 && cand[k].t < cand[k - 1].t; --k) std::swap(cand[k], cand[k - 1]);
     for (int i = 0; i < n; ++i) {
@@ -177,12 +262,10 @@ class SlidingLoop {
       guard_.fired(sw, run_.mode());
       return true;
     }
-    guard_.seen(mode, ge);
     return false;
   }
 
   // Whether the propellant switch is among the candidates [first, last).
-  template <class Candidate>
   static bool later_candidate(const Candidate* first, const Candidate* last) {
     for (; first != last; ++first)
       if (first->sw == kSwPropellant) return true;
@@ -198,9 +281,8 @@ class SlidingLoop {
     gc = run_.system().switches(xc);
     if (is_post(c, gc[sw])) return xc;
     const double d = 1e-3 * (te - ts);
-    const double slope =
-        (run_.sample(integ_.dense(std::fmin(tc + d, te)))[sw] - run_.sample(integ_.dense(std::fmax(tc - d, ts)))[sw]) /
-        (std::fmin(tc + d, te) - std::fmax(tc - d, ts));
+    const double slope = (switch_at(sw, std::fmin(tc + d, te)) - switch_at(sw, std::fmax(tc - d, ts))) /
+                         (std::fmin(tc + d, te) - std::fmax(tc - d, ts));
     const double tiny = 4.0 * std::numeric_limits<double>::epsilon() * std::fmax(1.0, tc);
     for (int k = 0; k < 3 && !is_post(c, gc[sw]) && slope != 0.0; ++k) {
       const double dt = std::fmax(std::fabs(gc[sw] / slope) * 1.01, tiny);
@@ -246,6 +328,7 @@ class SlidingLoop {
   double t_sw_ = 0.0;
   State x_sw_{};
   Values g_start_{}, g_end_{};
+  std::array<State, kBatch> batch_{};
 };
 
 }  // namespace detail
