@@ -65,10 +65,53 @@ struct Pass {
     const bool odd = j == half, even_n = n % 2 == 0 && n >= 2;
     return 2.0 * ((acc0 + acc1) + (odd ? s[a][j] * s[a][n - j] : zero)) + (even_n ? s[a][n / 2] * s[a][n / 2] : zero);
   }
+  // The inner sums of K products {a[k], b[k]} together: one loop over j for all of them, so that
+  // 2K independent chains of additions are in flight instead of two (each lane's sums are still
+  // added in the order of inner()).
+  template <int K>
+  void inner_all(const int (&a)[K], const int (&b)[K], int n, V (&out)[K]) const {
+    V acc0[K] = {}, acc1[K] = {};
+    int j = 1;
+    for (; j + 1 <= n - 1; j += 2)
+#pragma GCC unroll 16
+      for (int k = 0; k < K; ++k) {
+        acc0[k] += s[a[k]][j] * s[b[k]][n - j];
+        acc1[k] += s[a[k]][j + 1] * s[b[k]][n - j - 1];
+      }
+    const V zero = {};
+    const bool odd = j == n - 1;
+#pragma GCC unroll 16
+    for (int k = 0; k < K; ++k) out[k] = (acc0[k] + acc1[k]) + (odd ? s[a[k]][j] * s[b[k]][n - j] : zero);
+  }
+  // The same for K squares, as square() adds them.
+  template <int K>
+  void squares_all(const int (&a)[K], int n, V (&out)[K]) const {
+    V acc0[K] = {}, acc1[K] = {};
+    const int half = (n - 1) / 2;
+    int j = 1;
+    for (; j + 1 <= half; j += 2)
+#pragma GCC unroll 16
+      for (int k = 0; k < K; ++k) {
+        acc0[k] += s[a[k]][j] * s[a[k]][n - j];
+        acc1[k] += s[a[k]][j + 1] * s[a[k]][n - j - 1];
+      }
+    const V zero = {};
+    const bool odd = j == half, even_n = n % 2 == 0 && n >= 2;
+#pragma GCC unroll 16
+    for (int k = 0; k < K; ++k)
+      out[k] = 2.0 * ((acc0[k] + acc1[k]) + (odd ? s[a[k]][j] * s[a[k]][n - j] : zero)) +
+               (even_n ? s[a[k]][n / 2] * s[a[k]][n / 2] : zero);
+  }
   double norm(int l, int j) const {
     return max_of(max_of(abs_of(s[sR][j][l]), abs_of(s[sU][j][l])), max_of(abs_of(s[sW][j][l]), abs_of(s[sM][j][l])));
   }
 };
+
+// The products of TaylorLeo (kCommon, kSquare, kThrust, kSlide), in its order.
+constexpr int kCommonA[8] = {sR, sU, sJr, sR, sEx, sS1, sK, sG}, kCommonB[8] = {sW, sIr, sEx, sIr, sV, sW, sU, sW};
+constexpr int kSquareA[4] = {sU, sS1, sV, sIr};
+constexpr int kThrustA[3] = {sM, sKv, sTim}, kThrustB[3] = {sIm, sIm, sIr};
+constexpr int kSlideA[3] = {sK, sDen, sTim}, kSlideB[3] = {sVv, sTim, sM};
 
 inline V select(M m, V a, V b) { return m ? a : b; }
 
@@ -147,27 +190,18 @@ void jet_lanes(LaneJet* const* lane, int n_lanes) {
   const V g0 = s[sG][0], t0 = s[sT][0], tim0 = s[sTim][0];
   for (int n = 0; n < order_max && running > 0; ++n) {
     if (n > 0) {
-      cRW = P.inner(sR, sW, n);
-      cUIr = P.inner(sU, sIr, n);
-      cJrEx = P.inner(sJr, sEx, n);
-      cRIr = P.inner(sR, sIr, n);
-      cExV = P.inner(sEx, sV, n);
-      cS1W = P.inner(sS1, sW, n);
-      cKU = P.inner(sK, sU, n);
-      cGW = P.inner(sG, sW, n);
-      qUU = P.square(sU, n);
-      qSS = P.square(sS1, n);
-      qVV = P.square(sV, n);
-      qIrIr = P.square(sIr, n);
+      V c[8], q[4], t3[3], h3[3];
+      P.inner_all(kCommonA, kCommonB, n, c);
+      P.squares_all(kSquareA, n, q);
+      cRW = c[0], cUIr = c[1], cJrEx = c[2], cRIr = c[3], cExV = c[4], cS1W = c[5], cKU = c[6], cGW = c[7];
+      qUU = q[0], qSS = q[1], qVV = q[2], qIrIr = q[3];
       if (any_thrust) {
-        tMIm = P.inner(sM, sIm, n);
-        tKvIm = P.inner(sKv, sIm, n);
-        tTimIr = P.inner(sTim, sIr, n);
+        P.inner_all(kThrustA, kThrustB, n, t3);
+        tMIm = t3[0], tKvIm = t3[1], tTimIr = t3[2];
       }
       if (any_slide) {
-        hKVv = P.inner(sK, sVv, n);
-        hDenTim = P.inner(sDen, sTim, n);
-        hTimM = P.inner(sTim, sM, n);
+        P.inner_all(kSlideA, kSlideB, n, h3);
+        hKVv = h3[0], hDenTim = h3[1], hTimM = h3[2];
       }
       s[sS1][n] = cRW + (r0 * s[sW][n] + s[sR][n] * w0);
       s[sVv][n] = (qUU + 2.0 * (u0 * s[sU][n])) + (qSS + 2.0 * (s10 * s[sS1][n]));
