@@ -4,6 +4,7 @@
 #include "orbmaint/io/leo/catalogue_file.hpp"
 #include "orbmaint/io/leo/cvode_sliding.hpp"
 #include "orbmaint/root.hpp"
+#include "taylor_lanes.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -224,27 +225,42 @@ LookupAnswer LookupTable::by_parameters(double td, double bbar, double pbar, dou
   return ans;
 }
 
+std::vector<SimulatedSetting> simulate_settings(const CatalogueSpec& spec, double td, double bbar, double pbar,
+                                                const std::vector<double>& drs) {
+  std::vector<RunJob> jobs;
+  for (double dr : drs) {
+    Problem p = spec.base;
+    p.sc.td = td;
+    p.sc.bbar = bbar;
+    p.sc.pbar = pbar;
+    p.dr = dr;
+    p.eth = eth_for_dr(dr);
+    jobs.push_back({p, spec.options});
+  }
+  // Side by side (taylor_lanes.hpp): the same results as one run after another, sooner.
+  const std::vector<Result> runs = run_side_by_side(jobs);
+  std::vector<SimulatedSetting> out;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const Result& r = runs[i];
+    SimulatedSetting s;
+    s.dr = jobs[i].problem.dr;
+    s.eth = jobs[i].problem.eth;
+    s.actband = r.actband;
+    s.r_min = r.r_min;
+    s.r_max = r.r_max;
+    s.fuel = r.fuel;
+    s.fkt_fuel = r.fkt_fuel;
+    s.thrust_time = r.thrust_time;
+    s.burns = r.burns;
+    s.slides = r.slides;
+    s.status = r.status;
+    out.push_back(s);
+  }
+  return out;
+}
+
 SimulatedSetting simulate_setting(const CatalogueSpec& spec, double td, double bbar, double pbar, double dr) {
-  Problem p = spec.base;
-  p.sc.td = td;
-  p.sc.bbar = bbar;
-  p.sc.pbar = pbar;
-  p.dr = dr;
-  p.eth = eth_for_dr(dr);
-  const Result r = run_trajectory(p, spec.options);
-  SimulatedSetting s;
-  s.dr = dr;
-  s.eth = p.eth;
-  s.actband = r.actband;
-  s.r_min = r.r_min;
-  s.r_max = r.r_max;
-  s.fuel = r.fuel;
-  s.fkt_fuel = r.fkt_fuel;
-  s.thrust_time = r.thrust_time;
-  s.burns = r.burns;
-  s.slides = r.slides;
-  s.status = r.status;
-  return s;
+  return simulate_settings(spec, td, bbar, pbar, {dr}).front();
 }
 
 double simulated_band(const CatalogueSpec& spec, double td, double bbar, double pbar, double dr) {
@@ -310,10 +326,7 @@ std::vector<SimulatedSetting> scan_band_line(const CatalogueSpec& spec, double t
     if (d > 0.0 && d <= dr_max) drs.push_back(d);
   std::sort(drs.begin(), drs.end());
   drs.erase(std::unique(drs.begin(), drs.end()), drs.end());
-  std::vector<SimulatedSetting> scan;
-  scan.reserve(drs.size());
-  for (double d : drs) scan.push_back(simulate_setting(spec, td, bbar, pbar, d));
-  return scan;
+  return simulate_settings(spec, td, bbar, pbar, drs);
 }
 
 std::vector<SimulatedSetting> refine_near_jumps(const CatalogueSpec& spec, double td, double bbar, double pbar,
@@ -414,12 +427,13 @@ Refinement refine_by_simulation(const CatalogueSpec& spec, double td, double bba
   const std::size_t k =
       static_cast<std::size_t>(std::lower_bound(grid.begin(), grid.end(), estimate.dr_lo) - grid.begin());
   const double lo = grid[k == 0 ? 0 : k - 1], hi = grid[std::min(grid.size() - 1, k + 2)];
-  std::vector<SimulatedSetting> scan;
+  std::vector<double> drs;
   const int steps = 16 * static_cast<int>(std::min(grid.size() - 1, k + 2) - (k == 0 ? 0 : k - 1));
   for (int i = 0; i <= steps; ++i) {
     const double d = lo + (hi - lo) * i / steps;
-    if (d > 0.0) scan.push_back(simulate_setting(spec, td, bbar, pbar, d));
+    if (d > 0.0) drs.push_back(d);
   }
+  const std::vector<SimulatedSetting> scan = simulate_settings(spec, td, bbar, pbar, drs);
   const SimulatedLookup found = solve_scan(spec, td, bbar, pbar, band, scan);
   out.simulations += found.simulations;
   const BracketedSolution* best = nullptr;

@@ -132,10 +132,11 @@ std::vector<Result> run_side_by_side(const std::vector<RunJob>& jobs, int width)
       j.thrust_cap = t.thrust_cap;
       pointers.push_back(&j);
     }
-    std::stable_sort(pointers.begin(), pointers.end(), [](const LaneJet* a, const LaneJet* b) {
-      const auto key = [](const LaneJet* j) { return (j->mode * 2 + (j->hint > 0.0 ? 1 : 0)) * 64 + j->order; };
-      return key(a) < key(b);
-    });
+    // (Insertion sort: at most 16 entries, and no allocation.)
+    const auto key = [](const LaneJet* j) { return (j->mode * 2 + (j->hint > 0.0 ? 1 : 0)) * 64 + j->order; };
+    for (std::size_t i = 1; i < pointers.size(); ++i)
+      for (std::size_t k = i; k > 0 && key(pointers[k]) < key(pointers[k - 1]); --k)
+        std::swap(pointers[k], pointers[k - 1]);
     for (std::size_t at = 0; at < pointers.size(); at += static_cast<std::size_t>(width))
       kernel(pointers.data() + at, static_cast<int>(std::min(pointers.size() - at, static_cast<std::size_t>(width))));
     // Each run finishes its step on its own; a finished run leaves its place to the next.

@@ -119,6 +119,9 @@ Refinement refine_by_simulation(const CatalogueSpec& spec, double td, double bba
                                 const LookupSolution& estimate, double band);
 
 SimulatedSetting simulate_setting(const CatalogueSpec& spec, double td, double bbar, double pbar, double dr);
+// The same for several settings, in order (their runs side by side: faster, the same numbers).
+std::vector<SimulatedSetting> simulate_settings(const CatalogueSpec& spec, double td, double bbar, double pbar,
+                                                const std::vector<double>& drs);
 
 // The simulated band minus the request has opposite signs at the ends of [lo, hi]. Illinois
 // regula falsi (the bracket is kept) until |band - request| <= 1e-9 request: a solution. The
