@@ -132,11 +132,19 @@ std::vector<Result> run_side_by_side(const std::vector<RunJob>& jobs, int width)
       j.thrust_cap = t.thrust_cap;
       pointers.push_back(&j);
     }
-    // (Insertion sort: at most 16 entries, and no allocation.)
-    const auto key = [](const LaneJet* j) { return (j->mode * 2 + (j->hint > 0.0 ? 1 : 0)) * 64 + j->order; };
-    for (std::size_t i = 1; i < pointers.size(); ++i)
-      for (std::size_t k = i; k > 0 && key(pointers[k]) < key(pointers[k - 1]); --k)
-        std::swap(pointers[k], pointers[k - 1]);
+    // (Insertion sort by precomputed keys: at most 16 entries, and no allocation.)
+    int keys[kRunsPerLane * 8];
+    for (std::size_t i = 0; i < pointers.size(); ++i) {
+      LaneJet* const p = pointers[i];
+      const int key = (p->mode * 2 + (p->hint > 0.0 ? 1 : 0)) * 64 + p->order;
+      std::size_t k = i;
+      for (; k > 0 && keys[k - 1] > key; --k) {
+        keys[k] = keys[k - 1];
+        pointers[k] = pointers[k - 1];
+      }
+      keys[k] = key;
+      pointers[k] = p;
+    }
     for (std::size_t at = 0; at < pointers.size(); at += static_cast<std::size_t>(width))
       kernel(pointers.data() + at, static_cast<int>(std::min(pointers.size() - at, static_cast<std::size_t>(width))));
     // Each run finishes its step on its own; a finished run leaves its place to the next.
