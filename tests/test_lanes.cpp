@@ -127,33 +127,22 @@ TEST_CASE("the lanes' jet equals the scalar jet coefficient by coefficient, mode
     integ.start(f, 0.0, x);
     integ.set_step_hint(k.hint);
     integ.begin_step();
-    const TaylorLeo::JetTask t = integ.jet_task();
+    LaneJet& j = lanes[c];
+    to_lane(integ, j);  // the request, then the scalar jet of the same step
     integ.step(f, 1.0);
     scalar_used[c] = static_cast<int>(integ.rhs_evals()) - 1;
-    LaneJet& j = lanes[c];
     for (std::size_t i = 0; i < kStateSize; ++i) {
-      j.x0[i] = t.x0[i];
       scalar[c * kStateSize + i].assign(integ.coefficients(i), integ.coefficients(i) + scalar_used[c] + 1);
       side[c * kStateSize + i].assign(TaylorLeo::kMaxOrder + 1, 0.0);
       j.out[i] = side[c * kStateSize + i].data();
     }
-    j.abs_tol = t.abs_tol;
-    j.hint = t.hint;
-    j.order = t.order;
-    j.mode = t.mode == Mode::burn ? kLaneBurn : (t.mode == Mode::slide ? kLaneSlide : kLaneCoast);
-    j.sin_alpha = t.sin_alpha;
-    j.cos_alpha = t.cos_alpha;
-    j.c_drag = t.c_drag;
-    j.beta = t.beta;
-    j.pbar = t.pbar;
-    j.thrust_cap = t.thrust_cap;
   }
   // Hinted jets stop early, and the cases reach different orders: the pass covers both.
   REQUIRE(*std::min_element(scalar_used.begin(), scalar_used.end()) < 12);
   REQUIRE(*std::max_element(scalar_used.begin(), scalar_used.end()) > 15);
   for (int w : {2, 4, 8}) {
     if (w > widest_lanes()) continue;
-    void (*kernel)(LaneJet* const*, int) = w == 8 ? jet_lanes_8 : (w == 4 ? jet_lanes_4 : jet_lanes_2);
+    const JetKernel kernel = jet_kernel(w);
     for (std::size_t at = 0; at < lanes.size(); at += static_cast<std::size_t>(w)) {
       std::vector<LaneJet*> pass;
       for (std::size_t c = at; c < lanes.size() && c < at + static_cast<std::size_t>(w); ++c) pass.push_back(&lanes[c]);

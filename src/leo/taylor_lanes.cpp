@@ -55,6 +55,26 @@ bool goes_in_lanes(const RunJob& j) {
 
 }  // namespace
 
+void to_lane(TaylorLeo& integ, LaneJet& j) {
+  const TaylorLeo::JetTask t = integ.jet_task();
+  for (std::size_t i = 0; i < kStateSize; ++i) {
+    j.x0[i] = t.x0[i];
+    j.out[i] = integ.coefficients(i);
+  }
+  j.abs_tol = t.abs_tol;
+  j.hint = t.hint;
+  j.order = t.order;
+  j.mode = lane_mode(t.mode);
+  j.sin_alpha = t.sin_alpha;
+  j.cos_alpha = t.cos_alpha;
+  j.c_drag = t.c_drag;
+  j.beta = t.beta;
+  j.pbar = t.pbar;
+  j.thrust_cap = t.thrust_cap;
+}
+
+JetKernel jet_kernel(int width) { return width == 8 ? jet_lanes_8 : (width == 4 ? jet_lanes_4 : jet_lanes_2); }
+
 int widest_lanes() {
   static const int w = lanes_from_cpu();
   return w;
@@ -74,7 +94,7 @@ std::vector<Result> run_side_by_side(const std::vector<RunJob>& jobs, int width)
     for (std::size_t i = 0; i < jobs.size(); ++i) results[i] = run_trajectory(jobs[i].problem, jobs[i].options);
     return results;
   }
-  void (*kernel)(LaneJet* const*, int) = width == 8 ? jet_lanes_8 : (width == 4 ? jet_lanes_4 : jet_lanes_2);
+  const JetKernel kernel = jet_kernel(width);
 
   // Up to kRunsPerLane * width runs are in flight. Each round takes one step of every one of them:
   // their jets are sorted by what the kernel has to compute (the mode's formulas, whether a step
@@ -114,22 +134,8 @@ std::vector<Result> run_side_by_side(const std::vector<RunJob>& jobs, int width)
     for (auto& lane : lanes) {
       TaylorLeo& integ = *lane->integ;
       integ.begin_step();
-      const TaylorLeo::JetTask t = integ.jet_task();
       LaneJet& j = lane->jet;
-      for (std::size_t i = 0; i < kStateSize; ++i) {
-        j.x0[i] = t.x0[i];
-        j.out[i] = integ.coefficients(i);
-      }
-      j.abs_tol = t.abs_tol;
-      j.hint = t.hint;
-      j.order = t.order;
-      j.mode = lane_mode(t.mode);
-      j.sin_alpha = t.sin_alpha;
-      j.cos_alpha = t.cos_alpha;
-      j.c_drag = t.c_drag;
-      j.beta = t.beta;
-      j.pbar = t.pbar;
-      j.thrust_cap = t.thrust_cap;
+      to_lane(integ, j);
       pointers.push_back(&j);
     }
     // (Insertion sort by precomputed keys: at most 16 entries, and no allocation.)

@@ -16,8 +16,16 @@
 #include "lane_jet.hpp"
 #include "orbmaint/leo/problem.hpp"
 #include "orbmaint/leo/result.hpp"
+#include "orbmaint/leo/taylor.hpp"
 
 namespace orbmaint::leo {
+
+// The kernel of a width (2, 4 or 8).
+using JetKernel = void (*)(LaneJet* const*, int);
+JetKernel jet_kernel(int width);
+
+// The jet request of integ's current step (after begin_step()), its coefficients to go back into integ.
+void to_lane(TaylorLeo& integ, LaneJet& jet);
 
 // The lane count this process uses (see the banner), and the widest this CPU can run.
 int lane_width();
