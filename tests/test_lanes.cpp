@@ -200,6 +200,17 @@ TEST_CASE("catalogue points computed together equal the points computed one by o
   }
 }
 
+TEST_CASE("skipping the inner samples of quiet coast steps changes no result bit", "[lanes]") {
+  for (const RunJob& j : mixed_jobs()) {
+    if (j.options.integrator != IntegratorKind::taylor) continue;
+    TaylorLeo a(j.options.tol, kTaylorMaxStep), b(j.options.tol, kTaylorMaxStep);
+    orbmaint::leo::detail::SlidingLoop<TaylorLeo> quick(j.problem, j.options, a, kTaylorSamplesPerStep),
+        full(j.problem, j.options, b, kTaylorSamplesPerStep);
+    full.scan_every_step();
+    CHECK(difference(quick.run(), full.run()).empty());
+  }
+}
+
 TEST_CASE("a lane width the CPU cannot run is refused", "[lanes]") {
   CHECK_THROWS_AS(run_side_by_side({}, 3), std::invalid_argument);
   CHECK_THROWS_AS(run_side_by_side({}, 16), std::invalid_argument);

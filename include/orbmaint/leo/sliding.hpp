@@ -100,6 +100,8 @@ class SlidingLoop {
     return run_.finish(x_, stop_ ? t_sw_ : integ_.t1(), integ_.steps(), integ_.rhs_evals());
   }
   Integrator& integrator() { return integ_; }
+  // Sample every step in full, quiet coasts included (for the test that the shortcut changes nothing).
+  void scan_every_step() { skip_quiet_ = false; }
   double t_final() const { return run_.t_final(); }
 
  private:
@@ -147,15 +149,59 @@ class SlidingLoop {
     Values ga = g_start_;
     switched_ = false;
     t_sw_ = t1;
+    const Values g1 = run_.sample(integ_.x1());
+    if (skip_quiet_ && quiet_coast(t0, t1, g1)) {
+      // What the samples below would have done in a step without events: nothing but this.
+      run_.sampled(g1);
+      guard_.seen(run_.mode(), g1);
+      g_end_ = g1;
+      return;
+    }
     for (int j = 1; j <= samples_; ++j) {
       const double tb = sample_time(j, t0, t1);
-      const Values gb = run_.sample(j == samples_ ? integ_.x1() : inner_sample(j, t0, t1));
+      const Values gb = j == samples_ ? g1 : run_.sample(inner_sample(j, t0, t1));
       if (scan_sample(ta, ga, tb, gb)) return;
       run_.sampled(gb);
       ta = tb;
       ga = gb;
     }
     g_end_ = ga;  // the values at t1: the last piece ended there
+  }
+
+  // Whether the step [t0, t1] of a coast is certain to hold no event, so that the samples inside it
+  // would find nothing and change nothing: rdot keeps its sign at every sample (so r is monotone on
+  // the step, as the scan below assumes between samples: no extremum, and r - r_th and r - floor
+  // stay on one side), and every switch the mode watches (r_th, the floor, E_th: E only falls in a
+  // coast) is on the same side at both ends, by a margin far above the dense output's error, so
+  // it is on that side throughout. Then no crossing is located and a disarmed switch is re-armed,
+  // or not, as at the end. (The samples feed the decision margin only while thrusting.) Only rdot
+  // is evaluated inside, with the arithmetic of the full samples: the same signs, so the result
+  // is bit for bit that of the full scan, at a fraction of its cost.
+  static constexpr double kQuietMargin = 1e-9;
+  bool quiet_coast(double t0, double t1, const Values& g1) {
+    if constexpr (!ComponentDenseStepper<Integrator>) {
+      return false;
+    } else {
+      const Mode mode = run_.mode();
+      if (mode != Mode::coast && mode != Mode::spent) return false;
+      const Values& g0 = g_start_;
+      for (const Watch& w : watch_list(mode))
+        if (is_post(w.c, g0[w.sw]) != is_post(w.c, g1[w.sw]) || !(std::fabs(g0[w.sw]) > kQuietMargin) ||
+            !(std::fabs(g1[w.sw]) > kQuietMargin))
+          return false;
+      const auto turns = [](double ra, double rb) { return (ra < 0.0 && rb >= 0.0) || (ra > 0.0 && rb <= 0.0); };
+      double ra = g0[kSwRdot];
+      for (int j = 1; j < samples_; j += kBatch) {
+        std::array<double, kBatch> t;
+        for (int q = 0; q < kBatch; ++q) t[q] = j + q < samples_ ? sample_time(j + q, t0, t1) : t0;
+        const std::array<State, kBatch> x = integ_.template dense_components<component(kRdot)>(t);
+        for (int q = 0; q < kBatch && j + q < samples_; ++q) {
+          if (turns(ra, x[q][kRdot])) return false;
+          ra = x[q][kRdot];
+        }
+      }
+      return !turns(ra, g1[kSwRdot]);
+    }
   }
 
   // Sample j of samples_ in the step [t0, t1].
@@ -223,7 +269,8 @@ class SlidingLoop {
     int n = 0;
     [&]<int... K>(std::integer_sequence<int, K...>) {
       (find_crossing<kWatchedInOrder[m].items[K].sw, kWatchedInOrder[m].items[K].c>(ts, gs, te, ge, cand, n), ...);
-    }(std::make_integer_sequence<int, kWatchedInOrder[m].n>{});
+    }
+    (std::make_integer_sequence<int, kWatchedInOrder[m].n>{});
     if (n > 0 && take_earliest(M, cand, n, ts, te)) return true;
     guard_.seen(M, ge);
     return false;
@@ -324,7 +371,7 @@ class SlidingLoop {
   ModeRhs f_;
   State x_;
   PreSideGuard guard_;
-  bool stop_ = false, switched_ = false, g_start_valid_ = false, over_ = false;
+  bool stop_ = false, switched_ = false, g_start_valid_ = false, over_ = false, skip_quiet_ = true;
   double t_sw_ = 0.0;
   State x_sw_{};
   Values g_start_{}, g_end_{};
