@@ -9,7 +9,9 @@ Per horizon (0: the whole run), over the points whose run has status ok there:
   true error |ACTBAND - reference| / reference, the median and largest of both, how many true
   errors exceed 1e-8, and how often max(S * err_est, F) (--bound S,F) is below the true error.
 
-  check_trust.py TRUST.csv [--margin 1e-6] [--catalogue F.h5] [--bound 2,1e-9]
+  check_trust.py TRUST.csv [--margin 1e-6] [--catalogue F.h5] [--bound 1,0]
+(err_est is itself a bound since the catalogue applies max(2 x difference, 1000 tol): --bound 1,0 counts
+where it fails; the default.)
 """
 import argparse
 import csv
@@ -21,7 +23,7 @@ ap = argparse.ArgumentParser()
 ap.add_argument("csv")
 ap.add_argument("--margin", type=float, default=1e-6)
 ap.add_argument("--catalogue")
-ap.add_argument("--bound", default="2,1e-9", help="S,F: also count where max(S * err_est, F) is below the true error")
+ap.add_argument("--bound", default="1,0", help="S,F: also count where max(S * err_est, F) is below the true error")
 a = ap.parse_args()
 
 rows = defaultdict(list)
@@ -32,7 +34,8 @@ if a.catalogue:
     import h5py
     with h5py.File(a.catalogue, "r") as f:
         e = f["err_est"][()]
-    err_est = e.reshape(e.shape[0] * e.shape[1], -1)
+    # [td, bbar, pbar, band(, horizon)] -> [point, horizon]: points in label order, band fastest
+    err_est = e.reshape(-1, e.shape[4] if e.ndim == 5 else 1)
 
 print(f"{'horizon':>7} {'ok':>5} {'changed':>7} {'missed':>6} {'screened in':>11} {'max margin changed':>18}"
       + ("  err_est<true  median true  max true  true>1e-8  median est  max est  bound<true" if a.catalogue else ""))

@@ -83,3 +83,38 @@ TEST_CASE("a loop that does not track the decision margin always gets the pertur
   // With CVODE the perturbed run is made (and its flag taken) at a well-conditioned point too.
   CHECK(same_bits(compute_values(spec, 0, 0), compute_values(full, 0, 0)));
 }
+
+TEST_CASE("err_est is twice the difference from the tighter run, at least 1000 tol for adaptive integrators",
+          "[trust]") {
+  const CatalogueSpec spec = spec_of("tests/data/mission-catalogue.json");  // tol 1e-10, horizons
+  const RecordLayout layout = spec.layout();
+  bool floor_seen = false;
+  for (std::size_t c = 0; c < spec.n_config(); ++c)
+    for (std::size_t b = 0; b < spec.n_band(); ++b) {
+      const Problem p = spec.problem(c, b);
+      const Result r = run_trajectory(p, spec.options);
+      Options tight = spec.options;
+      tight.tol = spec.options.tol / 100.0;
+      tight.max_steps *= 4;
+      const Result t = run_trajectory(p, tight);
+      const PointValues v = compute_values(spec, c, b);
+      for (std::size_t h = 0; h <= layout.horizons; ++h) {
+        const double a = h == 0 ? r.actband : r.horizons[h - 1].actband;
+        const double at = h == 0 ? t.actband : t.horizons[h - 1].actband;
+        const double d = std::fabs(a - at) / std::fabs(at);
+        const double expected = std::fmax(2.0 * d, 1000.0 * 1e-10);
+        const double got = v[h == 0 ? kErrEst : layout.horizon_offset(h - 1) + kErrEst];
+        INFO("configuration " << c << ", band " << b << ", horizon " << h);
+        CHECK(got == expected);
+        floor_seen = floor_seen || 2.0 * d < 1e-7;
+      }
+    }
+  CHECK(floor_seen);  // the floor decides somewhere on this grid
+  // Fixed steps: no tolerance, no floor; the difference decides.
+  Options rk4 = spec.options;
+  rk4.integrator = IntegratorKind::rk4;
+  const double x = 1.0 + 1e-12;
+  CHECK(error_bound(rk4, 1.0, x) == 2.0 * (std::fabs(1.0 - x) / x));
+  CHECK(error_bound(spec.options, 1.0, x) == 1000.0 * 1e-10);
+  CHECK(error_bound(spec.options, 1.0, 1.1) == 2.0 * (std::fabs(1.0 - 1.1) / 1.1));
+}

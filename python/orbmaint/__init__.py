@@ -155,7 +155,7 @@ def open_catalogue(path):
     its coordinate (band: the ordered band in km), so ``ds.actband.sel(td=75)`` and ``ds.interp``
     work directly; label (bytes, on td, bbar, pbar), dr (r_b) and eth (mu/r_b) (on band) are
     auxiliary coordinates; variables actband, r_min, r_max (r_b), fuel, fkt_fuel (m_b), burns,
-    slides (int32), thrust_time (t_b), err_est (relative; NaN when not estimated), status (int32:
+    slides (int32), thrust_time (t_b), err_est (a bound on the relative ACTBAND error; NaN when not estimated), status (int32:
     0 ok, 1 ill_conditioned, 2 budget_exhausted, 3 decayed, 4 propellant_exhausted), on
     (td, bbar, pbar, band[, horizon]); run_config, the resolved run file (JSON text). Every variable
     has units and long_name attributes (README "The catalogue file"). For a large file, open it

@@ -306,12 +306,22 @@ Options tight_options(const Options& o) {
   return tight;
 }
 
+}  // namespace
+
+double error_bound(const Options& o, double actband, double tight_actband) {
+  const double d = actband == 0.0 ? std::fabs(tight_actband) : relative(actband, tight_actband);
+  const bool adaptive = o.law == Law::sliding && o.integrator != IntegratorKind::rk4;
+  return std::fmax(kErrEstSafety * d, adaptive ? kErrEstFloorPerTol * std::fmax(o.tol, kErrEstFloorTolMin) : 0.0);
+}
+
+namespace {
+
 // err_est, for the whole run and for every horizon, from the tighter run t.
-void add_error_estimate(const RecordLayout& layout, const Result& r, const Result& t, PointValues& v) {
-  const auto err = [&](double a, double ref) { return a == 0.0 ? std::fabs(ref) : relative(a, ref); };
-  v[kErrEst] = err(r.actband, t.actband);
+void add_error_estimate(const Options& o, const RecordLayout& layout, const Result& r, const Result& t,
+                        PointValues& v) {
+  v[kErrEst] = error_bound(o, r.actband, t.actband);
   for (std::size_t h = 0; h < layout.horizons; ++h)
-    v[layout.horizon_offset(h) + kErrEst] = err(r.horizons[h].actband, t.horizons[h].actband);
+    v[layout.horizon_offset(h) + kErrEst] = error_bound(o, r.horizons[h].actband, t.horizons[h].actband);
 }
 
 // Whether the conditioning test needs the perturbed run: some record is ok, and either the screen
@@ -366,7 +376,7 @@ std::vector<PointValues> compute_points(const CatalogueSpec& spec, const std::ve
   for (std::size_t b = 0; b < count; ++b) {
     const Result& r = runs[b * per_point];
     values.push_back(record_of(layout, r));
-    if (spec.error_estimate) add_error_estimate(layout, r, runs[b * per_point + 1], values.back());
+    if (spec.error_estimate) add_error_estimate(spec.options, layout, r, runs[b * per_point + 1], values.back());
   }
   if (!spec.conditioning) return values;
   std::vector<RunJob> again;

@@ -125,6 +125,14 @@ CatalogueSpec read_catalogue_spec(const nlohmann::json& j, const std::string& wh
 // compute_values gives the whole record (RecordLayout); compute_point its first PointRecord.
 PointValues compute_values(const CatalogueSpec& spec, std::size_t config, std::size_t band);
 PointRecord compute_point(const CatalogueSpec& spec, std::size_t config, std::size_t band);
+
+// err_est, a bound on the relative ACTBAND error of a run with options o: twice its relative
+// difference from the tighter run (100x tighter tolerance, or 4x the fixed steps), and for the
+// adaptive integrators at least 1000 tol (1000 x 1e-12 below tol 1e-12), the accuracy the reference
+// itself reaches. Validated against a tol 1e-15 reference on every ok point of the thesis and
+// mission grids at tol 1e-9 to 1e-12 (BENCHMARKS.md section 7, docs/control-law.md section 5).
+inline constexpr double kErrEstSafety = 2.0, kErrEstFloorPerTol = 1000.0, kErrEstFloorTolMin = 1e-12;
+double error_bound(const Options& o, double actband, double tight_actband);
 // Several points, each exactly as compute_values gives it; their runs are made side by side
 // (src/leo/taylor_lanes.hpp), which is faster.
 struct PointIndex {
