@@ -31,11 +31,16 @@ enum Tag : int {
 // The values of a batch, computed on this process's pool.
 std::vector<double> compute_batch(const BlockGrid& grid, const std::vector<std::size_t>& blocks, int threads,
                                   const std::function<void(std::size_t)>& on_point) {
-  // The batch's points in order, cut into calls of equal size up to grid.group points.
+  // The batch's points in order, cut into calls of equal size (below).
   std::vector<PointRef> points;
   for (std::size_t k : blocks)
     for (std::size_t j = 0; j < grid.points_in(k); ++j) points.push_back({k, j});
-  const std::size_t total = points.size(), group = std::max<std::size_t>(grid.group, 1);
+  // Calls of up to grid.group points, but at least about four per thread (so that every thread has
+  // work and the batch's last call is short), and not below 16 points while the batch has them.
+  const std::size_t total = points.size(), threads_n = static_cast<std::size_t>(std::max(threads, 1));
+  const std::size_t fair = (total + 4 * threads_n - 1) / (4 * threads_n);
+  const std::size_t group =
+      std::max<std::size_t>(1, std::min(std::max(grid.group, std::size_t{1}), std::max<std::size_t>(fair, 16)));
   const std::size_t calls = (total + group - 1) / group;
   std::vector<double> values(total * grid.width);
   std::exception_ptr error;
@@ -46,8 +51,9 @@ std::vector<double> compute_batch(const BlockGrid& grid, const std::vector<std::
     const std::size_t first = total * static_cast<std::size_t>(c) / calls,
                       last = total * static_cast<std::size_t>(c + 1) / calls;
     try {
-      grid.compute(std::vector<PointRef>(points.begin() + static_cast<long>(first), points.begin() + static_cast<long>(last)),
-                   values.data() + first * grid.width);
+      grid.compute(
+          std::vector<PointRef>(points.begin() + static_cast<long>(first), points.begin() + static_cast<long>(last)),
+          values.data() + first * grid.width);
     } catch (...) {
 #pragma omp critical(orbmaint_block_sweep_error)
       if (!error) error = std::current_exception();

@@ -201,7 +201,19 @@ TEST_CASE("catalogue points computed together equal the points computed one by o
 }
 
 TEST_CASE("skipping the inner samples of quiet coast steps changes no result bit", "[lanes]") {
-  for (const RunJob& j : mixed_jobs()) {
+  std::vector<RunJob> jobs = mixed_jobs();
+  // Loose tolerances too, where the dense output strays furthest from the solution: every
+  // configuration at two bands (at tol 1e-3 a fixed 1e-9 margin changed event counts here, e.g.
+  // configuration 551 at 40 km).
+  const CatalogueSpec spec = spec_of("configs/thesis-1994.json");
+  for (double tol : {1e-3, 1e-2})
+    for (std::size_t c = 0; c < spec.n_config(); ++c)
+      for (std::size_t b : {4, 12}) {
+        RunJob loose{spec.problem(c, b), spec.options};
+        loose.options.tol = tol;
+        jobs.push_back(loose);
+      }
+  for (const RunJob& j : jobs) {
     if (j.options.integrator != IntegratorKind::taylor) continue;
     TaylorLeo a(j.options.tol, kTaylorMaxStep), b(j.options.tol, kTaylorMaxStep);
     orbmaint::leo::detail::SlidingLoop<TaylorLeo> quick(j.problem, j.options, a, kTaylorSamplesPerStep),

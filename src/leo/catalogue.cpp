@@ -310,6 +310,7 @@ Options tight_options(const Options& o) {
 
 double error_bound(const Options& o, double actband, double tight_actband) {
   const double d = actband == 0.0 ? std::fabs(tight_actband) : relative(actband, tight_actband);
+  if (std::isnan(d)) return d;  // (fmax would hide it)
   const bool adaptive = o.law == Law::sliding && o.integrator != IntegratorKind::rk4;
   return std::fmax(kErrEstSafety * d, adaptive ? kErrEstFloorPerTol * std::fmax(o.tol, kErrEstFloorTolMin) : 0.0);
 }

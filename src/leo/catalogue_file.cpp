@@ -68,8 +68,8 @@ const Var kPointVars[] = {
     {"slides", kSlides, true, true, false, "1", "sliding arcs holding E = E_th, a count"},
     {"thrust_time", kThrustTime, false, false, false, "1", "total thrusting time, in units of t_b = sqrt(r_b^3/mu)"},
     {"err_est", kErrEst, false, true, true, "1",
-     "bound on the relative ACTBAND error (twice the difference from a 100x tighter run, at least 1000 tol; NaN "
-     "when not estimated)"},
+     "bound on the relative ACTBAND error (twice the difference from a 100x tighter run or 4x the fixed steps; "
+     "adaptive integrators: at least 1000 tol, 1e-9 below tol 1e-12; NaN when not estimated)"},
     {"status", kStatus, true, true, false, "1", "point status"},
 };
 const Var kMissionVars[] = {

@@ -168,16 +168,15 @@ class SlidingLoop {
     g_end_ = ga;  // the values at t1: the last piece ended there
   }
 
-  // Whether the step [t0, t1] of a coast is certain to hold no event, so that the samples inside it
-  // would find nothing and change nothing: rdot keeps its sign at every sample (so r is monotone on
-  // the step, as the scan below assumes between samples: no extremum, and r - r_th and r - floor
-  // stay on one side), and every switch the mode watches (r_th, the floor, E_th: E only falls in a
-  // coast) is on the same side at both ends, by a margin far above the dense output's error, so
-  // it is on that side throughout. Then no crossing is located and a disarmed switch is re-armed,
-  // or not, as at the end. (The samples feed the decision margin only while thrusting.) Only rdot
-  // is evaluated inside, with the arithmetic of the full samples: the same signs, so the result
-  // is bit for bit that of the full scan, at a fraction of its cost.
-  static constexpr double kQuietMargin = 1e-9;
+  // Whether the step [t0, t1] of a coast holds no event, so that the samples inside it would find
+  // nothing and change nothing: rdot keeps its sign at every sample (so r is taken as monotone on
+  // the step, the scan's standing assumption between samples: no extremum, and r - r_th and
+  // r - floor stay on one side), and every switch the mode watches (r_th, the floor, E_th: E only
+  // falls in a coast) is on the same side at both ends by a margin far above the dense output's
+  // error (1000 tol, at least 1e-9), so it is on that side throughout. Then no crossing is located
+  // and a disarmed switch is re-armed, or not, as at the end. (The samples feed the decision margin
+  // only while thrusting.) Only rdot is evaluated inside, with the arithmetic of the full samples:
+  // the same signs, so the result is bit for bit that of the full scan, at a fraction of its cost.
   bool quiet_coast(double t0, double t1, const Values& g1) {
     if constexpr (!ComponentDenseStepper<Integrator>) {
       return false;
@@ -185,9 +184,10 @@ class SlidingLoop {
       const Mode mode = run_.mode();
       if (mode != Mode::coast && mode != Mode::spent) return false;
       const Values& g0 = g_start_;
+      const double margin = std::fmax(1e-9, 1e3 * run_.options().tol);
       for (const Watch& w : watch_list(mode))
-        if (is_post(w.c, g0[w.sw]) != is_post(w.c, g1[w.sw]) || !(std::fabs(g0[w.sw]) > kQuietMargin) ||
-            !(std::fabs(g1[w.sw]) > kQuietMargin))
+        if (is_post(w.c, g0[w.sw]) != is_post(w.c, g1[w.sw]) || !(std::fabs(g0[w.sw]) > margin) ||
+            !(std::fabs(g1[w.sw]) > margin))
           return false;
       const auto turns = [](double ra, double rb) { return (ra < 0.0 && rb >= 0.0) || (ra > 0.0 && rb <= 0.0); };
       double ra = g0[kSwRdot];

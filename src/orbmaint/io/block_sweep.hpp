@@ -33,7 +33,8 @@ struct BlockGrid {
   // computed with); runs on the pool's threads, on any rank.
   std::function<void(const std::vector<PointRef>& points, double* out)> compute;
   // Points per compute call at most (a compute that makes several runs side by side wants many):
-  // a batch is cut into calls of equal size up to this, across blocks.
+  // a batch is cut into calls of equal size up to this, across blocks, and smaller (down to 16)
+  // where that leaves fewer than about four calls per thread.
   std::size_t group = 1;
 };
 
