@@ -118,3 +118,29 @@ TEST_CASE("err_est is twice the difference from the tighter run, at least 1000 t
   CHECK(error_bound(spec.options, 1.0, x) == 1000.0 * 1e-10);
   CHECK(error_bound(spec.options, 1.0, 1.1) == 2.0 * (std::fabs(1.0 - 1.1) / 1.1));
 }
+
+TEST_CASE("the perturbed run cut at the last ok horizon gives the flags of the full-length one", "[trust]") {
+  // tests/data/mission-catalogue.json: dry mass 0.5, so some points run dry before their last
+  // horizon; their perturbed run stops at the last horizon that is ok.
+  const CatalogueSpec spec = spec_of("tests/data/mission-catalogue.json");
+  const RecordLayout layout = spec.layout();
+  int cut = 0;
+  for (std::size_t c = 0; c < spec.n_config(); ++c)
+    for (std::size_t b = 0; b < spec.n_band(); ++b) {
+      const Problem p = spec.problem(c, b);
+      const Result r = run_trajectory(p, spec.options);
+      Problem pert = p;
+      pert.r_perturbation = 1e-12;
+      const Result full = run_trajectory(pert, spec.options);  // to the end, every horizon
+      const PointValues v = compute_values(spec, c, b);
+      cut += r.status != Status::ok && r.horizons.front().status == Status::ok;
+      for (std::size_t h = 0; h < layout.horizons; ++h) {
+        const HorizonResult &x = r.horizons[h], &y = full.horizons[h];
+        if (x.status != Status::ok) continue;
+        const bool flagged = std::fabs(y.actband - x.actband) / x.actband > 1e-6 || y.status != x.status;
+        INFO("configuration " << c << ", band " << b << ", horizon " << h);
+        CHECK(v[layout.horizon_offset(h) + kStatus] == static_cast<double>(flagged ? kIllConditioned : kOk));
+      }
+    }
+  CHECK(cut > 0);  // the cut happens on this grid
+}

@@ -353,9 +353,23 @@ void add_conditioning(const RecordLayout& layout, const Result& r, const Result&
   }
 }
 
-Problem perturbed(Problem p) {
+// The perturbed run of the conditioning test for a point with record v. The flags compare only
+// records that are ok, so when the whole run is not (its propellant ran out, say), the perturbed
+// run stops at the last horizon that is: a point that runs dry at orbit 300 of 2000 needs it to
+// orbit 200, not 2000. (Its records up to there are those of the full-length run but for the
+// rounding of its last step, far below the 1e-6 the flag tests.)
+RunJob perturbed_run(const Options& o, const RecordLayout& layout, Problem p, const PointValues& v) {
   p.r_perturbation = 1e-12;
-  return p;
+  RunJob j{p, o};
+  if (o.horizons.empty() || o.until_settled || v[kStatus] == static_cast<double>(kOk)) return j;
+  std::size_t keep = 0;  // horizons up to the last ok one
+  for (std::size_t h = 0; h < layout.horizons; ++h)
+    if (v[layout.horizon_offset(h) + kStatus] == static_cast<double>(kOk)) keep = h + 1;
+  if (keep == 0) return j;  // (not asked for: no record is ok)
+  j.options.horizons.resize(keep);
+  j.problem.orbits = j.options.horizons.back();
+  j.options.settle_window = 0.0;  // settling is not compared (and its window may exceed the run)
+  return j;
 }
 
 }  // namespace
@@ -384,7 +398,7 @@ std::vector<PointValues> compute_points(const CatalogueSpec& spec, const std::ve
   std::vector<std::size_t> of_point;
   for (std::size_t b = 0; b < count; ++b)
     if (needs_perturbed_run(spec, jobs[b * per_point].problem, runs[b * per_point], values[b])) {
-      again.push_back({perturbed(jobs[b * per_point].problem), spec.options});
+      again.push_back(perturbed_run(spec.options, layout, jobs[b * per_point].problem, values[b]));
       of_point.push_back(b);
     }
   const std::vector<Result> checks = run_side_by_side(again);
