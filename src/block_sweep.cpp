@@ -39,8 +39,7 @@ std::vector<double> compute_batch(const BlockGrid& grid, const std::vector<std::
   // work and the batch's last call is short), and not below 16 points while the batch has them.
   const std::size_t total = points.size(), threads_n = static_cast<std::size_t>(std::max(threads, 1));
   const std::size_t fair = (total + 4 * threads_n - 1) / (4 * threads_n);
-  const std::size_t group =
-      std::max<std::size_t>(1, std::min(std::max(grid.group, std::size_t{1}), std::max<std::size_t>(fair, 16)));
+  const std::size_t group = std::min(std::max<std::size_t>(grid.group, 1), std::max<std::size_t>(fair, 16));
   const std::size_t calls = (total + group - 1) / group;
   std::vector<double> values(total * grid.width);
   std::exception_ptr error;

@@ -97,7 +97,6 @@ sweep::BlockGrid grid_of(const CatalogueSpec& spec) {
     }
     for (const PointValues& v : compute_points(spec, points)) out = std::copy(v.begin(), v.end(), out);
   };
-  // Enough points per call to keep the lanes of run_side_by_side full while the pool stays balanced.
   g.group = kPointsPerCall;
   return g;
 }

@@ -1,10 +1,10 @@
 // src/leo/taylor_lanes.hpp: Taylor jets of several runs side by side, in the lanes of SIMD registers.
 //
 // A catalogue point needs one to three trajectories, and a block holds up to 1024 points with the
-// same spacecraft: plenty of independent runs. run_side_by_side() steps up to W of them in turn,
+// same spacecraft: plenty of independent runs. run_side_by_side() keeps up to 2W of them in flight,
 // each with its own TaylorLeo and SlidingLoop (its own steps, modes, events and budget), and
-// computes their jets, half of a run's time, in one pass of W-wide vector operations: lane l holds
-// run l's coefficients. The lanes execute exactly the scalar jet's operations in the scalar jet's
+// computes their jets (the costliest part of a step) in passes of W-wide vector operations: lane l
+// holds run l's coefficients. The lanes execute exactly the scalar jet's operations in the scalar jet's
 // order (taylor.hpp: the same two partial sums per product, the same end terms, no fused
 // multiply-add), so every result is bit for bit what the run gives alone, on any instruction set
 // and for any W. W is chosen at run time from the CPU: 8 with AVX-512, 4 with AVX2, 2 with SSE2

@@ -41,33 +41,9 @@ inline double abs_of(double a) { return __builtin_fabs(a); }
 struct Pass {
   V s[kSeries][kMaxOrder + 1];
 
-  // sum_{j=1}^{n-1} a_j b_{n-j}, as TaylorLeo::inner_sums adds it.
-  V inner(int a, int b, int n) const {
-    V acc0 = {}, acc1 = {};
-    int j = 1;
-    for (; j + 1 <= n - 1; j += 2) {
-      acc0 += s[a][j] * s[b][n - j];
-      acc1 += s[a][j + 1] * s[b][n - j - 1];
-    }
-    const V zero = {};
-    return (acc0 + acc1) + (j == n - 1 ? s[a][j] * s[b][n - j] : zero);
-  }
-  // sum_{j=1}^{n-1} a_j a_{n-j}, as TaylorLeo::inner_squares adds it.
-  V square(int a, int n) const {
-    V acc0 = {}, acc1 = {};
-    const int half = (n - 1) / 2;
-    int j = 1;
-    for (; j + 1 <= half; j += 2) {
-      acc0 += s[a][j] * s[a][n - j];
-      acc1 += s[a][j + 1] * s[a][n - j - 1];
-    }
-    const V zero = {};
-    const bool odd = j == half, even_n = n % 2 == 0 && n >= 2;
-    return 2.0 * ((acc0 + acc1) + (odd ? s[a][j] * s[a][n - j] : zero)) + (even_n ? s[a][n / 2] * s[a][n / 2] : zero);
-  }
-  // The inner sums of K products {a[k], b[k]} together: one loop over j for all of them, so that
-  // 2K independent chains of additions are in flight instead of two (each lane's sums are still
-  // added in the order of inner()).
+  // The inner sums sum_{j=1}^{n-1} a_j b_{n-j} of K products {a[k], b[k]}, each lane's added as
+  // TaylorLeo::inner_sums adds it (the terms of odd and of even j apart, then together), in one
+  // loop over j for all K: 2K independent chains of additions in flight.
   template <int K>
   void inner_all(const int (&a)[K], const int (&b)[K], int n, V (&out)[K]) const {
     V acc0[K] = {}, acc1[K] = {};
@@ -83,7 +59,7 @@ struct Pass {
 #pragma GCC unroll 16
     for (int k = 0; k < K; ++k) out[k] = (acc0[k] + acc1[k]) + (odd ? s[a[k]][j] * s[b[k]][n - j] : zero);
   }
-  // The same for K squares, as square() adds them.
+  // The same for K squares sum_{j=1}^{n-1} a_j a_{n-j}, as TaylorLeo::inner_squares adds them.
   template <int K>
   void squares_all(const int (&a)[K], int n, V (&out)[K]) const {
     V acc0[K] = {}, acc1[K] = {};

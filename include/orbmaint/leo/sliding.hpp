@@ -74,7 +74,7 @@ class SlidingLoop {
   }
 
   // The loop of run() in parts, for a caller that takes the steps of several runs side by side
-  // (src/leo/taylor_lanes.cpp): begin(); while (wants_step()) { a step of integrator() up to
+  // (src/leo/taylor_lanes.cpp): begin(); while (wants_step()) { a step of the integrator up to
   // t_final(); after_step(); } finish().
   void begin() {
     if constexpr (ModelAwareStepper<Integrator>) integ_.bind(run_.system());
@@ -99,7 +99,6 @@ class SlidingLoop {
     if (!stop_) x_ = integ_.x1();
     return run_.finish(x_, stop_ ? t_sw_ : integ_.t1(), integ_.steps(), integ_.rhs_evals());
   }
-  Integrator& integrator() { return integ_; }
   // Sample every step in full, quiet coasts included (for the test that the shortcut changes nothing).
   void scan_every_step() { skip_quiet_ = false; }
   double t_final() const { return run_.t_final(); }
@@ -189,12 +188,9 @@ class SlidingLoop {
         if (is_post(w.c, g0[w.sw]) != is_post(w.c, g1[w.sw]) || !(std::fabs(g0[w.sw]) > margin) ||
             !(std::fabs(g1[w.sw]) > margin))
           return false;
-      const auto turns = [](double ra, double rb) { return (ra < 0.0 && rb >= 0.0) || (ra > 0.0 && rb <= 0.0); };
       double ra = g0[kSwRdot];
       for (int j = 1; j < samples_; j += kBatch) {
-        std::array<double, kBatch> t;
-        for (int q = 0; q < kBatch; ++q) t[q] = j + q < samples_ ? sample_time(j + q, t0, t1) : t0;
-        const std::array<State, kBatch> x = integ_.template dense_components<component(kRdot)>(t);
+        const std::array<State, kBatch> x = integ_.template dense_components<component(kRdot)>(batch_times(j, t0, t1));
         for (int q = 0; q < kBatch && j + q < samples_; ++q) {
           if (turns(ra, x[q][kRdot])) return false;
           ra = x[q][kRdot];
@@ -204,21 +200,26 @@ class SlidingLoop {
     }
   }
 
+  // Inner samples are evaluated kBatch at a time where the stepper can (one pass over the coefficients).
+  static constexpr int kBatch = 3;
   // Sample j of samples_ in the step [t0, t1].
   double sample_time(int j, double t0, double t1) const { return j == samples_ ? t1 : t0 + (t1 - t0) * j / samples_; }
+  // The times of inner samples j .. j + kBatch - 1 (t0 in the places past the last inner sample).
+  std::array<double, kBatch> batch_times(int j, double t0, double t1) const {
+    std::array<double, kBatch> t;
+    for (int q = 0; q < kBatch; ++q) t[q] = j + q < samples_ ? sample_time(j + q, t0, t1) : t0;
+    return t;
+  }
+  // Whether rdot changes sign from ra to rb: an extremum of r lies between.
+  static bool turns(double ra, double rb) { return (ra < 0.0 && rb >= 0.0) || (ra > 0.0 && rb <= 0.0); }
 
   // The switches' components of the dense output at sample j < samples_ of the step [t0, t1], asked
   // for in order j = 1, 2, ... A stepper that evaluates several times in one pass gets them kBatch
   // at a time (a batch may hold samples the scan does not reach: it stops at a switch).
-  static constexpr int kBatch = 3;
   State inner_sample(int j, double t0, double t1) {
     if constexpr (ComponentDenseStepper<Integrator>) {
       const int k = (j - 1) % kBatch;
-      if (k == 0) {
-        std::array<double, kBatch> t;
-        for (int q = 0; q < kBatch; ++q) t[q] = j + q < samples_ ? sample_time(j + q, t0, t1) : t0;
-        batch_ = integ_.template dense_components<kAnySwitchReads>(t);
-      }
+      if (k == 0) batch_ = integ_.template dense_components<kAnySwitchReads>(batch_times(j, t0, t1));
       return batch_[k];
     } else {
       return integ_.dense(sample_time(j, t0, t1));
@@ -228,7 +229,7 @@ class SlidingLoop {
   // One sample interval [ta, tb]: split at an extremum of r inside it, if any. True if a switch fired.
   bool scan_sample(double ta, const Values& ga, double tb, const Values& gb) {
     const double ra = ga[kSwRdot], rb = gb[kSwRdot];
-    if (!((ra < 0.0 && rb >= 0.0) || (ra > 0.0 && rb <= 0.0))) return scan_piece(ta, ga, tb, gb);
+    if (!turns(ra, rb)) return scan_piece(ta, ga, tb, gb);
     const Crossing c = ra < 0.0 ? Crossing::up_incl : Crossing::down_incl;
     auto g = [&](double t) { return dense_part<component(kRdot)>(t)[kRdot]; };
     const Bracket br = locate_root(

@@ -105,7 +105,7 @@ class TaylorLeo {
   }
 
   // What a jet of the current step needs: the start, the tolerance, the hint, the order, the mode
-  // and the model's constants (the same expressions as jet()).
+  // and the model's constants (jet() takes its constants from here too).
   struct JetTask {
     State x0;
     double abs_tol, hint;
@@ -175,7 +175,7 @@ class TaylorLeo {
       const double dt2 = dt[p] * dt[p];
       dt2s[p] = Pair{dt2, dt2};
     }
-    const int top = used_ & ~1;  // highest even index
+    const int top = used_ & ~1;                        // highest even index
     std::array<std::array<Pair, kStateSize>, N> eo{};  // (even, odd) of each component at each point
     for (std::size_t i = 0; i < kStateSize; ++i)
       if ((C >> i) & 1u) {
@@ -312,9 +312,9 @@ class TaylorLeo {
   // Taylor coefficients s_[component][0..p] of the solution through x0 in the current mode, with
   // p = order_, or lower under a step hint (see set_step_hint); returns p. atol: abs_tol().
   int jet(const State& x0, double atol) {
-    const Spacecraft& sc = sys_->problem().sc;
-    const double sa = sin_alpha_, ca = cos_alpha_;
-    const double c_drag = 1.0 / (2.0 * sc.bbar), beta = sc.beta_bar, pbar = sc.pbar, tcap = sys_->thrust_cap();
+    const JetTask task = jet_task();
+    const double sa = task.sin_alpha, ca = task.cos_alpha, c_drag = task.c_drag, beta = task.beta, pbar = task.pbar,
+                 tcap = task.thrust_cap;
     Series &r = s_[kR], &u = s_[kRdot], &w = s_[kThetadot], &m = s_[kMass];
     Series &jr = s_[kJr], &s1 = s_[kS1], &uir = s_[kUIr], &g = s_[kG], &vv = s_[kVv], &v = s_[kV], &ex = s_[kEx];
     Series &im = s_[kIm], &ir = s_[kIr], &kv = s_[kKv], &k = s_[kK], &t = s_[kT], &tim = s_[kTim];
