@@ -94,6 +94,30 @@ if(ORBMAINT_BUILD_APPS)
   add_executable(orbmaint apps/orbmaint.cpp apps/cmd_simulate.cpp apps/cmd_catalogue.cpp apps/cmd_lookup.cpp apps/cmd_geo.cpp
                           apps/mpi_team.cpp)
   target_link_libraries(orbmaint PRIVATE orbmaint::io CLI11::CLI11)
+  # The command takes HDF5 from its static archives where they are installed beside the shared
+  # libraries (Debian's libhdf5-dev has them). The shared library brings curl, TLS and Kerberos for
+  # a remote-file driver orbmaint never uses: some 35 libraries the loader maps at every start, about
+  # 10 ms of each command (BENCHMARKS.md section 10). The archives come first on the link line, and
+  # --as-needed then drops the shared libraries nothing binds to. The Python module (a shared
+  # object) and the tests keep the shared HDF5: the archives are not position-independent.
+  option(ORBMAINT_STATIC_HDF5 "Link the orbmaint command with HDF5's static archives if installed" ON)
+  set(orbmaint_hdf5_archives "")
+  foreach(lib ${HDF5_HL_LIBRARIES} ${HDF5_C_LIBRARIES})
+    if(lib MATCHES "libhdf5(_hl)?\\.so$")
+      string(REGEX REPLACE "\\.so$" ".a" archive "${lib}")
+      if(EXISTS "${archive}")
+        list(APPEND orbmaint_hdf5_archives "${archive}")
+      endif()
+    endif()
+  endforeach()
+  list(LENGTH orbmaint_hdf5_archives orbmaint_hdf5_archive_count)
+  if(ORBMAINT_STATIC_HDF5 AND orbmaint_hdf5_archive_count EQUAL 2)
+    find_library(ORBMAINT_SZ_LIBRARY sz)
+    find_library(ORBMAINT_Z_LIBRARY z)
+    target_link_libraries(orbmaint PRIVATE ${orbmaint_hdf5_archives} ${ORBMAINT_SZ_LIBRARY} ${ORBMAINT_Z_LIBRARY} m dl)
+    target_link_options(orbmaint PRIVATE LINKER:--as-needed)
+    message(STATUS "orbmaint: the command links HDF5 statically (${orbmaint_hdf5_archives})")
+  endif()
   # MPI catalogues (mpirun -np N orbmaint catalogue ...) where MPI is installed; only the command
   # links it, so the library and its CMake package stay free of MPI.
   find_package(MPI COMPONENTS C QUIET)

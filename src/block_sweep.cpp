@@ -31,24 +31,30 @@ enum Tag : int {
 // The values of a batch, computed on this process's pool.
 std::vector<double> compute_batch(const BlockGrid& grid, const std::vector<std::size_t>& blocks, int threads,
                                   const std::function<void(std::size_t)>& on_point) {
-  // The batch's points in order, cut into calls of equal size (below).
+  // The batch's points in order, cut into calls (below).
   std::vector<PointRef> points;
   for (std::size_t k : blocks)
     for (std::size_t j = 0; j < grid.points_in(k); ++j) points.push_back({k, j});
-  // Calls of up to grid.group points, but at least about four per thread (so that every thread has
-  // work and the batch's last call is short), and not below 16 points while the batch has them.
+  // Calls of up to grid.group points, shrinking towards the end of the batch: each takes at most a
+  // quarter of a thread's share of what is left, but not below 16 points while the batch has them.
+  // The threads meet at the end of every batch, and a thread that takes the last call computes it
+  // alone: short last calls keep that tail short.
   const std::size_t total = points.size(), threads_n = static_cast<std::size_t>(std::max(threads, 1));
-  const std::size_t fair = (total + 4 * threads_n - 1) / (4 * threads_n);
-  const std::size_t group = std::min(std::max<std::size_t>(grid.group, 1), std::max<std::size_t>(fair, 16));
-  const std::size_t calls = (total + group - 1) / group;
+  const std::size_t most = std::max<std::size_t>(grid.group, 1), least = std::min<std::size_t>(most, 16);
+  std::vector<std::size_t> starts;
+  for (std::size_t at = 0; at < total;) {
+    starts.push_back(at);
+    const std::size_t left = total - at;
+    at += std::min(left, std::clamp((left + 4 * threads_n - 1) / (4 * threads_n), least, most));
+  }
+  starts.push_back(total);
   std::vector<double> values(total * grid.width);
   std::exception_ptr error;
   std::atomic<std::size_t> finished{0};
-  const long n = static_cast<long>(calls);
+  const long n = static_cast<long>(starts.size() - 1);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (long c = 0; c < n; ++c) {
-    const std::size_t first = total * static_cast<std::size_t>(c) / calls,
-                      last = total * static_cast<std::size_t>(c + 1) / calls;
+    const std::size_t first = starts[static_cast<std::size_t>(c)], last = starts[static_cast<std::size_t>(c) + 1];
     try {
       grid.compute(
           std::vector<PointRef>(points.begin() + static_cast<long>(first), points.begin() + static_cast<long>(last)),

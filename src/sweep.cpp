@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 
 namespace orbmaint::sweep {
 
@@ -96,15 +97,19 @@ std::size_t CheckpointLog::read_at(char* p, std::size_t n, std::size_t at) const
 std::size_t CheckpointLog::scan(std::size_t end, const RecordVisitor* visit) const {
   // Streamed through a buffer of a few MiB, so memory does not grow with the log.
   const std::size_t rec_bytes = 8 * (width_ + 2);
-  const std::size_t per_read = std::max<std::size_t>(1, (4u << 20) / rec_bytes);
-  std::string buf(per_read * rec_bytes, '\0');
+  // (Sized to the records there are, and not zeroed: a fresh log has none, and zeroing 4 MiB was
+  // a noticeable part of a short catalogue.)
+  const std::size_t records = end > kHeaderBytes ? (end - kHeaderBytes) / rec_bytes : 0;
+  const std::size_t per_read = std::clamp<std::size_t>((4u << 20) / rec_bytes, 1, std::max<std::size_t>(records, 1));
+  const std::unique_ptr<char[]> buf(new char[per_read * rec_bytes]);
+  const std::size_t buf_size = per_read * rec_bytes;
   std::vector<double> values(width_);
   std::size_t pos = kHeaderBytes;
   while (pos + rec_bytes <= end) {
-    const std::size_t got = read_at(buf.data(), std::min(buf.size(), (end - pos) / rec_bytes * rec_bytes), pos);
+    const std::size_t got = read_at(buf.get(), std::min(buf_size, (end - pos) / rec_bytes * rec_bytes), pos);
     if (got < rec_bytes) break;
     for (std::size_t off = 0; off + rec_bytes <= got; off += rec_bytes) {
-      const char* p = buf.data() + off;
+      const char* p = buf.get() + off;
       std::uint64_t index = 0, sum = 0;
       std::memcpy(&index, p, 8);
       std::memcpy(&sum, p + rec_bytes - 8, 8);

@@ -102,6 +102,7 @@ std::vector<Result> run_side_by_side(const std::vector<RunJob>& jobs, int width)
   // mixes modes or leaves lanes idle.
   const std::size_t in_flight = static_cast<std::size_t>(kRunsPerLane * width);
   std::vector<std::unique_ptr<Lane>> lanes;
+  std::vector<std::unique_ptr<TaylorLeo>> spare;  // integrators of finished runs, for the next ones
   std::size_t next = 0;
   // Fill free places with the next runs; runs that cannot go in a lane, or end before their first
   // step, are made at once.
@@ -116,11 +117,18 @@ std::vector<Result> run_side_by_side(const std::vector<RunJob>& jobs, int width)
       validate(j.problem, j.options);  // as simulate() does
       auto lane = std::make_unique<Lane>();
       lane->job = i;
-      lane->integ = std::make_unique<TaylorLeo>(j.options.tol, kTaylorMaxStep);
+      if (spare.empty()) {
+        lane->integ = std::make_unique<TaylorLeo>(j.options.tol, kTaylorMaxStep);
+      } else {
+        lane->integ = std::move(spare.back());
+        spare.pop_back();
+        lane->integ->restart(j.options.tol, kTaylorMaxStep);
+      }
       lane->loop = std::make_unique<Loop>(j.problem, j.options, *lane->integ, kTaylorSamplesPerStep);
       lane->loop->begin();
       if (!lane->loop->wants_step()) {
         results[i] = lane->loop->finish();
+        spare.push_back(std::move(lane->integ));
         continue;
       }
       lanes.push_back(std::move(lane));
@@ -164,6 +172,7 @@ std::vector<Result> run_side_by_side(const std::vector<RunJob>& jobs, int width)
         continue;
       }
       results[lane.job] = lane.loop->finish();
+      spare.push_back(std::move(lane.integ));
       lanes.erase(lanes.begin() + static_cast<long>(k));
     }
     refill();

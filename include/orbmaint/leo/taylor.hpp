@@ -42,6 +42,25 @@ class TaylorLeo {
     order_ = order > 0 ? std::clamp(order, 4, kMaxOrder)
                        : std::clamp(static_cast<int>(std::ceil(-0.5 * std::log(tol))) + 1, 4, kMaxOrder);
   }
+  // This integrator as newly made by TaylorLeo(tol, h_max), for another run, but without clearing
+  // its 10 KB of coefficients: a step's jet writes every coefficient the step reads (orders
+  // 0..used), so what an earlier run left there is never seen, as within one run what a longer
+  // earlier step left above a shorter step's order is not.
+  void restart(double tol, double h_max) {
+    if (!(tol > 0.0) || !std::isfinite(tol)) throw std::invalid_argument("TaylorLeo: tol must be finite and > 0");
+    tol_ = tol;
+    h_max_ = h_max;
+    order_ = std::clamp(static_cast<int>(std::ceil(-0.5 * std::log(tol))) + 1, 4, kMaxOrder);
+    sin_alpha_ = 0.0;
+    cos_alpha_ = 1.0;
+    used_ = 0;
+    hint_ = 0.0;
+    sys_ = nullptr;
+    mode_ = Mode::coast;
+    t0_ = t1_ = 0.0;
+    x0_ = x1_ = State{};
+    steps_ = evals_ = 0;
+  }
   int order() const { return order_; }
 
   // The propagator hands over the model and the current mode before every start().
@@ -414,6 +433,7 @@ class TaylorLeo {
     return a;
   }();
 
+  // (restart() resets every member but s_: one added here belongs there too.)
   double tol_, h_max_, sin_alpha_ = 0.0, cos_alpha_ = 1.0;
   int order_, used_ = 0;
   double hint_ = 0.0;
