@@ -124,8 +124,12 @@ void File::create_chunked(const std::string& name, hid_t file_type, const std::v
   const Handle dcpl = untimed(H5P_DATASET_CREATE, "dataset creation properties");
   const std::vector<hsize_t> c = hsizes(chunk);
   check(H5Pset_chunk(dcpl.get(), static_cast<int>(c.size()), c.data()), "chunking " + name);
-  check(H5Pset_shuffle(dcpl.get()), "shuffle filter for " + name);
-  check(H5Pset_deflate(dcpl.get(), 4), "deflate filter for " + name);
+  std::size_t values = 1;
+  for (std::size_t n : chunk) values *= n;
+  if (values >= kMinDeflatedChunk) {
+    check(H5Pset_shuffle(dcpl.get()), "shuffle filter for " + name);
+    check(H5Pset_deflate(dcpl.get(), 4), "deflate filter for " + name);
+  }
   if (fill) check(H5Pset_fill_value(dcpl.get(), H5T_NATIVE_DOUBLE, fill), "fill value of " + name);
   Handle ds = make_dataset(name, file_type, dims, dcpl.get());
   attach(ds.get(), dims);

@@ -53,8 +53,8 @@ for name in ["dr", "eth"]:
 for name in ["actband", "r_min", "r_max", "fuel", "fkt_fuel", "burns", "slides", "thrust_time", "err_est", "status"]:
     check(name in ds.data_vars and ds[name].dims == ("td", "bbar", "pbar", "band"), f"variable {name} on the grid")
     check("units" in ds[name].attrs and "long_name" in ds[name].attrs, f"{name} has units and long_name")
-    check(ds[name].encoding.get("chunksizes") == (1, 1, 1, 9) and ds[name].encoding.get("zlib")
-          and ds[name].encoding.get("shuffle"), f"{name}: one configuration per chunk, shuffled and deflated")
+    check(ds[name].encoding.get("chunksizes") == (1, 1, 1, 9) and not ds[name].encoding.get("zlib")
+          and not ds[name].encoding.get("shuffle"), f"{name}: one configuration per chunk, of 9 values: not deflated")
 for name in ["burns", "slides", "status"]:
     check(ds[name].dtype == np.int32, f"{name} stored as int32")
 check(np.isnan(ds.err_est.encoding.get("_FillValue", 0.0)), "err_est: _FillValue NaN")
@@ -85,6 +85,20 @@ check(mid.dims == ("bbar", "pbar", "band") and np.allclose(
 ds.close()
 with h5py.File(out1) as f:
     check(f["run_config"].shape == () and "config_json" not in f.attrs, "run_config: a scalar string dataset")
+# Chunks of at least 512 values are shuffled and deflated: one configuration of 600 bands.
+wide_cfg = os.path.join(tmp, "wide.json")
+with open(wide_cfg, "w") as fh:
+    json.dump({"grid": {"td": [75], "b_kg_m2": [150], "isp_s": [1000]},
+               "bands": {"band_km": {"start": 0.05, "stop": 30, "step": 0.05}}, "orbits": 0.5,
+               "trust": {"error_estimate": False, "conditioning": False}}, fh)
+wide = os.path.join(tmp, "wide.h5")
+p = run("catalogue", "--config", wide_cfg, "--out", wide, "--quiet")
+check(p.returncode == 0, f"600-band catalogue exit {p.returncode}: {p.stderr}")
+with xr.open_dataset(wide, engine="h5netcdf") as w:
+    check(w.sizes["band"] == 600 and w.actband.encoding.get("chunksizes") == (1, 1, 1, 600)
+          and w.actband.encoding.get("zlib") and w.actband.encoding.get("shuffle")
+          and w.status.encoding.get("zlib"), "600-value chunks: shuffled and deflated")
+    check(bool(np.all(w.status.values == 0)) and bool(np.all(w.actband.values > 0)), "600-band catalogue: all ok")
 
 # --- thread count does not change a bit ----------------------------------------------------------
 out2 = os.path.join(tmp, "two.h5")
