@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
 """bench/bench_catalogue_speed.py: two orbmaint builds side by side on the shipped catalogues.
 
-BENCHMARKS.md section 7. Runs `catalogue --threads 2 --quiet --json` of each run file with each
+BENCHMARKS.md sections 10 and 11. Runs `catalogue --threads 2 --quiet --json` of each run file with each
 binary, alternating (binary-major inside a round, rounds repeated --runs times), and prints per
-run file and binary the median wall time (the `seconds` of the JSON) and the median CPU time of
-the process (user + system, from the kernel's accounting of the child), with the ratio of medians.
+run file and binary the median wall time of the whole process (what a user waits: start-up, the
+run, writing the file, exit), the median `seconds` of the JSON (the catalogue alone, from reading
+the checkpoint to closing the file: no start-up or exit) and the median CPU time of the process
+(user + system, from the kernel's accounting of the child), with the ratios of medians.
 It also checks that both binaries wrote the same datasets (tests/h5compare.py). The run files:
   thesis        configs/thesis-1994.json as shipped (trust figures on)
   thesis-plain  the same with "trust": {"error_estimate": false, "conditioning": false}
@@ -65,11 +67,13 @@ if a.mission:
 
 def run(binary, config, out):
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
     p = subprocess.run([binary, "catalogue", "--config", config, "--out", out, "--force", "--threads", "2", "--quiet",
                         "--json"], capture_output=True, text=True, check=True)
+    wall = time.perf_counter() - t0
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-    return json.loads(p.stdout)["seconds"], cpu
+    return wall, cpu, json.loads(p.stdout)["seconds"]
 
 
 times = {(f, b): [] for f in files for b in ("new", "start")}
@@ -80,17 +84,18 @@ for r in range(a.runs):
         for b in ("new", "start"):
             times[(f, b)].append(run(getattr(a, b), config, os.path.join(tmp, f"{f}-{b}.h5")))
 
-print(f"{'run file':14} {'binary':6} {'runs':>4} {'wall s (median)':>16} {'cpu s (median)':>15}  all wall s")
+print(f"{'run file':16} {'binary':6} {'runs':>4} {'process wall s':>14} {'JSON seconds':>12} {'cpu s':>7}"
+      "  (medians)  all process wall s")
 for f in files:
     med = {}
     for b in ("new", "start"):
         w = [t[0] for t in times[(f, b)]]
-        c = [t[1] for t in times[(f, b)]]
-        med[b] = (statistics.median(w), statistics.median(c))
-        print(f"{f:14} {b:6} {len(w):4} {med[b][0]:16.3f} {med[b][1]:15.3f}  {', '.join(f'{x:.3f}' for x in w)}")
+        med[b] = tuple(statistics.median(t[k] for t in times[(f, b)]) for k in range(3))
+        print(f"{f:16} {b:6} {len(w):4} {med[b][0]:14.3f} {med[b][2]:12.3f} {med[b][1]:7.3f}  "
+              f"           {', '.join(f'{x:.3f}' for x in w)}")
     same = same_datasets(os.path.join(tmp, f"{f}-new.h5"), os.path.join(tmp, f"{f}-start.h5"))
-    print(f"{'':14} start/new: wall {med['start'][0] / med['new'][0]:.2f}x, cpu {med['start'][1] / med['new'][1]:.2f}x;"
-          f" datasets identical: {same}")
+    print(f"{'':16} start/new: process wall {med['start'][0] / med['new'][0]:.2f}x, JSON seconds "
+          f"{med['start'][2] / med['new'][2]:.2f}x, cpu {med['start'][1] / med['new'][1]:.2f}x; datasets identical: {same}")
 
 if a.fortran:
     if shutil.which("gfortran") is None:
