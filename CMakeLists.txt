@@ -96,27 +96,35 @@ if(ORBMAINT_BUILD_APPS)
   target_link_libraries(orbmaint PRIVATE orbmaint::io CLI11::CLI11)
   # The command takes HDF5 from its static archives where they are installed beside the shared
   # libraries (Debian's libhdf5-dev has them). The shared library brings curl, TLS and Kerberos for
-  # a remote-file driver orbmaint never uses: some 35 libraries the loader maps at every start, about
-  # 10 ms of each command (BENCHMARKS.md section 10). The archives come first on the link line, and
-  # --as-needed then drops the shared libraries nothing binds to. The Python module (a shared
-  # object) and the tests keep the shared HDF5: the archives are not position-independent.
+  # a remote-file driver orbmaint never uses: 31 libraries the loader maps at every start, 12-15 ms
+  # of each command (BENCHMARKS.md section 11). The archives come first on the link line, followed
+  # by the libraries HDF5 itself names for a static link; --as-needed then drops every shared
+  # library nothing binds to. Only a static orbmaint_io can be linked this way, and the archives
+  # are compiled -fPIE, so they cannot go into the Python module; the tests keep the shared HDF5,
+  # as the library's users link it.
   option(ORBMAINT_STATIC_HDF5 "Link the orbmaint command with HDF5's static archives if installed" ON)
   set(orbmaint_hdf5_archives "")
+  set(orbmaint_hdf5_needs "")
   foreach(lib ${HDF5_HL_LIBRARIES} ${HDF5_C_LIBRARIES})
-    if(lib MATCHES "libhdf5(_hl)?\\.so$")
+    if(lib MATCHES "libhdf5[a-z_]*\\.so$")
       string(REGEX REPLACE "\\.so$" ".a" archive "${lib}")
       if(EXISTS "${archive}")
         list(APPEND orbmaint_hdf5_archives "${archive}")
       endif()
+    else()
+      list(APPEND orbmaint_hdf5_needs "${lib}")
     endif()
   endforeach()
+  list(REMOVE_DUPLICATES orbmaint_hdf5_archives)
   list(LENGTH orbmaint_hdf5_archives orbmaint_hdf5_archive_count)
-  if(ORBMAINT_STATIC_HDF5 AND orbmaint_hdf5_archive_count EQUAL 2)
-    find_library(ORBMAINT_SZ_LIBRARY sz)
-    find_library(ORBMAINT_Z_LIBRARY z)
-    target_link_libraries(orbmaint PRIVATE ${orbmaint_hdf5_archives} ${ORBMAINT_SZ_LIBRARY} ${ORBMAINT_Z_LIBRARY} m dl)
+  get_target_property(orbmaint_io_type orbmaint_io TYPE)
+  if(ORBMAINT_STATIC_HDF5 AND orbmaint_hdf5_archive_count EQUAL 2 AND orbmaint_io_type STREQUAL "STATIC_LIBRARY")
+    target_link_libraries(orbmaint PRIVATE ${orbmaint_hdf5_archives} ${orbmaint_hdf5_needs})
     target_link_options(orbmaint PRIVATE LINKER:--as-needed)
     message(STATUS "orbmaint: the command links HDF5 statically (${orbmaint_hdf5_archives})")
+  else()
+    message(STATUS "orbmaint: the command links the shared HDF5 (option ${ORBMAINT_STATIC_HDF5}, "
+                   "${orbmaint_hdf5_archive_count} of 2 archives found, orbmaint_io ${orbmaint_io_type})")
   endif()
   # MPI catalogues (mpirun -np N orbmaint catalogue ...) where MPI is installed; only the command
   # links it, so the library and its CMake package stay free of MPI.

@@ -19,6 +19,21 @@
 
 namespace orbmaint::sweep {
 
+std::vector<std::size_t> call_starts(std::size_t total, int threads, std::size_t group) {
+  const std::size_t threads_n = static_cast<std::size_t>(std::max(threads, 1));
+  const std::size_t most = std::max<std::size_t>(group, 1), least = std::min<std::size_t>(most, 16);
+  std::vector<std::size_t> starts;
+  for (std::size_t at = 0; at < total;) {
+    starts.push_back(at);
+    const std::size_t left = total - at;
+    std::size_t take = std::min(left, std::clamp((left + 4 * threads_n - 1) / (4 * threads_n), least, most));
+    if (left - take < least) take = left;  // (no call shorter than least after this one)
+    at += take;
+  }
+  starts.push_back(total);
+  return starts;
+}
+
 namespace {
 
 // Message tags between rank 0 and the others.
@@ -31,23 +46,12 @@ enum Tag : int {
 // The values of a batch, computed on this process's pool.
 std::vector<double> compute_batch(const BlockGrid& grid, const std::vector<std::size_t>& blocks, int threads,
                                   const std::function<void(std::size_t)>& on_point) {
-  // The batch's points in order, cut into calls (below).
+  // The batch's points in order, cut into calls by call_starts().
   std::vector<PointRef> points;
   for (std::size_t k : blocks)
     for (std::size_t j = 0; j < grid.points_in(k); ++j) points.push_back({k, j});
-  // Calls of up to grid.group points, shrinking towards the end of the batch: each takes at most a
-  // quarter of a thread's share of what is left, but not below 16 points while the batch has them.
-  // The threads meet at the end of every batch, and a thread that takes the last call computes it
-  // alone: short last calls keep that tail short.
-  const std::size_t total = points.size(), threads_n = static_cast<std::size_t>(std::max(threads, 1));
-  const std::size_t most = std::max<std::size_t>(grid.group, 1), least = std::min<std::size_t>(most, 16);
-  std::vector<std::size_t> starts;
-  for (std::size_t at = 0; at < total;) {
-    starts.push_back(at);
-    const std::size_t left = total - at;
-    at += std::min(left, std::clamp((left + 4 * threads_n - 1) / (4 * threads_n), least, most));
-  }
-  starts.push_back(total);
+  const std::size_t total = points.size();
+  const std::vector<std::size_t> starts = call_starts(total, threads, grid.group);
   std::vector<double> values(total * grid.width);
   std::exception_ptr error;
   std::atomic<std::size_t> finished{0};

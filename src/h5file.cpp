@@ -126,7 +126,7 @@ void File::create_chunked(const std::string& name, hid_t file_type, const std::v
   check(H5Pset_chunk(dcpl.get(), static_cast<int>(c.size()), c.data()), "chunking " + name);
   std::size_t values = 1;
   for (std::size_t n : chunk) values *= n;
-  if (values >= kMinDeflatedChunk) {
+  if (values >= kMinDeflatedChunkValues) {
     check(H5Pset_shuffle(dcpl.get()), "shuffle filter for " + name);
     check(H5Pset_deflate(dcpl.get(), 4), "deflate filter for " + name);
   }

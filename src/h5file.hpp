@@ -73,13 +73,13 @@ class File {
   // One variable-length string as a scalar dataset: no size limit, unlike an attribute's 64 KiB.
   void write_scalar_string(const std::string& name, const std::string& value, const std::string& long_name);
 
+  // Chunks of fewer values are stored as they are: deflating the thesis catalogue's 21-value chunks
+  // shrinks the file by a fifth, while setting up zlib for each of its 1250 chunks took 3 % of the
+  // whole catalogue's time.
+  static constexpr std::size_t kMinDeflatedChunkValues = 512;
   // A variable written piece by piece (write_slab): chunked as `chunk`, and shuffled and deflated
-  // when a chunk holds at least kMinDeflatedChunk values. (A smaller chunk gains little: the
-  // thesis catalogue's 21-value chunks shrink the file by a fifth, while setting up zlib for each of
-  // its 1600 chunks was 3 % of the whole catalogue's time.)
-  // `fill`: the value where nothing is written, also stored as the netCDF `_FillValue` (float
-  // datasets only; nullptr for none).
-  static constexpr std::size_t kMinDeflatedChunk = 512;
+  // when a chunk holds at least kMinDeflatedChunkValues values. `fill`: the value where nothing is
+  // written, also stored as the netCDF `_FillValue` (float datasets only; nullptr for none).
   void create_chunked(const std::string& name, hid_t file_type, const std::vector<std::string>& dims,
                       const std::vector<std::size_t>& chunk, const std::string& units, const std::string& long_name,
                       const double* fill = nullptr);

@@ -95,14 +95,14 @@ std::size_t CheckpointLog::read_at(char* p, std::size_t n, std::size_t at) const
 }
 
 std::size_t CheckpointLog::scan(std::size_t end, const RecordVisitor* visit) const {
-  // Streamed through a buffer of a few MiB, so memory does not grow with the log.
+  // Streamed through a buffer of at most 4 MiB, so memory does not grow with the log; smaller for
+  // a short log, and not zeroed (a fresh log has no records, and zeroing 4 MiB on every open was a
+  // noticeable part of a short catalogue).
   const std::size_t rec_bytes = 8 * (width_ + 2);
-  // (Sized to the records there are, and not zeroed: a fresh log has none, and zeroing 4 MiB was
-  // a noticeable part of a short catalogue.)
   const std::size_t records = end > kHeaderBytes ? (end - kHeaderBytes) / rec_bytes : 0;
   const std::size_t per_read = std::clamp<std::size_t>((4u << 20) / rec_bytes, 1, std::max<std::size_t>(records, 1));
-  const std::unique_ptr<char[]> buf(new char[per_read * rec_bytes]);
   const std::size_t buf_size = per_read * rec_bytes;
+  const std::unique_ptr<char[]> buf(new char[buf_size]);
   std::vector<double> values(width_);
   std::size_t pos = kHeaderBytes;
   while (pos + rec_bytes <= end) {

@@ -15,7 +15,7 @@ endfunction()
 cmake_language(DEFER CALL orbmaint_fail_entries_that_run_nothing)
 
 add_executable(orbmaint_tests test_main.cpp test_physics.cpp test_legacy.cpp test_sliding.cpp test_config.cpp test_lookup.cpp test_cvode.cpp test_geo.cpp test_mission.cpp
-               test_catalogue_file.cpp test_trust.cpp test_lanes.cpp)
+               test_catalogue_file.cpp test_trust.cpp test_lanes.cpp test_sweep.cpp)
 target_link_libraries(orbmaint_tests PRIVATE orbmaint::io Catch2::Catch2)
 target_compile_options(orbmaint_tests PRIVATE ${ORBMAINT_WARNINGS})
 target_compile_definitions(orbmaint_tests PRIVATE ORBMAINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -158,6 +158,34 @@ TEST_CASE("the lanes' jet equals the scalar jet coefficient by coefficient, mode
   }
 }
 
+TEST_CASE("an integrator restarted for another run gives that run's bits, whatever ran on it before", "[lanes]") {
+  // run_side_by_side() hands a finished run's integrator to the next run (TaylorLeo::restart()):
+  // a tighter run (order 18) leaves higher orders behind, a dr = 0 run starts thrusting at once,
+  // and a very short run takes one short step.
+  const CatalogueSpec spec = spec_of("configs/thesis-1994.json");
+  RunJob tight{spec.problem(31, 4), spec.options};
+  tight.problem.orbits = 5.0;
+  tight.options.tol = 1e-14;
+  RunJob at_threshold{spec.problem(62, 20), spec.options};  // dr = 0
+  at_threshold.problem.orbits = 5.0;
+  RunJob empty{spec.problem(93, 8), spec.options};
+  empty.problem.orbits = 1e-6;
+  RunJob plain{spec.problem(124, 8), spec.options};
+  plain.problem.orbits = 5.0;
+  const auto fresh = [](const RunJob& j) {
+    TaylorLeo integ(j.options.tol, kTaylorMaxStep);
+    return propagate_sliding(j.problem, j.options, integ, kTaylorSamplesPerStep);
+  };
+  TaylorLeo reused(1e-10, kTaylorMaxStep);
+  for (const RunJob* j : {&tight, &at_threshold, &empty, &plain, &tight, &plain}) {
+    reused.restart(j->options.tol, kTaylorMaxStep);
+    const Result r = propagate_sliding(j->problem, j->options, reused, kTaylorSamplesPerStep);
+    INFO("orbits " << j->problem.orbits << ", tol " << j->options.tol);
+    CHECK(difference(r, fresh(*j)).empty());
+    CHECK(reused.order() == TaylorLeo(j->options.tol).order());
+  }
+}
+
 TEST_CASE("runs side by side equal the runs made alone, bit for bit, at every lane width", "[lanes]") {
   const std::vector<RunJob> jobs = mixed_jobs();
   std::vector<Result> alone;

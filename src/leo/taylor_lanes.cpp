@@ -104,6 +104,13 @@ std::vector<Result> run_side_by_side(const std::vector<RunJob>& jobs, int width)
   std::vector<std::unique_ptr<Lane>> lanes;
   std::vector<std::unique_ptr<TaylorLeo>> spare;  // integrators of finished runs, for the next ones
   std::size_t next = 0;
+  // A run that ends: its result, and its integrator to the spares (its loop, which refers to the
+  // integrator, goes first).
+  const auto finish = [&](Lane& lane) {
+    results[lane.job] = lane.loop->finish();
+    lane.loop.reset();
+    spare.push_back(std::move(lane.integ));
+  };
   // Fill free places with the next runs; runs that cannot go in a lane, or end before their first
   // step, are made at once.
   const auto refill = [&] {
@@ -127,8 +134,7 @@ std::vector<Result> run_side_by_side(const std::vector<RunJob>& jobs, int width)
       lane->loop = std::make_unique<Loop>(j.problem, j.options, *lane->integ, kTaylorSamplesPerStep);
       lane->loop->begin();
       if (!lane->loop->wants_step()) {
-        results[i] = lane->loop->finish();
-        spare.push_back(std::move(lane->integ));
+        finish(*lane);
         continue;
       }
       lanes.push_back(std::move(lane));
@@ -171,8 +177,7 @@ std::vector<Result> run_side_by_side(const std::vector<RunJob>& jobs, int width)
         ++k;
         continue;
       }
-      results[lane.job] = lane.loop->finish();
-      spare.push_back(std::move(lane.integ));
+      finish(lane);
       lanes.erase(lanes.begin() + static_cast<long>(k));
     }
     refill();

@@ -37,10 +37,9 @@ class TaylorLeo {
   static constexpr int kMaxOrder = 30;
 
   // order 0: the Jorba-Zou order for tol.
-  explicit TaylorLeo(double tol, double h_max = kTwoPi / 8.0, int order = 0) : tol_(tol), h_max_(h_max) {
-    if (!(tol > 0.0) || !std::isfinite(tol)) throw std::invalid_argument("TaylorLeo: tol must be finite and > 0");
-    order_ = order > 0 ? std::clamp(order, 4, kMaxOrder)
-                       : std::clamp(static_cast<int>(std::ceil(-0.5 * std::log(tol))) + 1, 4, kMaxOrder);
+  explicit TaylorLeo(double tol, double h_max = kTwoPi / 8.0, int order = 0) {
+    restart(tol, h_max);
+    if (order > 0) order_ = std::clamp(order, 4, kMaxOrder);
   }
   // This integrator as newly made by TaylorLeo(tol, h_max), for another run, but without clearing
   // its 10 KB of coefficients: a step's jet writes every coefficient the step reads (orders
@@ -48,47 +47,39 @@ class TaylorLeo {
   // earlier step left above a shorter step's order is not.
   void restart(double tol, double h_max) {
     if (!(tol > 0.0) || !std::isfinite(tol)) throw std::invalid_argument("TaylorLeo: tol must be finite and > 0");
+    run_ = PerRun{};
     tol_ = tol;
     h_max_ = h_max;
     order_ = std::clamp(static_cast<int>(std::ceil(-0.5 * std::log(tol))) + 1, 4, kMaxOrder);
-    sin_alpha_ = 0.0;
-    cos_alpha_ = 1.0;
-    used_ = 0;
-    hint_ = 0.0;
-    sys_ = nullptr;
-    mode_ = Mode::coast;
-    t0_ = t1_ = 0.0;
-    x0_ = x1_ = State{};
-    steps_ = evals_ = 0;
   }
   int order() const { return order_; }
 
   // The propagator hands over the model and the current mode before every start().
   void bind(const detail::HybridLeo& sys) {
-    sys_ = &sys;
-    sin_alpha_ = std::sin(sys.problem().sc.alpha_deg * kPi / 180.0);
-    cos_alpha_ = std::cos(sys.problem().sc.alpha_deg * kPi / 180.0);
+    run_.sys = &sys;
+    run_.sin_alpha = std::sin(sys.problem().sc.alpha_deg * kPi / 180.0);
+    run_.cos_alpha = std::cos(sys.problem().sc.alpha_deg * kPi / 180.0);
   }
-  void set_mode(Mode m) { mode_ = m; }
+  void set_mode(Mode m) { run_.mode = m; }
 
   // A step the propagator expects to be enough (the next switch is due within it), for the next
   // step only; 0: none. The jet then stops at the lowest order, from kMinHintedOrder up, whose
   // last two terms already meet the tolerance over that length: a burn arc of 0.03 orbit needs
   // about half the order of a quarter-orbit coast step, at a quarter of the cost. The step is still
   // sized by the error estimate of the order used, so a short hint costs a step, never accuracy.
-  void set_step_hint(double h) { hint_ = h > 0.0 ? std::min(h, h_max_) : 0.0; }
+  void set_step_hint(double h) { run_.hint = h > 0.0 ? std::min(h, h_max_) : 0.0; }
   static constexpr int kMinHintedOrder = 6;
 
   template <class F>
   void start(F&, double t, const State& x) {
-    t0_ = t1_ = t;
-    x0_ = x1_ = x;
+    run_.t0 = run_.t1 = t;
+    run_.x0 = run_.x1 = x;
   }
 
   template <class F>
   void step(F&, double t_limit) {
     begin_step();
-    used_ = jet(x0_, abs_tol());
+    run_.used = jet(run_.x0, abs_tol());
     end_step(t_limit);
   }
 
@@ -96,16 +87,16 @@ class TaylorLeo {
   // (src/leo/taylor_lanes.cpp): begin_step(), the jet (jet() here, or the caller's, which must
   // give the same coefficients bit for bit, through jet_task() and jet_done()), end_step().
   void begin_step() {
-    if (!sys_) throw std::logic_error("TaylorLeo: bind() the model before stepping");
-    t0_ = t1_;
-    x0_ = x1_;
+    if (!run_.sys) throw std::logic_error("TaylorLeo: bind() the model before stepping");
+    run_.t0 = run_.t1;
+    run_.x0 = run_.x1;
   }
   void end_step(double t_limit) {
-    hint_ = 0.0;
+    run_.hint = 0.0;
     // Step size from the last two orders (absolute-relative mix on r, u, w, m).
     const double atol = abs_tol();
     double h = h_max_;
-    for (int j = used_ - 1; j <= used_; ++j) {
+    for (int j = run_.used - 1; j <= run_.used; ++j) {
       const double nj = norm(j);
       // (The step is a heuristic: single precision is plenty, and its exp and log are cheaper.
       // Near a singularity of the model, such as m -> 0, the ratio can underflow a float; double
@@ -116,11 +107,11 @@ class TaylorLeo {
         h = std::min(h, qf > 0.0f ? 0.9 * std::exp(std::log(qf) / j) : 0.9 * std::exp(std::log(q) / j));
       }
     }
-    h = std::min(h, t_limit - t0_);
-    t1_ = (t0_ + h >= t_limit) ? t_limit : t0_ + h;
-    x1_ = eval(t1_ - t0_);
-    ++steps_;
-    evals_ += used_ + 1;
+    h = std::min(h, t_limit - run_.t0);
+    run_.t1 = (run_.t0 + h >= t_limit) ? t_limit : run_.t0 + h;
+    run_.x1 = eval(run_.t1 - run_.t0);
+    ++run_.steps;
+    run_.evals += run_.used + 1;
   }
 
   // What a jet of the current step needs: the start, the tolerance, the hint, the order, the mode
@@ -133,42 +124,50 @@ class TaylorLeo {
     double sin_alpha, cos_alpha, c_drag, beta, pbar, thrust_cap;
   };
   JetTask jet_task() const {
-    const Spacecraft& sc = sys_->problem().sc;
-    return {
-        x0_,     abs_tol(),         hint_, order_, mode_, sin_alpha_, cos_alpha_, 1.0 / (2.0 * sc.bbar), sc.beta_bar,
-        sc.pbar, sys_->thrust_cap()};
+    const Spacecraft& sc = run_.sys->problem().sc;
+    return {run_.x0,
+            abs_tol(),
+            run_.hint,
+            order_,
+            run_.mode,
+            run_.sin_alpha,
+            run_.cos_alpha,
+            1.0 / (2.0 * sc.bbar),
+            sc.beta_bar,
+            sc.pbar,
+            run_.sys->thrust_cap()};
   }
   // The state's coefficients of orders 0..used of component i are written here, then jet_done(used).
   double* coefficients(std::size_t i) { return s_[i].c.data(); }
-  void jet_done(int used) { used_ = used; }
+  void jet_done(int used) { run_.used = used; }
 
-  double t0() const { return t0_; }
-  double t1() const { return t1_; }
-  const State& x1() const { return x1_; }
-  State dense(double t) const { return t == t1_ ? x1_ : eval(t - t0_); }
+  double t0() const { return run_.t0; }
+  double t1() const { return run_.t1; }
+  const State& x1() const { return run_.x1; }
+  State dense(double t) const { return t == run_.t1 ? run_.x1 : eval(t - run_.t0); }
   // The components C of dense(t), bit for bit (the others are 0, or at t1 those of x1()): the
   // event scan needs one switch, of one to three components, far more often than the whole state.
   template <detail::Components C>
   State dense_components(double t) const {
-    if (t == t1_) return x1_;
-    return eval_components<C>(std::array<double, 1>{t - t0_})[0];
+    if (t == run_.t1) return run_.x1;
+    return eval_components<C>(std::array<double, 1>{t - run_.t0})[0];
   }
   // The same at N times together, one pass over the coefficients for all of them.
   template <detail::Components C, std::size_t N>
   std::array<State, N> dense_components(const std::array<double, N>& t) const {
     std::array<double, N> dt;
-    for (std::size_t p = 0; p < N; ++p) dt[p] = t[p] - t0_;
+    for (std::size_t p = 0; p < N; ++p) dt[p] = t[p] - run_.t0;
     std::array<State, N> x = eval_components<C>(dt);
     for (std::size_t p = 0; p < N; ++p)
-      if (t[p] == t1_) x[p] = x1_;
+      if (t[p] == run_.t1) x[p] = run_.x1;
     return x;
   }
   template <class F>
   State advance_to(F&, double t) const {
     return dense(t);
   }
-  long steps() const { return steps_; }
-  long rhs_evals() const { return evals_; }
+  long steps() const { return run_.steps; }
+  long rhs_evals() const { return run_.evals; }
 
  private:
   // A Taylor series, stored forwards and mirrored: rev[kMaxOrder - j] = c[j]. The convolutions
@@ -194,11 +193,11 @@ class TaylorLeo {
       const double dt2 = dt[p] * dt[p];
       dt2s[p] = Pair{dt2, dt2};
     }
-    const int top = used_ & ~1;                        // highest even index
+    const int top = run_.used & ~1;                    // highest even index
     std::array<std::array<Pair, kStateSize>, N> eo{};  // (even, odd) of each component at each point
     for (std::size_t i = 0; i < kStateSize; ++i)
       if ((C >> i) & 1u) {
-        const Pair c = {s_[i][top], top + 1 <= used_ ? s_[i][top + 1] : 0.0};
+        const Pair c = {s_[i][top], top + 1 <= run_.used ? s_[i][top + 1] : 0.0};
         for (std::size_t p = 0; p < N; ++p) eo[p][i] = c;
       }
     for (int j = top - 2; j >= 0; j -= 2)
@@ -319,7 +318,7 @@ class TaylorLeo {
   }
 
   // The tolerance of the step from t0 in absolute terms (relative on r and m above 1).
-  double abs_tol() const { return tol_ * std::max(1.0, std::max(std::fabs(x0_[kR]), std::fabs(x0_[kMass]))); }
+  double abs_tol() const { return tol_ * std::max(1.0, std::max(std::fabs(run_.x0[kR]), std::fabs(run_.x0[kMass]))); }
 
   // The largest order-j coefficient of r, rdot, thetadot, m (std::max, not fmax: the values are
   // finite, a NaN fails the callers' tests, and fmax is a call).
@@ -339,8 +338,8 @@ class TaylorLeo {
     Series &im = s_[kIm], &ir = s_[kIr], &kv = s_[kKv], &k = s_[kK], &t = s_[kT], &tim = s_[kTim];
     Series &kvv = s_[kKvv], &den = s_[kDen];
     for (int i = 0; i < static_cast<int>(kStateSize); ++i) put(i, 0, x0[i]);
-    const bool coast = mode_ == Mode::coast || mode_ == Mode::spent, burn = mode_ == Mode::burn,
-               slide = mode_ == Mode::slide;
+    const bool coast = run_.mode == Mode::coast || run_.mode == Mode::spent, burn = run_.mode == Mode::burn,
+               slide = run_.mode == Mode::slide;
 
     // Order 0: the auxiliary quantities themselves.
     put(kJr, 0, 0.0);
@@ -417,9 +416,9 @@ class TaylorLeo {
       put(kThetadot, n + 1, dw * inv);
       const double thrust_n = slide ? sl[pTimM] + end * (tim[0] * m[n] + tim[n] * m[0]) : t[n];
       put(kMass, n + 1, coast ? 0.0 : -pbar * thrust_n * inv);
-      if (hint_ > 0.0) {
-        hint_pow *= hint_;  // hint^(n + 1)
-        if (n + 1 >= kMinHintedOrder && norm(n + 1) * hint_pow <= atol && norm(n) * hint_pow <= atol * hint_)
+      if (run_.hint > 0.0) {
+        hint_pow *= run_.hint;  // hint^(n + 1)
+        if (n + 1 >= kMinHintedOrder && norm(n + 1) * hint_pow <= atol && norm(n) * hint_pow <= atol * run_.hint)
           return n + 1;
       }
     }
@@ -433,16 +432,20 @@ class TaylorLeo {
     return a;
   }();
 
-  // (restart() resets every member but s_: one added here belongs there too.)
-  double tol_, h_max_, sin_alpha_ = 0.0, cos_alpha_ = 1.0;
-  int order_, used_ = 0;
-  double hint_ = 0.0;
-  const detail::HybridLeo* sys_ = nullptr;
-  Mode mode_ = Mode::coast;
-  double t0_ = 0.0, t1_ = 0.0;
-  State x0_{}, x1_{};
+  double tol_ = 0.0, h_max_ = 0.0;
+  int order_ = 0;
+  // Everything a run changes but the coefficients, so that restart() resets it in one assignment.
+  struct PerRun {
+    double sin_alpha = 0.0, cos_alpha = 1.0;
+    int used = 0;
+    double hint = 0.0;
+    const detail::HybridLeo* sys = nullptr;
+    Mode mode = Mode::coast;
+    double t0 = 0.0, t1 = 0.0;
+    State x0{}, x1{};
+    long steps = 0, evals = 0;
+  } run_;
   std::array<Series, kSeriesCount> s_{};
-  long steps_ = 0, evals_ = 0;
 };
 
 }  // namespace orbmaint::leo

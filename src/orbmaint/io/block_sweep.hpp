@@ -32,11 +32,16 @@ struct BlockGrid {
   // back. Pure (a point's values depend only on its block and index, never on the points it is
   // computed with); runs on the pool's threads, on any rank.
   std::function<void(const std::vector<PointRef>& points, double* out)> compute;
-  // Points per compute call at most (a compute that makes several runs side by side wants many):
-  // a batch is cut into calls of equal size up to this, across blocks, and smaller (down to 16)
-  // where that leaves fewer than about four calls per thread.
+  // Points per compute call at most (a compute that makes several runs side by side wants many);
+  // a batch is cut into calls across blocks by call_starts().
   std::size_t group = 1;
 };
+
+// Where the calls of a batch of `total` points on `threads` threads begin, and `total` last: each
+// takes at most `group` points and a quarter of a thread's share of what is left, so calls shrink
+// towards the end of the batch, where the threads meet and a thread computing the last call is
+// alone; but at least min(16, group) points, and a shorter rest joins the call before it.
+std::vector<std::size_t> call_starts(std::size_t total, int threads, std::size_t group);
 
 // Finished blocks, ascending, with their values back to back (points_in(k) * width doubles each).
 using BlocksDone = std::function<void(const std::vector<std::size_t>& blocks, const std::vector<double>& values)>;

@@ -50,7 +50,7 @@ class CheckpointLog {
 
   // Each valid record of the log as opened, in file order: its index (< n_points) and `width`
   // values, checksum-verified (whether they make sense is for the caller to judge). Streamed from
-  // the file through a buffer of a few MiB, however long the log.
+  // the file through a buffer of at most 4 MiB, however long the log.
   using RecordVisitor = std::function<void(std::uint64_t index, const double* values)>;
   void for_each_record(const RecordVisitor& visit) const;
   // Appends one record per index, `values` holding `width` doubles per index back to back, in one

@@ -7,7 +7,7 @@
 //
 // Points are computed, made durable (checkpoint) and written in blocks: one configuration and a
 // run of up to kBlockBands consecutive bands. A block is one chunk of every per-point dataset
-// (shuffled and deflated), so each chunk is compressed and written once, with one hyperslab per
+// (shuffled and deflated when it holds at least 512 values), so each chunk is written once, with one hyperslab per
 // dataset, in whatever order blocks finish (threads, MPI ranks, a resumed checkpoint), and memory
 // holds a block, never the grid. The values do not depend on the order; the bytes depend only on
 // it (no object carries a time). Catalogue::open/read (catalogue.hpp) read the file back, one
