@@ -38,6 +38,15 @@ target_compile_options(orbmaint_core INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-f
 # (h5file.hpp, json_values.hpp) stay beside the sources in src/.
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C HL)
+# A parallel HDF5 (Debian's libhdf5-openmpi-dev, chosen with -DHDF5_PREFER_PARALLEL=ON) includes
+# mpi.h from its own headers, so the files that include hdf5.h need MPI's include path and the
+# link needs MPI's library, though orbmaint calls no parallel HDF5 function.
+set(ORBMAINT_HDF5_PARALLEL OFF)
+if(HDF5_IS_PARALLEL)
+  set(ORBMAINT_HDF5_PARALLEL ON)  # (also read by cmake/orbmaintConfig.cmake.in)
+  find_package(MPI REQUIRED COMPONENTS C)
+endif()
+message(STATUS "orbmaint: HDF5 ${HDF5_VERSION}, parallel ${ORBMAINT_HDF5_PARALLEL}")
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 # The CVODE edge is written against the SUNDIALS 6 API (realtype, SUNContext_Create(nullptr, ...)),
 # which SUNDIALS 7 removed; a 7.x install is refused here rather than failing in the compiler.
@@ -85,6 +94,9 @@ target_link_libraries(orbmaint_io PUBLIC orbmaint::core orbmaint::geo nlohmann_j
                       PRIVATE hdf5::hdf5 hdf5::hdf5_hl SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
                               SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared
                               SUNDIALS::sunnonlinsolfixedpoint_shared)
+if(ORBMAINT_HDF5_PARALLEL)
+  target_link_libraries(orbmaint_io PRIVATE MPI::MPI_C)
+endif()
 
 set(ORBMAINT_WARNINGS $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow>)
 target_compile_options(orbmaint_io PRIVATE ${ORBMAINT_WARNINGS})

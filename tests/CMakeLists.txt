@@ -83,6 +83,13 @@ if(ORBMAINT_INSTALL)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/find-package/run.cmake)
 endif()
 
+# The library compiles against Debian's parallel HDF5 too, whose headers include mpi.h.
+add_test(NAME parallel_hdf5_builds
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/parallel-hdf5-work
+                 -DGENERATOR=${CMAKE_GENERATOR} -DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}
+                 -DC_COMPILER=${CMAKE_C_COMPILER} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/parallel_hdf5_builds.cmake)
+
 # A SUNDIALS 7 installation is refused at configure time with a message saying 6.x is required.
 add_test(NAME sundials_7_refused
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DSUNDIALS_DIR=${SUNDIALS_DIR}
