@@ -139,7 +139,7 @@ if(ORBMAINT_BUILD_APPS)
                    "${orbmaint_hdf5_archive_count} of 2 archives found, orbmaint_io ${orbmaint_io_type})")
   endif()
   # MPI catalogues (mpirun -np N orbmaint catalogue ...) where MPI is installed; only the command
-  # links it, so the library and its CMake package stay free of MPI.
+  # links it, so the library and its CMake package stay free of MPI (unless HDF5 is parallel, above).
   find_package(MPI COMPONENTS C QUIET)
   option(ORBMAINT_MPI "Share catalogues across MPI ranks (needs an MPI, e.g. libopenmpi-dev)" ${MPI_C_FOUND})
   if(ORBMAINT_MPI)

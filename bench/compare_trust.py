@@ -7,8 +7,9 @@ without trust figures at a much tighter tolerance (tol 1e-15), the converged ref
 (the whole run for a catalogue without horizons) it prints:
 - how many records are ok in each, and every record whose status differs (old -> new), with its
   true error |ACTBAND - reference| / reference and both err_est;
+- on how many records err_est differs, and their statuses;
 - for each catalogue, over its ok records: on how many err_est is below the true error (a failed
-  bound), the largest true error, how many exceed 1e-8, the median and largest err_est, and the
+  bound; a NaN err_est or reference counts as failed), the largest true error, how many exceed 1e-8, the median and largest err_est, and the
   median ratio err_est / true error (how pessimistic the bound is), with the first failed records.
 
   compare_trust.py OLD.h5 NEW.h5 REF.h5
@@ -27,6 +28,12 @@ n = {k: new[k][()] for k in names}
 r = ref["actband"][()]
 if not np.array_equal(o["actband"], n["actband"]):
     sys.exit("the two catalogues' ACTBAND differ: they are not of the same runs")
+if r.shape != n["actband"].shape:
+    sys.exit(f"the reference's ACTBAND has shape {r.shape}, the catalogues' {n['actband'].shape}: not the same grid")
+for coord in ("td", "bbar", "pbar", "dr", "horizon"):
+    if (coord in new) != (coord in ref) or (coord in new and not np.array_equal(new[coord][()], ref[coord][()])):
+        sys.exit(f"the reference's coordinate {coord} differs from the catalogues'")
+meaning = dict(zip(new["status"].attrs["flag_values"], new["status"].attrs["flag_meanings"].decode().split()))
 if "horizon" in new:
     horizons = list(new["horizon"][()])
 else:  # one record per point: give it a horizon axis of length 1
@@ -42,14 +49,17 @@ for h, label in enumerate(horizons):
     eo, en = o["err_est"][..., h].ravel(), n["err_est"][..., h].ravel()
     changed = np.nonzero(so != sn)[0]
     print(f"horizon {label}: ok old {int((so == 0).sum())}, new {int((sn == 0).sum())}; status differs at {len(changed)}"
-          + "".join(f"; point {i}: {so[i]} -> {sn[i]}, true {true[i]:.2e}, err_est {eo[i]:.2e} -> {en[i]:.2e}"
-                    for i in changed[:6]))
+          + "".join(f"; point {i}: {meaning[so[i]]} -> {meaning[sn[i]]}, true {true[i]:.2e}, "
+                    f"err_est {eo[i]:.2e} -> {en[i]:.2e}" for i in changed[:6]))
+    differs = ~((eo == en) | (np.isnan(eo) & np.isnan(en)))
+    kinds = ", ".join(f"{int(c)} {meaning[s]}" for s, c in zip(*np.unique(sn[differs], return_counts=True)))
+    print(f"  err_est differs at {int(differs.sum())}" + (f" (new status: {kinds})" if kinds else ""))
     for name, status, est in (("old", so, eo), ("new", sn, en)):
         ok = np.nonzero(status == 0)[0]
         if len(ok) == 0:
             continue
         t, e = true[ok], est[ok]
-        failed = ok[e < t]
+        failed = ok[~(e >= t)]
         print(f"  {name}: err_est < true on {len(failed)} of {len(ok)}; largest true {t.max():.2e}, "
               f"above 1e-8: {int((t > 1e-8).sum())}; err_est median {np.median(e):.2e}, largest {e.max():.2e}; "
               f"median err_est / true {np.median(e / np.maximum(t, 1e-300)):.0f}"
