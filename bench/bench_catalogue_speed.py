@@ -6,7 +6,8 @@ binary, alternating (binary-major inside a round, rounds repeated --runs times),
 run file and binary the median wall time of the whole process (what a user waits: start-up, the
 run, writing the file, exit), the median `seconds` of the JSON (the catalogue alone, from reading
 the checkpoint to closing the file: no start-up or exit) and the median CPU time of the process
-(user + system, from the kernel's accounting of the child), with the ratios of medians.
+(user + system, from the kernel's accounting of the child), with the ratios of medians, and the
+fastest wall time of each with its ratio (on a shared machine, the run least disturbed by others).
 It also checks that both binaries wrote the same datasets (tests/h5compare.py). The run files:
   thesis        configs/thesis-1994.json as shipped (trust figures on)
   thesis-plain  the same with "trust": {"error_estimate": false, "conditioning": false}
@@ -85,17 +86,21 @@ for r in range(a.runs):
             times[(f, b)].append(run(getattr(a, b), config, os.path.join(tmp, f"{f}-{b}.h5")))
 
 print(f"{'run file':16} {'binary':6} {'runs':>4} {'process wall s':>14} {'JSON seconds':>12} {'cpu s':>7}"
-      "  (medians)  all process wall s")
+      f" {'fastest wall s':>14}  (medians)  all process wall s")
 for f in files:
-    med = {}
+    med, fastest = {}, {}
     for b in ("new", "start"):
         w = [t[0] for t in times[(f, b)]]
         med[b] = tuple(statistics.median(t[k] for t in times[(f, b)]) for k in range(3))
-        print(f"{f:16} {b:6} {len(w):4} {med[b][0]:14.3f} {med[b][2]:12.3f} {med[b][1]:7.3f}  "
+        fastest[b] = min(w)
+        print(f"{f:16} {b:6} {len(w):4} {med[b][0]:14.3f} {med[b][2]:12.3f} {med[b][1]:7.3f} {fastest[b]:14.3f}  "
               f"           {', '.join(f'{x:.3f}' for x in w)}")
     same = same_datasets(os.path.join(tmp, f"{f}-new.h5"), os.path.join(tmp, f"{f}-start.h5"))
+    # On a shared machine the fastest run is the one least disturbed by others: its ratio is a
+    # second opinion beside the medians'.
     print(f"{'':16} start/new: process wall {med['start'][0] / med['new'][0]:.2f}x, JSON seconds "
-          f"{med['start'][2] / med['new'][2]:.2f}x, cpu {med['start'][1] / med['new'][1]:.2f}x; datasets identical: {same}")
+          f"{med['start'][2] / med['new'][2]:.2f}x, cpu {med['start'][1] / med['new'][1]:.2f}x, fastest wall "
+          f"{fastest['start'] / fastest['new']:.2f}x; datasets identical: {same}")
 
 if a.fortran:
     if shutil.which("gfortran") is None:
@@ -115,4 +120,5 @@ if a.fortran:
         walls.append(time.perf_counter() - t0)
     m = statistics.median(walls)
     print(f"1994 program, one 50-orbit trajectory: median {m * 1e3:.1f} ms of {len(walls)} "
-          f"({', '.join(f'{x * 1e3:.1f}' for x in walls)}); x 2625 points = {m * 2625:.0f} s on one core")
+          f"({', '.join(f'{x * 1e3:.1f}' for x in walls)}); x 2625 points = {m * 2625:.0f} s on one core "
+          f"(fastest: {min(walls) * 2625:.0f} s)")
