@@ -9,8 +9,9 @@ without trust figures at a much tighter tolerance (tol 1e-15), the converged ref
   true error |ACTBAND - reference| / reference and both err_est;
 - on how many records err_est differs, and their statuses;
 - for each catalogue, over its ok records: on how many err_est is below the true error (a failed
-  bound; a NaN err_est or reference counts as failed), the largest true error, how many exceed 1e-8, the median and largest err_est, and the
-  median ratio err_est / true error (how pessimistic the bound is), with the first failed records.
+  bound; a NaN err_est or reference counts as failed), the largest true error, how many exceed
+  1e-8, the median and largest err_est, and the median ratio err_est / true error (how
+  pessimistic the bound is), with the first failed records.
 
   compare_trust.py OLD.h5 NEW.h5 REF.h5
 """
