@@ -33,8 +33,8 @@ std::string join_keys(const std::set<std::string>& keys) {
 }
 
 double positive_at(const json& obj, const std::string& key, const std::string& where) {
-  if (!obj.contains(key)) throw InvalidInput(where + "." + key, "is required");
-  return io::json_positive(obj.at(key), where + "." + key);
+  if (!obj.contains(key)) throw InvalidInput(key_path(where, key), "is required");
+  return io::json_positive(obj.at(key), key_path(where, key));
 }
 
 // Every key a simulate run file may hold.
@@ -128,7 +128,7 @@ json spacecraft_to_nondimensional(const json& sc, const std::string& where) {
   if (!sc.is_object()) throw InvalidInput(where, "must be an object");
   for (const auto& [k, v] : sc.items())
     if (!kSpacecraftKeys.count(k))
-      throw InvalidInput(where + "." + k, "unknown key (allowed: " + join_keys(kSpacecraftKeys) + ")");
+      throw InvalidInput(key_path(where, k), "unknown key (allowed: " + join_keys(kSpacecraftKeys) + ")");
   const double mass = positive_at(sc, "mass_kg", where);
   const double area = positive_at(sc, "area_m2", where);
   const double cd = positive_at(sc, "cd", where);
@@ -138,11 +138,11 @@ json spacecraft_to_nondimensional(const json& sc, const std::string& where) {
   const double mu = sc.contains("mu_km3_s2") ? positive_at(sc, "mu_km3_s2", where) : kDefaultMuKm3S2;
   const double g0 = sc.contains("g0_m_s2") ? positive_at(sc, "g0_m_s2", where) : 9.80665;
   if (sc.contains("rb_km") == sc.contains("altitude_km"))
-    throw InvalidInput(where + ".rb_km", "give exactly one of rb_km and altitude_km");
+    throw InvalidInput(key_path(where, "rb_km"), "give exactly one of rb_km and altitude_km");
   const double rb_km =
       sc.contains("rb_km") ? positive_at(sc, "rb_km", where) : 6378.137 + positive_at(sc, "altitude_km", where);
   if (sc.contains("thrust_n") == sc.contains("thrust_to_drag"))
-    throw InvalidInput(where + ".thrust_n", "give exactly one of thrust_n and thrust_to_drag");
+    throw InvalidInput(key_path(where, "thrust_n"), "give exactly one of thrust_n and thrust_to_drag");
 
   // Appendix B: B = m/(Cd A), B_bar = B/(rho_b r_b), beta_bar = r_b/H, p_bar = V_b/(g0 Isp),
   // D0 = rho_b V_b^2 Cd A / 2 (the drag on the circle at r_b), TD = T/D0.
@@ -159,14 +159,14 @@ json spacecraft_to_nondimensional(const json& sc, const std::string& where) {
              {"rb_km", rb_km}};
   // The propellant limit in m_b (the spacecraft's mass at the start is the unit of mass).
   if (sc.contains("dry_mass_kg") && sc.contains("propellant_kg"))
-    throw InvalidInput(where + ".dry_mass_kg", "give at most one of dry_mass_kg and propellant_kg");
+    throw InvalidInput(key_path(where, "dry_mass_kg"), "give at most one of dry_mass_kg and propellant_kg");
   if (sc.contains("dry_mass_kg")) {
-    const double dry = json_number(sc.at("dry_mass_kg"), where + ".dry_mass_kg");
-    if (!(dry >= 0.0 && dry < mass)) throw InvalidInput(where + ".dry_mass_kg", "must be in [0, mass_kg)");
+    const double dry = json_number(sc.at("dry_mass_kg"), key_path(where, "dry_mass_kg"));
+    if (!(dry >= 0.0 && dry < mass)) throw InvalidInput(key_path(where, "dry_mass_kg"), "must be in [0, mass_kg)");
     nd["dry_mass"] = dry / mass;
   } else if (sc.contains("propellant_kg")) {
-    const double prop = json_number(sc.at("propellant_kg"), where + ".propellant_kg");
-    if (!(prop > 0.0 && prop <= mass)) throw InvalidInput(where + ".propellant_kg", "must be in (0, mass_kg]");
+    const double prop = json_number(sc.at("propellant_kg"), key_path(where, "propellant_kg"));
+    if (!(prop > 0.0 && prop <= mass)) throw InvalidInput(key_path(where, "propellant_kg"), "must be in (0, mass_kg]");
     nd["dry_mass"] = (mass - prop) / mass;
   }
   return nd;
@@ -175,7 +175,7 @@ json spacecraft_to_nondimensional(const json& sc, const std::string& where) {
 json normalise_layer(const json& layer, const std::string& where) {
   check_keys(layer, where, all_keys());
   for (const auto& [k, v] : layer.items()) {
-    const std::string name = where + "." + k;
+    const std::string name = key_path(where, k);
     if (k == "rb_km") (void)json_positive(v, name);
     else if (kNumberKeys.count(k)) (void)json_number(v, name);
     else if (kStringKeys.count(k)) (void)json_string(v, name);
@@ -190,12 +190,12 @@ json normalise_layer(const json& layer, const std::string& where) {
   read_run_settings(layer, where, scratch_problem, scratch_options);  // their types and choices
   json out = layer;
   if (out.contains("band_km") && (out.contains("dr") || out.contains("eth")))
-    throw InvalidInput(where + ".band_km", "conflicts with dr/eth: give the band or the control parameters");
+    throw InvalidInput(key_path(where, "band_km"), "conflicts with dr/eth: give the band or the control parameters");
   if (out.contains("spacecraft")) {
     for (const auto& k : kShapeKeys)
-      if (out.contains(k)) throw InvalidInput(where + "." + k, "conflicts with spacecraft: give one or the other");
-    if (out.contains("rb_km")) throw InvalidInput(where + ".rb_km", "conflicts with spacecraft: give it there");
-    (void)spacecraft_to_nondimensional(out["spacecraft"], where + ".spacecraft");  // checked now, converted at resolve
+      if (out.contains(k)) throw InvalidInput(key_path(where, k), "conflicts with spacecraft: give one or the other");
+    if (out.contains("rb_km")) throw InvalidInput(key_path(where, "rb_km"), "conflicts with spacecraft: give it there");
+    (void)spacecraft_to_nondimensional(out["spacecraft"], key_path(where, "spacecraft"));  // checked now, converted at resolve
   }
   return out;
 }

@@ -111,6 +111,12 @@ json parse_json_object(const std::string& text, const std::string& param, const 
 }
 
 std::string key_path(const std::string& where, const std::string& key) {
+  if (where == kCommandLine) {
+    std::string flag = "--" + key;
+    for (char& c : flag)
+      if (c == '_') c = '-';
+    return flag;
+  }
   return where.empty() ? key : where + "." + key;
 }
 
@@ -175,17 +181,17 @@ std::vector<double> json_values(const json& v, const std::string& where) {
   } else if (v.is_object()) {
     for (const auto& [k, x] : v.items())
       if (k != "start" && k != "stop" && k != "step")
-        throw InvalidInput(where + "." + k, "unknown key (allowed: start, stop, step)");
+        throw InvalidInput(key_path(where, k), "unknown key (allowed: start, stop, step)");
     for (const char* k : {"start", "stop", "step"})
-      if (!v.contains(k)) throw InvalidInput(where + "." + k, "is required in a range");
-    const double a = json_number(v["start"], where + ".start"), b = json_number(v["stop"], where + ".stop");
-    const double s = json_number(v["step"], where + ".step");
-    if (!(s > 0.0)) throw InvalidInput(where + ".step", "must be > 0");
+      if (!v.contains(k)) throw InvalidInput(key_path(where, k), "is required in a range");
+    const double a = json_number(v["start"], key_path(where, "start")), b = json_number(v["stop"], key_path(where, "stop"));
+    const double s = json_number(v["step"], key_path(where, "step"));
+    if (!(s > 0.0)) throw InvalidInput(key_path(where, "step"), "must be > 0");
     const double count = std::round(std::fabs(b - a) / s);
     if (!std::isfinite(count) || std::fabs(count * s - std::fabs(b - a)) > 1e-9 * std::fmax(1.0, std::fabs(b - a)))
-      throw InvalidInput(where + ".step", "must divide stop - start into whole steps");
+      throw InvalidInput(key_path(where, "step"), "must divide stop - start into whole steps");
     if (count + 1 > kMaxGridValues)
-      throw InvalidInput(where + ".step", "gives more than a million values (at most 1e6)");
+      throw InvalidInput(key_path(where, "step"), "gives more than a million values (at most 1e6)");
     const long n = static_cast<long>(count) + 1;
     for (long k = 0; k < n; ++k) out.push_back(n == 1 ? a : a + (b - a) * static_cast<double>(k) / (n - 1));
   } else {

@@ -22,7 +22,11 @@ namespace orbmaint::io {
 // `source` describes where the text came from ("'f.json'").
 nlohmann::json parse_json_object(const std::string& text, const std::string& param, const std::string& source);
 
-// "<where>.<key>", or just the key when where is empty.
+// `where` for the settings of the command line: their keys are named as the flags that set them.
+inline constexpr const char* kCommandLine = "--";
+
+// "<where>.<key>"; just the key when where is empty (a Python keyword argument); the flag,
+// "--max-steps", when where is kCommandLine.
 std::string key_path(const std::string& where, const std::string& key);
 
 // Checks that v is an object whose keys are all in `allowed` (the message lists them).

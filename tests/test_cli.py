@@ -105,8 +105,8 @@ bad_input(["simulate", "--dr", "1"], "orbmaint: dr: must be a finite number with
 for text in ["nan", "inf", "abc", "", "0x10", "1e5x"]:
     bad_input(["simulate", "--td", text], f"orbmaint: --td: '{text}' is not a number (give a decimal such as 75, 0.5 or 1e-3)")
 bad_input(["simulate", "--td", "1e400"], "orbmaint: --td: '1e400' is out of range (numbers must be finite, |x| < 1.8e308)")
-bad_input(["simulate", "--max-steps", "1e13"], "orbmaint: flag.max_steps: must be a whole number in [1, 1e12]")
-bad_input(["simulate", "--rb-km", "-1"], "orbmaint: flag.rb_km: must be > 0")
+bad_input(["simulate", "--max-steps", "1e13"], "orbmaint: --max-steps: must be a whole number in [1, 1e12]")
+bad_input(["simulate", "--rb-km", "-1"], "orbmaint: --rb-km: must be > 0")
 bad_input(["simulate", "--frobnicate", "3"], "orbmaint: --frobnicate: unknown option of orbmaint simulate (see orbmaint simulate --help)")
 cat_cfg = os.path.join(SRC, "tests", "data", "small-catalogue.json")
 bad_input(["catalogue", "--config", cat_cfg, "--out", "never.h5", "--threads", "1.5"],
@@ -119,8 +119,8 @@ bad_input(["simulate", "--law", "legacy", "--dry-mass", "0.5"],
           "orbmaint: dry_mass: needs the sliding law (the legacy law has no propellant limit)")
 bad_input(["simulate", "--law", "legacy", "--horizons", "10"], "orbmaint: horizons: need the sliding law")
 bad_input(["simulate", "--law", "legacy", "--until-settled"], "orbmaint: until_settled: settle detection needs the sliding law")
-bad_input(["simulate", "--law", "smart"], "orbmaint: flag.law: must be sliding or legacy, not 'smart'")
-bad_input(["simulate", "--integrator", "euler"], "orbmaint: flag.integrator: must be dopri5, rk4, taylor, cvode or cvode-bdf, not 'euler'")
+bad_input(["simulate", "--law", "smart"], "orbmaint: --law: must be sliding or legacy, not 'smart'")
+bad_input(["simulate", "--integrator", "euler"], "orbmaint: --integrator: must be dopri5, rk4, taylor, cvode or cvode-bdf, not 'euler'")
 bad_input(["simulate", "--config", f"{SRC}/tests/data/nonexistent.json"],
           f"orbmaint: --config: File does not exist: {SRC}/tests/data/nonexistent.json")
 bad_input(["simulate", "--config", f"{SRC}/tests/data/malformed.json"],
@@ -128,7 +128,7 @@ bad_input(["simulate", "--config", f"{SRC}/tests/data/malformed.json"],
 bad_input(["simulate", "--legacy-input", f"{SRC}/tests/data/short.input"],
           f"orbmaint: legacy-input: '{SRC}/tests/data/short.input' has 8 value lines, expected 9")
 bad_input(["simulate", "--band-km", "10", "--dr", "0.001"],
-          "orbmaint: flag.band_km: conflicts with dr/eth: give the band or the control parameters")
+          "orbmaint: --band-km: conflicts with dr/eth: give the band or the control parameters")
 rc, out, err = run("simulate", "--series", "/nonexistent-dir/s.csv")
 check(rc == 2 and err == "orbmaint: series: directory of '/nonexistent-dir/s.csv' does not exist or is not "
       "writable\n", f"unwritable series: {rc} {err!r}")

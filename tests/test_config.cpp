@@ -162,7 +162,7 @@ TEST_CASE("typed values name the key and the allowed values", "[config][errors]"
   CHECK(message_of([] {
           io::json_choice("rk45", "integrator", {"dopri5", "rk4", "taylor"});
         }) == "integrator: must be dopri5, rk4 or taylor, not 'rk45'");
-  CHECK(message_of([] { io::normalise_layer({{"rb_km", -1.0}}, "flag"); }) == "flag.rb_km: must be > 0");
+  CHECK(message_of([] { io::normalise_layer({{"rb_km", -1.0}}, io::kCommandLine); }) == "--rb-km: must be > 0");
   CHECK(message_of([] {
           io::normalise_layer({{"max_steps", 0}}, "config");
         }) == "config.max_steps: must be a whole number in [1, 1e12]");

@@ -20,6 +20,7 @@ namespace orbmaint::geo {
 
 using leo::InvalidInput;
 using nlohmann::json;
+using io::key_path;
 
 namespace {
 
@@ -88,9 +89,9 @@ std::string iso_of(double jd) {
 double angle(const json& el, const std::string& name, const std::string& where) {
   const bool d = el.contains(name + "_deg"), r = el.contains(name + "_rad");
   if (d == r)
-    throw InvalidInput(where + "." + name + "_deg", "give exactly one of " + name + "_deg and " + name + "_rad");
-  return d ? number(el[name + "_deg"], where + "." + name + "_deg") * kDeg
-           : number(el[name + "_rad"], where + "." + name + "_rad");
+    throw InvalidInput(key_path(where, name + "_deg"), "give exactly one of " + name + "_deg and " + name + "_rad");
+  return d ? number(el[name + "_deg"], key_path(where, name + "_deg")) * kDeg
+           : number(el[name + "_rad"], key_path(where, name + "_rad"));
 }
 
 // time_model, frame and dut1_s (time_model.hpp), checked against the epoch when ERFA is used.
@@ -99,20 +100,20 @@ EarthOrientation read_earth_orientation(const json& j, const std::string& where,
   const json tm = j.value("time_model", json("document")), fr = j.value("frame", json("tod"));
   if (tm == "document") m.time_model = TimeModel::document;
   else if (tm == "erfa") m.time_model = TimeModel::erfa;
-  else throw InvalidInput(where + ".time_model", "must be document or erfa");
+  else throw InvalidInput(key_path(where, "time_model"), "must be document or erfa");
   if (fr == "tod") m.frame = Frame::tod;
   else if (fr == "gcrs") m.frame = Frame::gcrs;
-  else throw InvalidInput(where + ".frame", "must be tod or gcrs");
+  else throw InvalidInput(key_path(where, "frame"), "must be tod or gcrs");
   resolved["time_model"] = name_of(m.time_model);
   resolved["frame"] = name_of(m.frame);
   if (m.time_model == TimeModel::document) {
     if (m.frame != Frame::tod)
-      throw InvalidInput(where + ".frame", "gcrs needs time_model erfa (the document's chain is true-of-date)");
+      throw InvalidInput(key_path(where, "frame"), "gcrs needs time_model erfa (the document's chain is true-of-date)");
     if (j.contains("dut1_s"))
-      throw InvalidInput(where + ".dut1_s", "only with time_model erfa (the document's chain takes UT1 = UTC)");
+      throw InvalidInput(key_path(where, "dut1_s"), "only with time_model erfa (the document's chain takes UT1 = UTC)");
     return m;
   }
-  const std::string dw = where + ".dut1_s";
+  const std::string dw = key_path(where, "dut1_s");
   if (!j.contains("dut1_s"))
     throw InvalidInput(dw, "is required with time_model erfa (UT1 - UTC in seconds, |dut1_s| <= 0.9)");
   const json& d = j["dut1_s"];
@@ -123,7 +124,7 @@ EarthOrientation read_earth_orientation(const json& j, const std::string& where,
   try {
     time_scales(jd0, m.dut1_s);
   } catch (const std::domain_error& e) {
-    throw InvalidInput(where + ".epoch", std::string("time_model erfa: ") + e.what());
+    throw InvalidInput(key_path(where, "epoch"), std::string("time_model erfa: ") + e.what());
   }
   return m;
 }
@@ -138,7 +139,7 @@ GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
   GeoStudySpec g;
   json& r = g.resolved;
   for (const char* k : {"name", "description", "decoding"})
-    if (j.contains(k)) r[k] = io::json_string(j[k], where + "." + k);
+    if (j.contains(k)) r[k] = io::json_string(j[k], key_path(where, k));
   // A duration in hours: finite, > 0 (or >= 0), at most kMaxHours.
   auto hours = [](const json& v, const std::string& at, bool zero_ok) {
     const double h = number(v, at);
@@ -147,9 +148,9 @@ GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
     return h;
   };
 
-  if (!j.contains("elements")) throw InvalidInput(where + ".elements", "is required (an object)");
+  if (!j.contains("elements")) throw InvalidInput(key_path(where, "elements"), "is required (an object)");
   const json& el = j["elements"];
-  const std::string ew = where + ".elements";
+  const std::string ew = key_path(where, "elements");
   io::check_keys(el, ew,
                  {"a_km", "e", "i_deg", "i_rad", "raan_deg", "raan_rad", "argp_deg", "argp_rad", "nu_deg", "nu_rad"});
   if (!el.contains("a_km")) throw InvalidInput(ew + ".a_km", "is required");
@@ -174,8 +175,8 @@ GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
   r["elements"] = {{"a_km", g.elements.a},        {"e", g.elements.e},           {"i_rad", g.elements.i},
                    {"raan_rad", g.elements.raan}, {"argp_rad", g.elements.argp}, {"nu_rad", g.elements.nu}};
 
-  if (!j.contains("epoch")) throw InvalidInput(where + ".epoch", "is required");
-  g.settings.jd0 = parse_epoch(j["epoch"], where + ".epoch");
+  if (!j.contains("epoch")) throw InvalidInput(key_path(where, "epoch"), "is required");
+  g.settings.jd0 = parse_epoch(j["epoch"], key_path(where, "epoch"));
   g.epoch_iso = j["epoch"].get<std::string>();
   r["epoch"] = g.epoch_iso;
   g.settings.s0 = elements_to_state(g.elements);
@@ -183,79 +184,79 @@ GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
   if (g.earth.time_model != TimeModel::document)
     g.settings.to_earth_fixed = [m = g.earth](double jd) { return inertial_to_earth_fixed(m, jd); };
 
-  if (!j.contains("first_burn")) throw InvalidInput(where + ".first_burn", "is required");
+  if (!j.contains("first_burn")) throw InvalidInput(key_path(where, "first_burn"), "is required");
   const json& fb = j["first_burn"];
   std::vector<double> start_jd;
   if (fb.is_string()) {
-    start_jd.push_back(parse_epoch(fb, where + ".first_burn"));
+    start_jd.push_back(parse_epoch(fb, key_path(where, "first_burn")));
   } else if (fb.is_object()) {
-    io::check_keys(fb, where + ".first_burn", {"start", "stop", "step_h"});
+    io::check_keys(fb, key_path(where, "first_burn"), {"start", "stop", "step_h"});
     if (!fb.contains("start")) throw InvalidInput(where + ".first_burn.start", "is required");
     const double a = parse_epoch(fb["start"], where + ".first_burn.start");
     const double b = fb.contains("stop") ? parse_epoch(fb["stop"], where + ".first_burn.stop") : a;
     const double step_h = fb.contains("step_h") ? hours(fb["step_h"], where + ".first_burn.step_h", false) : 1.0;
     const std::vector<double> hours_after =
-        range({{"start", 0.0}, {"stop", (b - a) * 24.0}, {"step", step_h}}, where + ".first_burn");
+        range({{"start", 0.0}, {"stop", (b - a) * 24.0}, {"step", step_h}}, key_path(where, "first_burn"));
     for (double hh : hours_after) start_jd.push_back(a + hh / 24.0);
   } else {
-    throw InvalidInput(where + ".first_burn", "must be a date-time or {start, stop, step_h}");
+    throw InvalidInput(key_path(where, "first_burn"), "must be a date-time or {start, stop, step_h}");
   }
   for (double jd : start_jd) {
     const double t = (jd - g.settings.jd0) * 86400.0;
     if (!(t >= 0.0))
-      throw InvalidInput(where + ".first_burn", "is before the epoch: the epoch must not be after the burn");
+      throw InvalidInput(key_path(where, "first_burn"), "is before the epoch: the epoch must not be after the burn");
     g.start_s.push_back(std::round(t * 1e6) / 1e6);  // microsecond grid: JD arithmetic noise removed
     g.start_iso.push_back(iso_of(jd));
   }
   r["first_burn"] = g.start_iso;
 
   g.separation_h =
-      j.contains("separation_h") ? range(j["separation_h"], where + ".separation_h") : std::vector<double>{12.0};
+      j.contains("separation_h") ? range(j["separation_h"], key_path(where, "separation_h")) : std::vector<double>{12.0};
   for (double s : g.separation_h)
-    if (!(s > 0.0) || s > kMaxHours) throw InvalidInput(where + ".separation_h", "must be in (0, 1e6] hours");
-  g.ratio = j.contains("ratio") ? range(j["ratio"], where + ".ratio")
+    if (!(s > 0.0) || s > kMaxHours) throw InvalidInput(key_path(where, "separation_h"), "must be in (0, 1e6] hours");
+  g.ratio = j.contains("ratio") ? range(j["ratio"], key_path(where, "ratio"))
                                 : range({{"start", 0.0}, {"stop", 1.0}, {"step", 0.01}}, "ratio");
   for (double x : g.ratio)
     if (!(x >= -1e-12 && x <= 1.0 + 1e-12))
-      throw InvalidInput(where + ".ratio", "must lie within 0..1 (share of the delta-V in burn 1)");
+      throw InvalidInput(key_path(where, "ratio"), "must lie within 0..1 (share of the delta-V in burn 1)");
   r["separation_h"] = g.separation_h;
   r["ratio"] = g.ratio;
   g.settings.t_after =
       3600.0 *
-      (j.contains("propagate_after_h") ? hours(j["propagate_after_h"], where + ".propagate_after_h", true) : 24.0);
+      (j.contains("propagate_after_h") ? hours(j["propagate_after_h"], key_path(where, "propagate_after_h"), true) : 24.0);
   r["propagate_after_h"] = g.settings.t_after / 3600.0;
   if (j.contains("target_longitude_deg")) {
     g.has_target = true;
-    g.target_lon_deg = number(j["target_longitude_deg"], where + ".target_longitude_deg");
+    g.target_lon_deg = number(j["target_longitude_deg"], key_path(where, "target_longitude_deg"));
     if (!(g.target_lon_deg > -180.0 && g.target_lon_deg <= 180.0))
-      throw InvalidInput(where + ".target_longitude_deg", "must be in (-180, 180] degrees east");
+      throw InvalidInput(key_path(where, "target_longitude_deg"), "must be in (-180, 180] degrees east");
     r["target_longitude_deg"] = g.target_lon_deg;
   }
   const std::string prop =
-      j.contains("propagator") ? io::json_choice(j["propagator"], where + ".propagator", {"kepler", "rk4"}) : "kepler";
+      j.contains("propagator") ? io::json_choice(j["propagator"], key_path(where, "propagator"), {"kepler", "rk4"}) : "kepler";
   g.settings.propagator = prop == "kepler" ? Propagator::kepler : Propagator::rk4;
   r["propagator"] = prop;
-  if (j.contains("rk4_step_s")) g.settings.rk4_step = number(j["rk4_step_s"], where + ".rk4_step_s");
+  if (j.contains("rk4_step_s")) g.settings.rk4_step = number(j["rk4_step_s"], key_path(where, "rk4_step_s"));
   if (!(g.settings.rk4_step >= kMinStepS && g.settings.rk4_step <= 3600.0))
-    throw InvalidInput(where + ".rk4_step_s", "must be in [0.001, 3600] s");
+    throw InvalidInput(key_path(where, "rk4_step_s"), "must be in [0.001, 3600] s");
   r["rk4_step_s"] = g.settings.rk4_step;
   const std::string dvr = j.contains("dv_reference")
-                              ? io::json_choice(j["dv_reference"], where + ".dv_reference", {"v_burn", "v_geo"})
+                              ? io::json_choice(j["dv_reference"], key_path(where, "dv_reference"), {"v_burn", "v_geo"})
                               : "v_burn";
   g.settings.dv_reference = dvr == "v_burn" ? DvReference::v_burn : DvReference::v_geo;
   r["dv_reference"] = dvr;
   if (j.contains("nominal_separation_h"))
-    g.nominal_separation_h = hours(j["nominal_separation_h"], where + ".nominal_separation_h", false);
+    g.nominal_separation_h = hours(j["nominal_separation_h"], key_path(where, "nominal_separation_h"), false);
   r["nominal_separation_h"] = g.nominal_separation_h;
-  if (j.contains("history_step_s")) g.history_step_s = number(j["history_step_s"], where + ".history_step_s");
-  if (!(g.history_step_s >= kMinStepS)) throw InvalidInput(where + ".history_step_s", "must be >= 0.001 s");
+  if (j.contains("history_step_s")) g.history_step_s = number(j["history_step_s"], key_path(where, "history_step_s"));
+  if (!(g.history_step_s >= kMinStepS)) throw InvalidInput(key_path(where, "history_step_s"), "must be >= 0.001 s");
   r["history_step_s"] = g.history_step_s;
 
   // What the study will run, bounded before it starts.
   const double ns = static_cast<double>(g.start_s.size()), np = static_cast<double>(g.separation_h.size()),
                nr = static_cast<double>(g.ratio.size());
   if (ns * np * nr > kMaxCases)
-    throw InvalidInput(where + ".ratio", "the study has " + std::to_string(g.start_s.size()) + " first-burn times x " +
+    throw InvalidInput(key_path(where, "ratio"), "the study has " + std::to_string(g.start_s.size()) + " first-burn times x " +
                                              std::to_string(g.separation_h.size()) + " separations x " +
                                              std::to_string(g.ratio.size()) + " splits: at most 1e7 cases");
   const double after_s = g.settings.t_after;
@@ -263,7 +264,7 @@ GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
   const double samples = std::ceil(nominal_s / g.history_step_s) + std::ceil(after_s / g.history_step_s) + 1.0;
   if (samples > kMaxHistorySamples)
     throw InvalidInput(
-        where + ".history_step_s",
+        key_path(where, "history_step_s"),
         "gives " + count_text(samples) + " history samples over separation + propagate_after_h: at most 1e6");
   if (g.settings.propagator == Propagator::rk4) {
     const double h = g.settings.rk4_step;
@@ -271,7 +272,7 @@ GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
     for (double t1 : g.start_s) steps += std::ceil(t1 / h) + 1.0;
     for (double sep : g.separation_h) steps += ns * nr * (std::ceil(sep * 3600.0 / h) + std::ceil(after_s / h) + 2.0);
     if (steps > kMaxRk4Steps)
-      throw InvalidInput(where + ".rk4_step_s",
+      throw InvalidInput(key_path(where, "rk4_step_s"),
                          "gives " + count_text(steps) + " RK4 steps over the study: at most 1e10");
   }
   return g;

@@ -18,13 +18,14 @@ using nlohmann::json;
 namespace {
 
 using io::json_number;
+using io::key_path;
 
 std::vector<double> values(const json& v, const std::string& where) { return io::json_values(v, where); }
 
 // Exactly one of two keys of an object.
 std::string one_of(const json& obj, const char* a, const char* b, const std::string& where) {
   if (obj.contains(a) == obj.contains(b))
-    throw InvalidInput(where + "." + a, std::string("give exactly one of ") + a + " and " + b);
+    throw InvalidInput(key_path(where, a), std::string("give exactly one of ") + a + " and " + b);
   return obj.contains(a) ? a : b;
 }
 
@@ -45,10 +46,10 @@ void read_mission_settings(const json& j, const std::string& where, CatalogueSpe
   const bool any =
       j.contains("horizons") || j.contains("settle_window") || j.contains("until_settled") || j.contains("dry_mass");
   if (any && s.options.law != Law::sliding)
-    throw InvalidInput(where + ".law", "must be sliding for horizons, settle_window, until_settled or dry_mass");
+    throw InvalidInput(key_path(where, "law"), "must be sliding for horizons, settle_window, until_settled or dry_mass");
   if (j.contains("horizons")) {
     const json& h = j["horizons"];
-    const std::string at = where + ".horizons";
+    const std::string at = key_path(where, "horizons");
     if (!h.is_array() || h.empty() || h.size() > 1000)
       throw InvalidInput(at, "must be a list of 1 to 1000 increasing numbers of orbits");
     for (std::size_t i = 0; i < h.size(); ++i) {
@@ -63,18 +64,18 @@ void read_mission_settings(const json& j, const std::string& where, CatalogueSpe
       throw InvalidInput(at, "must not go beyond orbits (" + number_text(s.base.orbits) + ")");
   }
   if (j.contains("settle_window")) {
-    const double w = json_number(j["settle_window"], where + ".settle_window");
+    const double w = json_number(j["settle_window"], key_path(where, "settle_window"));
     if (!(std::isfinite(w) && w >= 0.0 && w <= s.base.orbits))
-      throw InvalidInput(where + ".settle_window",
+      throw InvalidInput(key_path(where, "settle_window"),
                          "must be a number of orbits in [0, orbits] (0 = no settle detection)");
     s.options.settle_window = w;
   }
   if (j.contains("until_settled"))
-    s.options.until_settled = io::json_boolean(j["until_settled"], where + ".until_settled");
+    s.options.until_settled = io::json_boolean(j["until_settled"], key_path(where, "until_settled"));
   if (j.contains("dry_mass")) {
-    const double d = json_number(j["dry_mass"], where + ".dry_mass");
+    const double d = json_number(j["dry_mass"], key_path(where, "dry_mass"));
     if (!(std::isfinite(d) && d >= 0.0 && d < s.base.m0))
-      throw InvalidInput(where + ".dry_mass", "must be a finite mass with 0 <= dry_mass < m0 (0 = no dry mass)");
+      throw InvalidInput(key_path(where, "dry_mass"), "must be a finite mass with 0 <= dry_mass < m0 (0 = no dry mass)");
     s.base.dry_mass = d;
   }
 }
@@ -122,14 +123,14 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
   json& r = s.resolved;
   r = json::object();
   for (const char* k : {"name", "description"})
-    if (j.contains(k)) r[k] = io::json_string(j[k], where + "." + k);
+    if (j.contains(k)) r[k] = io::json_string(j[k], key_path(where, k));
   io::read_run_settings(j, where, s.base, s.options);
   read_mission_settings(j, where, s);
-  if (j.contains("rb_km")) s.rb_km = io::json_positive(j["rb_km"], where + ".rb_km");
+  if (j.contains("rb_km")) s.rb_km = io::json_positive(j["rb_km"], key_path(where, "rb_km"));
   double bbar_per_b = kBbarPerB, pbar_isp = kPbarTimesIsp;
   if (j.contains("bbar_per_b_kg_m2"))
-    bbar_per_b = io::json_positive(j["bbar_per_b_kg_m2"], where + ".bbar_per_b_kg_m2");
-  if (j.contains("pbar_times_isp_s")) pbar_isp = io::json_positive(j["pbar_times_isp_s"], where + ".pbar_times_isp_s");
+    bbar_per_b = io::json_positive(j["bbar_per_b_kg_m2"], key_path(where, "bbar_per_b_kg_m2"));
+  if (j.contains("pbar_times_isp_s")) pbar_isp = io::json_positive(j["pbar_times_isp_s"], key_path(where, "pbar_times_isp_s"));
   // The resolved file lists every setting, in the order and form the catalogue has always stored.
   r["rb_km"] = s.rb_km;
   r["alpha_deg"] = s.base.sc.alpha_deg;
@@ -153,7 +154,7 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
   if (j.contains("dry_mass")) r["dry_mass"] = s.base.dry_mass;
   if (j.contains("trust")) {
     const json& t = j["trust"];
-    io::check_keys(t, where + ".trust", {"error_estimate", "conditioning"});
+    io::check_keys(t, key_path(where, "trust"), {"error_estimate", "conditioning"});
     if (t.contains("error_estimate"))
       s.error_estimate = io::json_boolean(t["error_estimate"], where + ".trust.error_estimate");
     if (t.contains("conditioning")) s.conditioning = io::json_boolean(t["conditioning"], where + ".trust.conditioning");
@@ -161,13 +162,13 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
   r["trust"] = {{"error_estimate", s.error_estimate}, {"conditioning", s.conditioning}};
 
   // The configuration grid.
-  if (!j.contains("grid")) throw InvalidInput(where + ".grid", "is required: {td, bbar|b_kg_m2, pbar|isp_s}");
+  if (!j.contains("grid")) throw InvalidInput(key_path(where, "grid"), "is required: {td, bbar|b_kg_m2, pbar|isp_s}");
   const json& g = j["grid"];
-  io::check_keys(g, where + ".grid", {"td", "bbar", "b_kg_m2", "pbar", "isp_s"});
+  io::check_keys(g, key_path(where, "grid"), {"td", "bbar", "b_kg_m2", "pbar", "isp_s"});
   if (!g.contains("td")) throw InvalidInput(where + ".grid.td", "is required");
   const std::vector<double> td = values(g["td"], where + ".grid.td");
-  const std::string bkey = one_of(g, "bbar", "b_kg_m2", where + ".grid");
-  const std::string pkey = one_of(g, "pbar", "isp_s", where + ".grid");
+  const std::string bkey = one_of(g, "bbar", "b_kg_m2", key_path(where, "grid"));
+  const std::string pkey = one_of(g, "pbar", "isp_s", key_path(where, "grid"));
   std::vector<double> bb = values(g[bkey], where + ".grid." + bkey);
   std::vector<double> pb = values(g[pkey], where + ".grid." + pkey);
   for (std::size_t i = 0; i < td.size(); ++i)
@@ -182,10 +183,10 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
   }
 
   // The band axis.
-  if (!j.contains("bands")) throw InvalidInput(where + ".bands", "is required: {band_km} or {dr}");
+  if (!j.contains("bands")) throw InvalidInput(key_path(where, "bands"), "is required: {band_km} or {dr}");
   const json& bd = j["bands"];
-  io::check_keys(bd, where + ".bands", {"band_km", "dr"});
-  const std::string key = one_of(bd, "band_km", "dr", where + ".bands");
+  io::check_keys(bd, key_path(where, "bands"), {"band_km", "dr"});
+  const std::string key = one_of(bd, "band_km", "dr", key_path(where, "bands"));
   const std::vector<double> v = values(bd[key], where + ".bands." + key);
 
   // Each axis is bounded by json_values; their products are bounded here, before anything is built.
@@ -195,14 +196,14 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
   const std::string shape = std::to_string(td.size()) + " x " + std::to_string(bb.size()) + " x " +
                             std::to_string(pb.size()) + " configurations";
   if (configs > kMaxCatalogueConfigs)
-    throw InvalidInput(where + ".grid", "gives " + shape + ": at most 1e6 configurations in one catalogue");
+    throw InvalidInput(key_path(where, "grid"), "gives " + shape + ": at most 1e6 configurations in one catalogue");
   if (points > kMaxCataloguePoints)
-    throw InvalidInput(where + ".grid", "gives " + shape + " x " + std::to_string(v.size()) +
+    throw InvalidInput(key_path(where, "grid"), "gives " + shape + " x " + std::to_string(v.size()) +
                                             " bands: at most 1e9 points in one catalogue");
   // Each horizon adds a record of every point to the checkpoint.
   const double horizons = static_cast<double>(s.options.horizons.size());
   if (horizons > 0.0 && points * (1.0 + horizons) > kMaxCatalogueRecords)
-    throw InvalidInput(where + ".horizons", "gives " + number_text(points) + " points x " + number_text(horizons) +
+    throw InvalidInput(key_path(where, "horizons"), "gives " + number_text(points) + " points x " + number_text(horizons) +
                                                 " horizons: at most 1e10 points x (1 + horizons) in one catalogue");
 
   s.n_td = td.size();
@@ -239,7 +240,7 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
     } catch (const InvalidInput& e) {
       // Name the configuration only where the fault is its own (a run-wide key fails at the first).
       const bool own = e.param() == "td" || e.param() == "bbar" || e.param() == "pbar";
-      throw InvalidInput(where + "." + e.param(), std::string(e.what()).substr(e.param().size() + 2) +
+      throw InvalidInput(key_path(where, e.param()), std::string(e.what()).substr(e.param().size() + 2) +
                                                       (own ? " (configuration " + s.label[c] + ")" : ""));
     }
   }
@@ -247,7 +248,7 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
     try {
       validate(s.problem(0, b), s.options);
     } catch (const InvalidInput& e) {
-      throw InvalidInput(where + ".bands", std::string(e.what()) + " (band " + std::to_string(b) + ")");
+      throw InvalidInput(key_path(where, "bands"), std::string(e.what()) + " (band " + std::to_string(b) + ")");
     }
   }
   return s;
