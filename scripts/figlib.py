@@ -64,13 +64,22 @@ class Script:
         return OneLineParser(description=description)
 
     def set_out(self, out):
-        if not os.path.isdir(out):
-            self.fail(f"out: '{out}' is not a directory")
+        """The output directory; it is created (with its parents) when the first figure is saved, so
+        input refused before that leaves nothing behind."""
+        if os.path.exists(out) and not os.path.isdir(out):
+            self.fail(f"out: '{out}' exists and is not a directory")
         self.out = out
+
+    def _make_out(self):
+        try:
+            os.makedirs(self.out, exist_ok=True)
+        except OSError as e:
+            self.fail(f"out: cannot create the directory '{self.out}' ({e.strerror})")
 
     def save(self, fig, name, data, source, shows, see):
         """Writes NAME.png and NAME.json (the plotted data) and records the index entry: `source` is the
         figure of the original work it reproduces, `shows` what is drawn, `see` the numbers to read."""
+        self._make_out()
         fig.savefig(os.path.join(self.out, name + ".png"), dpi=DPI)
         plt.close(fig)
         with open(os.path.join(self.out, name + ".json"), "w") as fh:
@@ -79,6 +88,7 @@ class Script:
         self.entries.append((name, source, *plain))
 
     def write_index(self, title, intro):
+        self._make_out()
         with open(os.path.join(self.out, "index.md"), "w") as fh:
             fh.write(f"# {title}\n\n{intro}\n\n")
             for name, source, shows, see in self.entries:

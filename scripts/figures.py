@@ -238,22 +238,27 @@ def bottom_legend(fig, handles, labels, rect_top=1.0):
 
 def trajectory_figures(c, runs, first_fig, orbits_text):
     """Radius per run and per panel, eccentricity, fuel vs FKT, energy (50 orbits: Figures 14-20)."""
+    # The thesis draws three trajectories: Figures 14-16 one radius each, 17-20 all of them (21-24 for
+    # 100 orbits). The numbers follow the thesis whatever the number of runs: a fourth run's own
+    # radius figure is fig16a, and the combined figures always start at 17.
     n = first_fig
     if first_fig == 14:  # one radius figure per trajectory, then all of them
-        for r in runs:
+        for i, r in enumerate(runs):
+            name = f"fig{14 + i:02d}" if i < 3 else f"fig16{chr(ord('a') + i - 3)}"
+            source = f"Thesis Figure {14 + i}" if i < 3 else "Thesis Figures 14-16 (one per trajectory; the thesis has three)"
             fig, ax = plt.subplots(figsize=(8, 5.2))
             handles, labels = radius_panel(ax, c, r)
-            ax.set(xlabel="orbit", title=f"Thesis Figure {n}: radius over {orbits_text}, " + run_text(c, r, "\n"))
+            ax.set(xlabel="orbit", title=f"{source.split(' (')[0]}: radius over {orbits_text}, " + run_text(c, r, "\n"))
             bottom_legend(fig, handles, labels)
             res = r["run"]["resolved"]
-            S.save(fig, f"fig{n:02d}", {"figure": f"fig{n:02d}", "curves": [
+            S.save(fig, name, {"figure": name, "curves": [
                 {"label": r["name"], "x": r["col"]["orbit"], "y": r["col"]["radius"]}], "arcs": r["arcs"],
                 "r_th": res["r_th"], "dr": res["dr"]},
-                f"Thesis Figure {n}", f"Orbit radius of {r['name']} over {orbits_text} with r_th, the ordered band "
+                source, f"Orbit radius of {r['name']} over {orbits_text} with r_th, the ordered band "
                 "limits and the burn and slide arcs shaded.",
                 f"{run_text(c, r)}; {r['run']['burns']} burns, {r['run']['slides']} slides; the radius stays between "
                 f"{r['run']['r_min']:.6f} and {r['run']['r_max']:.6f} r_b.")
-            n += 1
+        n = 17
     plots = [("radius", "radius (r_b)", "orbit radius"), ("ecc", "eccentricity", "eccentricity"),
              ("fuel", "fuel burned (m_b)", "fuel burned, with the forced Keplerian trajectory"),
              ("energy", "specific energy (mu/r_b)", "specific energy")]
@@ -303,10 +308,10 @@ def trajectory_figures(c, runs, first_fig, orbits_text):
 def main():
     ap = S.parser(__doc__.split("\n\n")[0])
     ap.add_argument("--catalogue", required=True, help="catalogue HDF5 from orbmaint catalogue")
-    ap.add_argument("--out", required=True, help="directory for the PNG, JSON and index.md files")
+    ap.add_argument("--out", required=True, help="directory for the PNG, JSON and index.md files (created if missing)")
     ap.add_argument("--label", default="234", help="configuration of the Figure 13 map [234]")
     ap.add_argument("--band", type=float, default=0.0086, help="requested band marked on Figure 13, r_b [0.0086]")
-    ap.add_argument("--orbmaint", default="build/release/orbmaint", help="orbmaint binary (for the lookup)")
+    ap.add_argument("--orbmaint", default="build/release/orbmaint", help="orbmaint binary, for the lookup [build/release/orbmaint]")
     ap.add_argument("--run50", action="append", default=[], help="NAME=PREFIX of a 50-orbit simulate series")
     ap.add_argument("--run100", action="append", default=[], help="NAME=PREFIX of a 100-orbit simulate series")
     a = ap.parse_args()
@@ -314,6 +319,14 @@ def main():
     c = load_catalogue(a.catalogue)
     if a.label not in c["label"]:
         fail(f"label: '{a.label}' is not a configuration of the catalogue")
+    run_sets = []  # every input is read before the first figure is drawn, so bad input draws none
+    for opt, first, text in ((a.run50, 14, "50 orbits"), (a.run100, 21, "100 orbits")):
+        runs = []
+        for item in opt:
+            if "=" not in item:
+                fail(f"run: '{item}' must be NAME=PREFIX")
+            runs.append(read_run(*item.split("=", 1)))
+        run_sets.append((runs, first, text))
     families(c)
     marks = lookup_marks(a.orbmaint, a.catalogue, a.label, a.band)
     k = c["label"].index(a.label)
@@ -327,12 +340,7 @@ def main():
                        for m in marks)
              + (f"; the least fuel at ordered band {2 * least[0]['dr'] * c['r_b_km']:.1f} km" if least else ""),
              marks=marks, band=a.band)
-    for opt, first, text in ((a.run50, 14, "50 orbits"), (a.run100, 21, "100 orbits")):
-        runs = []
-        for item in opt:
-            if "=" not in item:
-                fail(f"run: '{item}' must be NAME=PREFIX")
-            runs.append(read_run(*item.split("=", 1)))
+    for runs, first, text in run_sets:
         if runs:
             trajectory_figures(c, runs, first, text)
     S.write_index("orbmaint figures",

@@ -41,7 +41,7 @@ def utc_axis(ax, label="UTC"):
 def main():
     ap = S.parser(__doc__.split("\n\n")[0])
     ap.add_argument("--study", required=True, help="HDF5 file from orbmaint geo")
-    ap.add_argument("--out", required=True, help="directory for PNG, JSON and index.md")
+    ap.add_argument("--out", required=True, help="directory for the PNG, JSON and index.md files (created if missing)")
     a = ap.parse_args()
     S.set_out(a.out)
     try:
@@ -49,6 +49,8 @@ def main():
     except OSError:
         S.fail(f"study: cannot read '{a.study}' as HDF5")
     with f:
+        if "config_json" not in f.attrs or "ratio" not in f:
+            S.fail(f"study: '{a.study}' is not a study file of orbmaint geo (no config_json attribute or ratio dataset)")
         d = {k: f[k][()] for k in f.keys()}
         attrs = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in f.attrs.items()}
     cfg = json.loads(attrs["config_json"])

@@ -226,7 +226,7 @@ def lifetime_figure(c, k, binary, dry_mass, window):
 def main():
     ap = S.parser(__doc__.split("\n\n")[0])
     ap.add_argument("--catalogue", required=True, help="catalogue HDF5 with horizons (orbmaint catalogue)")
-    ap.add_argument("--out", required=True, help="directory for the PNG, JSON and index.md files")
+    ap.add_argument("--out", required=True, help="directory for the PNG, JSON and index.md files (created if missing)")
     ap.add_argument("--label", default="234", help="configuration [234]")
     ap.add_argument("--band", type=float, default=0.0086, help="requested band, r_b [0.0086]")
     ap.add_argument("--lookup-catalogue", help="50-orbit catalogue for the lookup [the mission catalogue's first "
@@ -234,7 +234,7 @@ def main():
     ap.add_argument("--dry-mass", type=float, help="dry mass for the lifetime figure, m_b [the catalogue's]")
     ap.add_argument("--settle-window", type=float, help="settle window for the lifetime figure, orbits "
                     "[the catalogue's, else 500]")
-    ap.add_argument("--orbmaint", default="build/release/orbmaint", help="orbmaint binary")
+    ap.add_argument("--orbmaint", default="build/release/orbmaint", help="orbmaint binary [build/release/orbmaint]")
     a = ap.parse_args()
     if not (math.isfinite(a.band) and a.band > 0):
         fail(f"band: {a.band!r} must be a finite band > 0 (r_b)")

@@ -60,8 +60,9 @@ check(p.returncode == 0, f"figures.py: {p.stderr}")
 index = open(os.path.join(out, "index.md")).read()
 pngs = sorted(f for f in os.listdir(out) if f.endswith(".png"))
 # Maps: families of Isp, B and T/D (2x2 fixed pairs each on a 2x2x2 grid: 3 figures each), Figure 13,
-# then 2 single-run radius figures and 4 combined trajectory figures.
-expected = [f"fig{n:02d}.png" for n in [1, 2, 3, 5, 6, 7, 9, 10, 11, 13, 14, 15, 16, 17, 18, 19]]
+# then 2 single-run radius figures (14, 15: the thesis's 16 is its third run's) and the 4 combined
+# trajectory figures, numbered as the thesis numbers them (17-20) whatever the number of runs.
+expected = [f"fig{n:02d}.png" for n in [1, 2, 3, 5, 6, 7, 9, 10, 11, 13, 14, 15, 17, 18, 19, 20]]
 check(pngs == expected, f"figures {pngs}")
 for f in pngs:
     size = png_size(os.path.join(out, f))
@@ -96,11 +97,13 @@ series = list(csv.DictReader(open(runs[0][1] + ".csv")))
 fig14 = json.load(open(os.path.join(out, "fig14.json")))
 check(fig14["curves"][0]["y"] == [float(r["radius"]) for r in series], "fig14 radius equals the series")
 check(fig14["arcs"] == list(csv.DictReader(open(runs[0][1] + ".arcs.csv"))), "fig14 shades the run's arcs")
-fig18 = json.load(open(os.path.join(out, "fig18.json")))
-check([c["label"] for c in fig18["curves"]] == ["Traj. A", "Traj. B", "FKT"], "fig18 (fuel) has the FKT line")
-check(fig18["curves"][2]["y"] == [float(r["fkt_fuel"]) for r in series], "fig18 FKT equals the series")
+fig19 = json.load(open(os.path.join(out, "fig19.json")))
+check([c["label"] for c in fig19["curves"]] == ["Traj. A", "Traj. B", "FKT"], "fig19 (fuel) has the FKT line")
+check(fig19["curves"][2]["y"] == [float(r["fkt_fuel"]) for r in series], "fig19 FKT equals the series")
+check("Thesis Figure 18" in index.split("(fig18.png)")[1].split("\n")[0] and "ccentricity" in index.split("(fig18.png)")[1].split("\n")[0],
+      "fig18 is the thesis's eccentricity figure")
 # The eccentricity, fuel and energy figures key each run by its ordered band, ACTBAND and spacecraft.
-for f in ("fig17", "fig18", "fig19"):
+for f in ("fig18", "fig19", "fig20"):
     keys = [cv.get("run", "") for cv in json.load(open(os.path.join(out, f + ".json")))["curves"][:2]]
     for key, (name, band) in zip(keys, (("Traj. A", "30.0"), ("Traj. B", "20.0"))):
         check(key.startswith(f"{name}: ordered band {band} km") and "ACTBAND" in key and "T/D 75" in key
@@ -109,6 +112,14 @@ for f in ("fig17", "fig18", "fig19"):
 # Bad input: one line, status 2.
 p = subprocess.run(args[:3] + [os.path.join(tmp, "none.h5"), "--out", out], capture_output=True, text=True)
 check(p.returncode == 2 and p.stderr.startswith("figures.py: catalogue: cannot read"), f"missing catalogue: {p.stderr!r}")
+
+# A run that does not exist is refused before any figure is drawn; the missing --out directory is
+# then not even created (it would be, with its parents, by a run that draws).
+fresh = os.path.join(tmp, "fresh", "figs")
+p = subprocess.run(args[:5] + [fresh] + args[6:] + ["--run50", "C=" + os.path.join(tmp, "no-such-run")],
+                   capture_output=True, text=True)
+check(p.returncode == 2 and p.stderr.startswith("figures.py: run: ") and "no-such-run.csv' does not exist" in p.stderr
+      and not os.path.exists(fresh), f"missing run: {p.stderr!r}, {os.path.exists(fresh)}")
 
 p = subprocess.run(args[:2] + ["--out", out], capture_output=True, text=True)
 check(p.returncode == 2 and p.stderr == "figures.py: the following arguments are required: --catalogue\n",
