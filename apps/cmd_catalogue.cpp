@@ -32,7 +32,12 @@ int run_catalogue(const std::string& config, const orbmaint::leo::BuildOptions& 
   std::printf("orbmaint catalogue: %zu configurations x %zu bands = %zu points%s in %.2f s -> %s\n", spec.n_config(),
               spec.n_band(), out["points"].get<std::size_t>(), from_checkpoint.c_str(), out["seconds"].get<double>(),
               opt.out.c_str());
-  std::printf("  status: %ld ok, %ld ill_conditioned, %ld budget_exhausted, %ld decayed", status["ok"].get<long>(),
+  // With horizons, the counts and err_est are those of the whole run (its last horizon); the file
+  // holds every horizon's.
+  char over[96] = "";
+  if (spec.layout().horizons > 0)
+    std::snprintf(over, sizeof over, " over the whole run (%g orbits)", spec.base.orbits);
+  std::printf("  status%s: %ld ok, %ld ill_conditioned, %ld budget_exhausted, %ld decayed", over, status["ok"].get<long>(),
               status["ill_conditioned"].get<long>(), status["budget_exhausted"].get<long>(),
               status["decayed"].get<long>());
   // Only where it occurs, so the summary of a catalogue without it reads as before.
@@ -40,7 +45,8 @@ int run_catalogue(const std::string& config, const orbmaint::leo::BuildOptions& 
     std::printf(", %ld propellant_exhausted", status["propellant_exhausted"].get<long>());
   std::printf("\n");
   if (spec.error_estimate)
-    std::printf("  largest err_est among ok points: %.2e (relative ACTBAND)\n", out["max_err_est_ok"].get<double>());
+    std::printf("  largest err_est among ok points%s: %.2e (relative ACTBAND)\n", spec.layout().horizons > 0 ? over : "",
+                out["max_err_est_ok"].get<double>());
   return 0;
 }
 

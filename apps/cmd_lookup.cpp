@@ -40,14 +40,22 @@ void print_mission(const json& s) {
   if (s.contains("settled")) {
     const json& st = s["settled"];
     if (finite(st["actband"]))
-      std::printf("; settled %.4f km from orbit %g", st["actband_km"].get<double>(), st["orbit"].get<double>());
+      std::printf("; settled %.4f km from orbit %.1f", st["actband_km"].get<double>(), st["orbit"].get<double>());
     else std::printf("; not settled");
   }
   if (s.contains("exhausted_orbit") && finite(s["exhausted_orbit"]))
-    std::printf("; propellant out at orbit %g", s["exhausted_orbit"].get<double>());
-  if (s.contains("grows"))
+    std::printf("; propellant out at orbit %.1f", s["exhausted_orbit"].get<double>());
+  if (s.contains("grows")) {
+    // The first horizon past the request, then, if it grew on, the largest band and the first
+    // horizon that has it (a band over [0, t] never shrinks).
     std::printf("  !! grows to %.4f km by orbit %g", s["grows"]["actband_km"].get<double>(),
                 s["grows"]["orbits"].get<double>());
+    const json* top = nullptr;
+    for (const json& h : s["bands_by_horizon"])
+      if (finite(h["actband"]) && (!top || h["actband"].get<double>() > (*top)["actband"].get<double>())) top = &h;
+    if (top && (*top)["actband"].get<double>() > s["grows"]["actband"].get<double>())
+      std::printf(", %.4f km by orbit %g", (*top)["actband_km"].get<double>(), (*top)["orbits"].get<double>());
+  }
   std::printf("\n");
 }
 
@@ -107,7 +115,12 @@ int run_lookup(const LookupRequest& q) {
     const std::size_t n_estimates = out["catalogue_estimates"].size();
     std::printf(": %zu interpolated estimate%s\n", n_estimates, n_estimates == 1 ? "" : "s");
   }
-  if (sols.empty())
+  const std::size_t dropped = out.value("dropped_for_mission", std::size_t{0});
+  if (sols.empty() && dropped > 0)
+    std::printf("  no control setting keeps that band through %g orbits: %zu give%s it over %g orbits, but the band "
+                "grows past it or the propellant runs out\n",
+                out["mission_orbits"].get<double>(), dropped, dropped == 1 ? "s" : "", orbits);
+  else if (sols.empty())
     std::printf(
         "  no control setting gives that band: reachable bands %.9f ... %.9f (%.4f ... %.4f km) over %g orbits\n",
         reach[0].get<double>(), reach[1].get<double>(), reach_km[0].get<double>(), reach_km[1].get<double>(), orbits);
@@ -149,7 +162,7 @@ int run_lookup(const LookupRequest& q) {
                 j["dr"].get<double>(), j["band_below"].get<double>(), j["band_above"].get<double>());
   if (!sols.empty()) std::printf("  (* most fuel-efficient%s)\n", any_doubt ? "; !! do not trust as printed" : "");
   // A band can keep growing after the catalogue's last orbit: say how far the answer reaches.
-  if (out.contains("mission_orbits"))
+  if (out.contains("mission_orbits") && !(sols.empty() && dropped > 0))
     std::printf("  %zu setting%s dropped: band past the request or propellant out within %g orbits\n",
                 out["dropped_for_mission"].get<std::size_t>(), out["dropped_for_mission"] == 1 ? "" : "s",
                 out["mission_orbits"].get<double>());

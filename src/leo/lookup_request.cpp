@@ -264,7 +264,8 @@ json lookup(const Catalogue& cat, const LookupTable& table, const std::string& c
           const double a = band_at(r, h);
           bands.push_back(
               {{"orbits", h}, {"actband", value_or_null(a)}, {"actband_km", value_or_null(a * spec.rb_km)}});
-          if (!q.settled && h > spec.base.orbits && a > band * (1.0 + kBandSlack) && a > answered) {
+          if (!q.settled && grown_orbits == 0.0 && h > spec.base.orbits && a > band * (1.0 + kBandSlack) &&
+              a > answered) {  // the first horizon past the request
             grown_orbits = h;
             grown_band = a;
           }
