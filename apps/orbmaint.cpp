@@ -316,6 +316,14 @@ int main(int argc, char** argv) {
   }
 
   try {
+    // The lane override is for comparing the SIMD paths (docs/speed.md); a value that is not a
+    // width would otherwise be ignored without a word.
+    if (const char* lanes = std::getenv("ORBMAINT_LANES")) {
+      const std::string v = lanes;
+      if (v != "1" && v != "2" && v != "4" && v != "8")
+        throw orbmaint::leo::InvalidInput("ORBMAINT_LANES", "must be 1, 2, 4 or 8 (SIMD lanes per thread; a width "
+                                                            "this CPU lacks falls back to its widest), not '" + v + "'");
+    }
     // Only the catalogue is shared by ranks; anything else would run once per rank, each the same.
     if (!cat->parsed() && orbmaint::cli::several_ranks())
       throw orbmaint::leo::InvalidInput("mpi", "only `orbmaint catalogue` runs across MPI ranks: run " +

@@ -111,6 +111,10 @@ for lanes in ("1", "2", "4", "8"):
     p = run("catalogue", "--config", small, "--out", out_l, "--threads", "2", "--quiet",
             env={**os.environ, "ORBMAINT_LANES": lanes})
     check(p.returncode == 0 and same_datasets(out1, out_l), f"ORBMAINT_LANES={lanes} gives identical datasets")
+out_l = os.path.join(tmp, "lanes3.h5")
+p = run("catalogue", "--config", small, "--out", out_l, "--quiet", env={**os.environ, "ORBMAINT_LANES": "3"})
+check(p.returncode == 2 and p.stderr.startswith("orbmaint: ORBMAINT_LANES: must be 1, 2, 4 or 8") and
+      not os.path.exists(out_l), f"ORBMAINT_LANES=3 is refused: {p.stderr!r}")
 
 # --- kill -9, then --resume: identical -----------------------------------------------------------
 big = os.path.join(tmp, "big.json")
