@@ -307,6 +307,26 @@ check(not os.path.exists(out) and not leftovers(out) and (size - HEADER) % RECOR
 p = run(*args[:4], out, *args[5:], "--resume")
 check(p.returncode == 0 and same_datasets(slow_ref, out), "a second signal, then --resume: identical")
 
+# A signal while the last batch is computed: that batch is finished and the file completed (exit 0),
+# or, had the signal come before the batch was handed out, the run stops as above (exit 130). The
+# temporary file must survive the first signal either way (it once was removed by it: exit 1).
+# 60 points of 2000 orbits: about a second, in one batch.
+long_json, long_ref = reference({**json.load(open(slow_json)), "orbits": 2000.0}, "long")
+out = os.path.join(tmp, "last-batch.h5")
+proc = subprocess.Popen([BIN, "catalogue", "--config", long_json, "--out", out, "--quiet", "--checkpoint-every", "1000"],
+                        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+while proc.poll() is None and not os.path.exists(out + ".tmp"):
+    time.sleep(0.002)
+time.sleep(0.05)
+proc.send_signal(signal.SIGINT)
+_, err = proc.communicate(timeout=300)
+if proc.returncode == 0:
+    check(same_datasets(long_ref, out) and not leftovers(out) and not os.path.exists(out + ".checkpoint"),
+          "SIGINT in the last batch: the file is completed")
+else:
+    check(proc.returncode == 130 and "to continue, run: " in err and not leftovers(out),
+          f"SIGINT in the last batch: exit {proc.returncode}, {err!r}")
+
 # simulate has no checkpoint: SIGINT ends it as usual, and takes its lock files (and any temporary).
 series_csv = os.path.join(tmp, "long.csv")
 proc = subprocess.Popen([BIN, "simulate", "--orbits", "20000", "--print-interval", "100", "--series", series_csv,

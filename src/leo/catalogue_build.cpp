@@ -107,6 +107,10 @@ CatalogueSummary build_here(const CatalogueSpec& spec, const BuildOptions& opt, 
   const std::string checkpoint = opt.out + ".checkpoint";
   // Checked and locked before any work; the checkpoint is ours to keep or remove only under the lock.
   io::OutputFiles outputs({{"out", opt.out, {checkpoint}}}, opt.inputs);
+  // Over the outputs' handler, not under it: the first SIGINT or SIGTERM only stops the sweep after
+  // the batch in flight (the temporary file stays, to be completed or removed as the build ends);
+  // a second one finds the outputs' handler back, which removes the temporary and ends the process.
+  sweep::StopOnSignal stop_on_signal;
   const bool have_checkpoint = ::access(checkpoint.c_str(), F_OK) == 0;
   if (outputs.exists(0) && !opt.force && !(opt.resume && have_checkpoint))
     throw InvalidInput("out", "'" + opt.out + "' exists" +
@@ -176,10 +180,10 @@ CatalogueSummary build_here(const CatalogueSpec& spec, const BuildOptions& opt, 
 }  // namespace
 
 CatalogueSummary build_catalogue(const CatalogueSpec& spec, const BuildOptions& opt) {
-  sweep::StopOnSignal stop_on_signal;  // on every rank: a signal stops the sweep, not the process
   sweep::Team* team = opt.team && opt.team->size() > 1 ? opt.team : nullptr;
   if (!team) return build_here(spec, opt, nullptr, [] {});
   if (team->rank() != 0) {
+    sweep::StopOnSignal stop_on_signal;  // a signal stops the sweep, not the process (rank 0's: build_here)
     // Rank 0 checks the outputs and reads the checkpoint; the others start only if it could. They
     // end quietly with status 0: rank 0 reports, and its status is the job's (mpirun returns the
     // first non-zero one, and a non-zero one from here could end the job before rank 0 said why).
