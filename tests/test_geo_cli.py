@@ -159,6 +159,23 @@ check(worst_gcrs < 1e-3, f"erfa/gcrs longitudes follow ERFA's precession-nutatio
 shift = float(np.mean(lon["gcrs"] - lon["tod"]))
 check(0.16 < shift < 0.17, f"reading the elements in the GCRS moves Run A's longitudes by {shift:.4f} deg")
 
+# Whole hours make whole steps, wherever the range starts (a Julian-date difference is not exact).
+cfg = json.load(open(run_a))
+cfg.update(separation_h=12.0, ratio=0.5)
+refused = []
+for start in range(0, 23):
+    for length in (1, 2, 5):
+        if start + length > 23:
+            continue
+        cfg["first_burn"] = {"start": f"2012-03-29T{start:02d}:00:00", "stop": f"2012-03-29T{start + length:02d}:00:00",
+                             "step_h": 1}
+        path = os.path.join(tmp, "hours.json")
+        json.dump(cfg, open(path, "w"))
+        p = run("geo", "--config", path, "--out", os.path.join(tmp, "hours.h5"), "--force")
+        if p.returncode != 0:
+            refused.append((start, length, p.stderr.strip()))
+check(not refused, f"hourly first-burn ranges are accepted: {refused[:3]}")
+
 # Bad input: status 2, one line naming the key, nothing written.
 def bad(change, expected):
     c = json.load(open(run_a))
@@ -171,6 +188,8 @@ def bad(change, expected):
     check(not os.path.exists(out), f"{expected}: nothing written")
 
 
+bad(lambda c: c["first_burn"].update(start="2012-03-29T13:00:00", stop="2012-03-29T14:00:00", step_h=0.7),
+    "orbmaint: config.first_burn.step_h: must divide stop - start into whole steps")
 bad(lambda c: c["elements"].__setitem__("e", 1.0), "orbmaint: config.elements.e: must be in [0, 1) (elliptic orbit)")
 bad(lambda c: c["elements"].__setitem__("a_km", -42086.0), "orbmaint: config.elements.a_km: must be > 0")
 bad(lambda c: c.__setitem__("first_burn", "2012-03-28T00:00:00"),

@@ -195,8 +195,16 @@ GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
     const double a = parse_epoch(fb["start"], where + ".first_burn.start");
     const double b = fb.contains("stop") ? parse_epoch(fb["stop"], where + ".first_burn.stop") : a;
     const double step_h = fb.contains("step_h") ? hours(fb["step_h"], where + ".first_burn.step_h", false) : 1.0;
-    const std::vector<double> hours_after =
-        range({{"start", 0.0}, {"stop", (b - a) * 24.0}, {"step", step_h}}, key_path(where, "first_burn"));
+    // The span to the millisecond: a Julian date near 2.456e6 resolves only about 40 us, so the
+    // difference of two would make whole hours fail the whole-steps check.
+    const double span_h = std::round((b - a) * 86400.0 * 1e3) / 1e3 / 3600.0;
+    std::vector<double> hours_after;
+    try {
+      hours_after = range({{"start", 0.0}, {"stop", span_h}, {"step", step_h}}, key_path(where, "first_burn"));
+    } catch (const InvalidInput& e) {  // the range's step is this object's step_h
+      const std::string what = std::string(e.what()).substr(e.param().size() + 2);
+      throw InvalidInput(key_path(where, "first_burn") + ".step_h", what);
+    }
     for (double hh : hours_after) start_jd.push_back(a + hh / 24.0);
   } else {
     throw InvalidInput(key_path(where, "first_burn"), "must be a date-time or {start, stop, step_h}");
@@ -205,7 +213,9 @@ GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
     const double t = (jd - g.settings.jd0) * 86400.0;
     if (!(t >= 0.0))
       throw InvalidInput(key_path(where, "first_burn"), "is before the epoch: the epoch must not be after the burn");
-    g.start_s.push_back(std::round(t * 1e6) / 1e6);  // microsecond grid: JD arithmetic noise removed
+    // To the millisecond: a Julian date near 2.456e6 resolves only about 40 us, so the difference of
+    // two is noisy below that; date-times are read to the millisecond.
+    g.start_s.push_back(std::round(t * 1e3) / 1e3);
     g.start_iso.push_back(iso_of(jd));
   }
   r["first_burn"] = g.start_iso;
