@@ -198,8 +198,9 @@ OUT_OF_RANGE = {
         ("tol",): [0, 1], ("max_steps",): [0, 1e13, 0.5], ("max_events",): [-1], ("decay_floor",): [0, 1],
         ("steps_per_orbit",): [2, 1e9], ("law",): ["smart"], ("integrator",): ["euler"],
         ("bbar_per_b_kg_m2",): [0, -1], ("pbar_times_isp_s",): [0, -1],
-        ("grid", "td"): [[-1], [75, -75]], ("grid", "b_kg_m2"): [[0], [150, -1]], ("grid", "isp_s"): [[0], [-1000]],
-        ("bands", "band_km"): [[-1], {"start": 0, "stop": 10, "step": 3}, {"start": 0, "stop": 10, "step": 0},
+        ("grid", "td"): [[-1], [75, -75], [75, 100, 75]], ("grid", "b_kg_m2"): [[0], [150, -1], [150, 150]],
+        ("grid", "isp_s"): [[0], [-1000], [1000, 1000.0]],
+        ("bands", "band_km"): [[-1], [40, 10, 40], {"start": 0, "stop": 10, "step": 3}, {"start": 0, "stop": 10, "step": 0},
                                {"start": 0, "stop": 10, "step": -1}, {"start": 0, "stop": 1e7, "step": 1e-3}, [1e300]],
         ("trust",): [{"error_estimate": 1}],
         # axes that each pass the per-axis limit but whose product does not

@@ -102,6 +102,9 @@ bad_input(["simulate", "--td", "-1"], "orbmaint: td: must be a finite number >= 
 bad_input(["simulate", "--orbits", "0"], "orbmaint: orbits: must be a number in (0, 1e5]")
 bad_input(["simulate", "--alpha-deg", "90"], "orbmaint: alpha_deg: must be a finite angle with |alpha| < 90 degrees")
 bad_input(["simulate", "--dr", "1"], "orbmaint: dr: must be a finite number with 0 <= dr < r0 (r0 = 1)")
+# The default decay floor (0.985) above r_th: the message shows the values that meet.
+bad_input(["simulate", "--dr", "0.02"], "orbmaint: decay_floor: must be in (0, r0 - dr): decay_floor 0.985 is not below "
+          "r_th = r0 - dr = 1 - 0.02 (lower decay_floor, or give a smaller band or a higher r0)")
 for text in ["nan", "inf", "abc", "", "0x10", "1e5x"]:
     bad_input(["simulate", "--td", text], f"orbmaint: --td: '{text}' is not a number (give a decimal such as 75, 0.5 or 1e-3)")
 bad_input(["simulate", "--td", "1e400"], "orbmaint: --td: '1e400' is out of range (numbers must be finite, |x| < 1.8e308)")
@@ -109,6 +112,19 @@ bad_input(["simulate", "--max-steps", "1e13"], "orbmaint: --max-steps: must be a
 bad_input(["simulate", "--rb-km", "-1"], "orbmaint: --rb-km: must be > 0")
 bad_input(["simulate", "--frobnicate", "3"], "orbmaint: --frobnicate: unknown option of orbmaint simulate (see orbmaint simulate --help)")
 cat_cfg = os.path.join(SRC, "tests", "data", "small-catalogue.json")
+# A band given twice, a band too wide: named by their entries in the run file.
+with tempfile.TemporaryDirectory() as d:
+    for change, expected in (
+            ({"bands": {"band_km": [10, 40, 10]}}, "orbmaint: config.bands.band_km[2]: repeats band_km[0] (10): give each value once"),
+            ({"bands": {"band_km": [10, 1e5]}},
+             "orbmaint: config.bands.band_km[1]: dr: must be a finite number with 0 <= dr < r0 (r0 = 1)"),
+            ({"grid": {"td": [75, 75], "b_kg_m2": [150], "isp_s": [1000]}},
+             "orbmaint: config.grid.td[1]: repeats td[0] (75): give each value once")):
+        path = os.path.join(d, "c.json")
+        json.dump({**json.load(open(cat_cfg)), **change}, open(path, "w"))
+        never = os.path.join(d, "never.h5")
+        rc, out, err = run("catalogue", "--config", path, "--out", never)
+        check(rc == 2 and err == expected + "\n" and out == "" and not os.path.exists(never), f"{change}: {rc} {err!r}")
 bad_input(["catalogue", "--config", cat_cfg, "--out", "never.h5", "--threads", "1.5"],
           "orbmaint: --threads: must be a whole number from 1 to 1024 (got '1.5')")
 bad_input(["catalogue", "--config", cat_cfg, "--out", "never.h5", "--checkpoint-every", "x"],

@@ -34,12 +34,6 @@ std::string label_of(std::size_t i, std::size_t j, std::size_t k, bool digits) {
   return std::to_string(i + 1) + "." + std::to_string(j + 1) + "." + std::to_string(k + 1);
 }
 
-std::string number_text(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
 // The mission keys: horizons (orbits, increasing, in (0, orbits]; `orbits` defaults to the last),
 // settle_window (orbits, in [0, orbits]), until_settled (true/false), dry_mass (m_b, in [0, m0)).
 void read_mission_settings(const json& j, const std::string& where, CatalogueSpec& s) {
@@ -188,6 +182,19 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
   io::check_keys(bd, key_path(where, "bands"), {"band_km", "dr"});
   const std::string key = one_of(bd, "band_km", "dr", key_path(where, "bands"));
   const std::vector<double> v = values(bd[key], where + ".bands." + key);
+  // A value given twice would make two points of one (and a map with a vertical step): refused.
+  const auto distinct = [](const std::vector<double>& x, const std::string& name) {
+    for (std::size_t i = 1; i < x.size(); ++i)
+      for (std::size_t k = 0; k < i; ++k)
+        if (x[i] == x[k])
+          throw InvalidInput(name + "[" + std::to_string(i) + "]",
+                             "repeats " + name.substr(name.rfind('.') + 1) + "[" + std::to_string(k) + "] (" +
+                                 number_text(x[i]) + "): give each value once");
+  };
+  distinct(td, where + ".grid.td");
+  distinct(bb, where + ".grid." + bkey);
+  distinct(pb, where + ".grid." + pkey);
+  distinct(v, where + ".bands." + key);
 
   // Each axis is bounded by json_values; their products are bounded here, before anything is built.
   const double configs =
@@ -233,7 +240,20 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
   }
   r["bands"] = {{key, v}};
 
-  // Every point must be a valid run: check each configuration and band once.
+  // Every point must be a valid run: check each band, then each configuration, once. A fault of a
+  // band's control values (dr, eth, and the decay floor, which must lie below r0 - dr) is named by
+  // the band's entry in the run file.
+  const auto band_fault = [](const InvalidInput& e) {
+    return e.param() == "dr" || e.param() == "eth" || e.param() == "decay_floor";
+  };
+  for (std::size_t b = 0; b < s.n_band(); ++b) {
+    try {
+      validate(s.problem(0, b), s.options);
+    } catch (const InvalidInput& e) {
+      if (!band_fault(e)) break;  // not the band's: the configurations' loop names it
+      throw InvalidInput(where + ".bands." + key + "[" + std::to_string(b) + "]", e.what());
+    }
+  }
   for (std::size_t c = 0; c < s.n_config(); ++c) {
     try {
       validate(s.problem(c, 0), s.options);
@@ -242,13 +262,6 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
       const bool own = e.param() == "td" || e.param() == "bbar" || e.param() == "pbar";
       throw InvalidInput(key_path(where, e.param()), std::string(e.what()).substr(e.param().size() + 2) +
                                                       (own ? " (configuration " + s.label[c] + ")" : ""));
-    }
-  }
-  for (std::size_t b = 0; b < s.n_band(); ++b) {
-    try {
-      validate(s.problem(0, b), s.options);
-    } catch (const InvalidInput& e) {
-      throw InvalidInput(key_path(where, "bands"), std::string(e.what()) + " (band " + std::to_string(b) + ")");
     }
   }
   return s;

@@ -91,12 +91,6 @@ std::size_t axis_index(const CatalogueSpec& s, std::size_t config, int which) {
   return config % s.n_p;
 }
 
-std::string number_text(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
 // The layout of one catalogue in an open file: everything but the point values at construction,
 // the values block by block, the value-dependent attributes at finish().
 class LayoutWriter {

@@ -69,12 +69,6 @@ std::string constants_warning(const CatalogueSpec& spec, const json& sc) {
 // Relative slack of "within the request": a band more than this above it has grown past it.
 constexpr double kBandSlack = 1e-3;
 
-std::string number_text(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
-}
-
 bool settle_detection(const Catalogue& cat) {
   return cat.mission_options.settle_window > 0.0 || cat.mission_options.until_settled;
 }

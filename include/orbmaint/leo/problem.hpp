@@ -6,6 +6,8 @@
 #pragma once
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -115,6 +117,17 @@ class InvalidInput : public std::invalid_argument {
   std::string param_;
 };
 
+// A value in a message: the shortest decimal that reads back as the same double (0.98, not
+// 0.97999999999999998).
+inline std::string number_text(double v) {
+  char buf[32];
+  for (int digits = 15; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  return buf;
+}
+
 inline void require(bool ok, const char* param, const char* allowed) {
   if (!ok) throw InvalidInput(param, allowed);
 }
@@ -129,7 +142,8 @@ inline void validate(const Problem& p, const Options& o) {
           "must be a finite angle with |alpha| < 90 degrees");
   require(finite(p.r0) && p.r0 > 0.0, "r0", "must be a finite number > 0");
   require(finite(p.m0) && p.m0 > 0.0, "m0", "must be a finite number > 0");
-  require(finite(p.dr) && p.dr >= 0.0 && p.dr < p.r0, "dr", "must be a finite number with 0 <= dr < r0 (r0 = 1)");
+  if (!(finite(p.dr) && p.dr >= 0.0 && p.dr < p.r0))
+    throw InvalidInput("dr", "must be a finite number with 0 <= dr < r0 (r0 = " + number_text(p.r0) + ")");
   require(finite(p.eth) && p.eth < 0.0, "eth", "must be a finite negative energy (bound orbit)");
   require(finite(p.orbits) && p.orbits > 0.0 && p.orbits <= 1e5, "orbits", "must be a number in (0, 1e5]");
   require(finite(p.r_perturbation) && std::fabs(p.r_perturbation) < 1e-3, "r_perturbation", "must be |dr0| < 1e-3");
@@ -148,8 +162,12 @@ inline void validate(const Problem& p, const Options& o) {
   require(o.law != Law::legacy || o.print_interval == 0.0 ||
               std::lround((two_pi * o.print_interval) / (two_pi * (1.0 / o.steps_per_orbit))) >= 1,
           "print_interval", "must be at least half a step (0.5 / steps_per_orbit orbits) with the legacy law");
-  require(finite(o.decay_floor) && o.decay_floor > 0.0 && o.decay_floor < p.r0 - p.dr, "decay_floor",
-          "must be in (0, r0 - dr)");
+  // The floor must lie below r_th: say which values meet there, since a default floor (0.985) is
+  // usually met by a large band or a low start the user did set.
+  if (!(finite(o.decay_floor) && o.decay_floor > 0.0 && o.decay_floor < p.r0 - p.dr))
+    throw InvalidInput("decay_floor", "must be in (0, r0 - dr): decay_floor " + number_text(o.decay_floor) +
+                                          " is not below r_th = r0 - dr = " + number_text(p.r0) + " - " +
+                                          number_text(p.dr) + " (lower decay_floor, or give a smaller band or a higher r0)");
   require(finite(p.dry_mass) && p.dry_mass >= 0.0 && p.dry_mass < p.m0, "dry_mass",
           "must be a finite mass with 0 <= dry_mass < m0 (0 = no dry mass)");
   for (std::size_t i = 0; i < o.horizons.size(); ++i)
