@@ -49,6 +49,36 @@ SERIES_UNITS = {
 }
 
 
+def _number(name, value, *, positive=False, check_finite=True):
+    """value as a finite float, or ValueError naming the parameter (as the command line does).
+    check_finite=False passes NaN and infinities on, to the library's own message for them."""
+    if isinstance(value, (bool, np.bool_)) or isinstance(value, (str, bytes)) or value is None:
+        raise ValueError(f"{name}: must be a number" + (" > 0" if positive else "") + f", not {value!r}")
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: must be a number, not {value!r}") from None
+    if check_finite and (not np.isfinite(x) or (positive and not x > 0)):
+        raise ValueError(f"{name}: must be a finite number" + (" > 0" if positive else "") + f", not {value!r}")
+    return x
+
+
+def _whole(name, value, lo, hi):
+    """value as an int in [lo, hi] (an integral float such as 1e3 too), or ValueError naming it."""
+    allowed = f"{name}: must be an integer from {lo} to {hi}"
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise ValueError(f"{allowed}, not {value!r}")
+    if not (lo <= value <= hi and float(value).is_integer()):  # NaN fails the first test
+        raise ValueError(f"{allowed}, not {value!r}")
+    return int(value)
+
+
+def _python_spelling(error):
+    """A ValueError of the command line's wording with its flags as this module's keywords."""
+    text = str(error).replace("--force", "force=True").replace("--resume", "resume=True")
+    return ValueError(text)
+
+
 def _path_or_dict(config):
     """A run file as a path (str or os.PathLike) or as a dict, for the C++ side."""
     if isinstance(config, (str, bytes, os.PathLike)):
@@ -144,8 +174,13 @@ def catalogue(config, out, threads=None, resume=False, force=False, progress=Tru
     of the build), max_err_est_ok (relative ACTBAND), status (counts of ok, ill_conditioned,
     budget_exhausted, decayed). Open the file with open_catalogue() or Lookup().
     """
-    return _orbmaint.catalogue(_path_or_dict(config), os.fsdecode(out), threads, bool(resume), bool(force),
-                               bool(progress), int(checkpoint_every))
+    threads = None if threads is None else _whole("threads", threads, 1, 1024)
+    checkpoint_every = _whole("checkpoint_every", checkpoint_every, 1, 1000000)
+    try:
+        return _orbmaint.catalogue(_path_or_dict(config), os.fsdecode(out), threads, bool(resume), bool(force),
+                                   bool(progress), checkpoint_every)
+    except ValueError as e:
+        raise _python_spelling(e) from None
 
 
 def open_catalogue(path):
@@ -180,7 +215,8 @@ class Lookup:
         """horizon: the mission catalogue's horizon to answer from, orbits (``--horizon``; None: its
         first); settled: answer from its settled band instead (``--settled``)."""
         self.path = os.fsdecode(path)
-        self._table = _orbmaint.Lookup(self.path, 0.0 if horizon is None else float(horizon), bool(settled))
+        horizon = 0.0 if horizon is None else _number("horizon", horizon, positive=True)
+        self._table = _orbmaint.Lookup(self.path, horizon, bool(settled))
 
     @property
     def labels(self):
@@ -214,9 +250,9 @@ class Lookup:
         jumps and catalogue_estimates; units for a dimensional spacecraft (then also *_kg keys);
         and warning when the CLI gives one.
         """
-        return self._table.solve(float(band), label, td, bbar, pbar, _spacecraft(spacecraft), band_units,
-                                 bool(verify), bool(refine),
-                                 0.0 if mission_orbits is None else float(mission_orbits))
+        mission_orbits = 0.0 if mission_orbits is None else _number("mission_orbits", mission_orbits, positive=True)
+        return self._table.solve(_number("band", band, check_finite=False), label, td, bbar, pbar, _spacecraft(spacecraft),
+                                 _band_units(band_units), bool(verify), bool(refine), mission_orbits)
 
     def solve_many(self, bands, *, label=None, td=None, bbar=None, pbar=None, spacecraft=None, band_units="nondim"):
         """The catalogue's answer (no simulation) for each band of a NumPy array, for one spacecraft.
@@ -228,10 +264,16 @@ class Lookup:
         (the interpolated first estimates), with the same numbers, in the same order.
         """
         return self._table.solve_many(np.ravel(np.asarray(bands, dtype=float)), label, td, bbar, pbar,
-                                      _spacecraft(spacecraft), band_units)
+                                      _spacecraft(spacecraft), _band_units(band_units))
 
     def __repr__(self):
         return f"Lookup({self.path!r}: {len(self.labels)} configurations)"
+
+
+def _band_units(band_units):
+    if not isinstance(band_units, str):
+        raise ValueError(f"band_units: must be nondim or km, not {band_units!r}")
+    return band_units
 
 
 def _spacecraft(spacecraft):
@@ -249,4 +291,8 @@ def geo(config, out, threads=None, force=False):
     eccentricity, longitude in deg east, times in UTC and hours), with seconds (wall time of the
     sweep) and out.
     """
-    return _orbmaint.geo(_path_or_dict(config), os.fsdecode(out), threads, bool(force))
+    threads = None if threads is None else _whole("threads", threads, 1, 1024)
+    try:
+        return _orbmaint.geo(_path_or_dict(config), os.fsdecode(out), threads, bool(force))
+    except ValueError as e:
+        raise _python_spelling(e) from None

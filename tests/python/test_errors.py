@@ -84,7 +84,7 @@ def test_catalogue_bad_input_writes_nothing(tmp_path):
     with pytest.raises(ValueError) as e:
         orbmaint.catalogue(small, nowhere)
     assert message(e) == cli_bad_input("catalogue", "--config", small, "--out", nowhere, "--quiet")
-    with pytest.raises(ValueError, match=r"^threads: must be an integer from 1 to 1024$"):
+    with pytest.raises(ValueError, match=r"^threads: must be an integer from 1 to 1024, not 0$"):
         orbmaint.catalogue(small, out, threads=0)
     with pytest.raises(ValueError, match=r"^config: must be a path or a dict$"):
         orbmaint.catalogue(["grid"], out)
@@ -96,8 +96,39 @@ def test_catalogue_existing_output(small_catalogue, tmp_path):
     before = os.path.getmtime(small_catalogue)
     with pytest.raises(ValueError) as e:
         orbmaint.catalogue(small, small_catalogue)
-    assert message(e) == cli_bad_input("catalogue", "--config", small, "--out", small_catalogue, "--quiet")
+    # The command line's message, with its flag spelled as the keyword that does the same here.
+    cli = cli_bad_input("catalogue", "--config", small, "--out", small_catalogue, "--quiet")
+    assert "use --force" in cli and message(e) == cli.replace("--force", "force=True")
     assert os.path.getmtime(small_catalogue) == before
+
+
+@pytest.mark.parametrize("kwargs, expected", [
+    ({"threads": 10**30}, r"^threads: must be an integer from 1 to 1024, not 10{30}$"),
+    ({"threads": 2.5}, r"^threads: must be an integer from 1 to 1024, not 2\.5$"),
+    ({"checkpoint_every": -1}, r"^checkpoint_every: must be an integer from 1 to 1000000, not -1$"),
+    ({"checkpoint_every": 1.7}, r"^checkpoint_every: must be an integer from 1 to 1000000, not 1\.7$"),
+    ({"checkpoint_every": "x"}, r"^checkpoint_every: must be an integer from 1 to 1000000, not 'x'$"),
+])
+def test_catalogue_bad_arguments(kwargs, expected, tmp_path):
+    out = tmp_path / "c.h5"
+    with pytest.raises(ValueError, match=expected):
+        orbmaint.catalogue(os.path.join(DATA, "small-catalogue.json"), out, progress=False, **kwargs)
+    assert os.listdir(tmp_path) == []
+
+
+def test_lookup_bad_arguments(small_catalogue):
+    with pytest.raises(ValueError, match=r"^horizon: must be a finite number > 0, not 0$"):
+        orbmaint.Lookup(small_catalogue, horizon=0)
+    with pytest.raises(ValueError, match=r"^horizon: must be a number > 0, not 'abc'$"):
+        orbmaint.Lookup(small_catalogue, horizon="abc")
+    table = orbmaint.Lookup(small_catalogue)
+    for band, expected in (("abc", r"^band: must be a number, not 'abc'$"), (None, r"^band: must be a number, not None$")):
+        with pytest.raises(ValueError, match=expected):
+            table.solve(band=band, label="111")
+    with pytest.raises(ValueError, match=r"^band_units: must be nondim or km, not None$"):
+        table.solve(band=0.005, label="111", band_units=None)
+    with pytest.raises(ValueError, match=r"^mission_orbits: must be a finite number > 0, not 0$"):
+        table.solve(band=0.005, label="111", mission_orbits=0)
 
 
 def test_catalogue_output_is_a_directory(tmp_path):
@@ -170,5 +201,5 @@ def test_geo_bad_input_writes_nothing(tmp_path):
     config = os.path.join(CONFIGS, "chouw-2013-run-a.json")
     with pytest.raises(ValueError) as e:
         orbmaint.geo(config, existing)
-    assert message(e) == cli_bad_input("geo", "--config", config, "--out", existing)
+    assert message(e) == cli_bad_input("geo", "--config", config, "--out", existing).replace("--force", "force=True")
     assert existing.read_text() == ""
