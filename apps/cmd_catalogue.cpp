@@ -44,7 +44,9 @@ int run_catalogue(const std::string& config, const orbmaint::leo::BuildOptions& 
   if (status.contains("propellant_exhausted") && status["propellant_exhausted"].get<long>() > 0)
     std::printf(", %ld propellant_exhausted", status["propellant_exhausted"].get<long>());
   std::printf("\n");
-  if (spec.error_estimate)
+  if (spec.error_estimate && status["ok"].get<long>() == 0)
+    std::printf("  largest err_est among ok points: none (no point is ok)\n");
+  else if (spec.error_estimate)
     std::printf("  largest err_est among ok points%s: %.2e (relative ACTBAND)\n", spec.layout().horizons > 0 ? over : "",
                 out["max_err_est_ok"].get<double>());
   return 0;

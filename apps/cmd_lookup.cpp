@@ -120,6 +120,10 @@ int run_lookup(const LookupRequest& q) {
     std::printf("  no control setting keeps that band through %g orbits: %zu give%s it over %g orbits, but the band "
                 "grows past it or the propellant runs out\n",
                 out["mission_orbits"].get<double>(), dropped, dropped == 1 ? "s" : "", orbits);
+  else if (sols.empty() && reach.is_null())
+    std::printf("  no control setting gives that band: no point of this configuration's map is ok over %g orbits "
+                "(each decayed, ran out of propellant or budget, or is ill-conditioned)\n",
+                orbits);
   else if (sols.empty())
     std::printf(
         "  no control setting gives that band: reachable bands %.9f ... %.9f (%.4f ... %.4f km) over %g orbits\n",

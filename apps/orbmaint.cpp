@@ -255,8 +255,10 @@ int main(int argc, char** argv) {
                                             "(with the catalogue's r_b)")
                                ->type_name("NUMBER");
   o_band->excludes(o_band_km);
-  look->add_option("--band-units", lq.band_units, "units of --band: nondim (r_b, default) or km");
-  look->add_option("--scan-points", lq.scan_points, "off the grid: settings scanned along the ordered-band line [800]");
+  CLI::Option* o_bunits =
+      look->add_option("--band-units", lq.band_units, "units of --band: nondim (r_b, default) or km");
+  look->add_option("--scan-points", lq.scan_points, "off the grid: settings scanned along the ordered-band line [800]")
+      ->check(whole_number(2, 1000000));
   look->add_flag("--verify", lq.verify, "on the grid: re-simulate each solution and report the achieved band");
   look->add_flag("--refine", lq.refine,
                  "on the grid: solve for dr by simulation until the band matches to 1e-9 "
@@ -373,6 +375,10 @@ int main(int argc, char** argv) {
         throw orbmaint::leo::InvalidInput("lookup", "give exactly one of --label, --td/--bbar/--pbar, --spacecraft");
       if (!o_label->count() && !o_lsc->count() && !(o_ltd->count() && o_lb->count() && o_lp->count()))
         throw orbmaint::leo::InvalidInput("lookup", "--td, --bbar and --pbar go together");
+      if (o_bunits->count() && o_band_km->count())
+        throw orbmaint::leo::InvalidInput("band-units", "is for --band; --band-km is in km already");
+      if (o_label->count() && lq.label.empty())  // an empty label would mean "none" further on
+        throw orbmaint::leo::InvalidInput("label", "must be a configuration of the catalogue (such as 234), not empty");
       lq.has_band = o_band->count() > 0;
       lq.has_band_km = o_band_km->count() > 0;
       if (!lq.has_band && !lq.has_band_km)

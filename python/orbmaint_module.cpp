@@ -330,6 +330,8 @@ orbmaint::leo::LookupRequest make_request(double band, const py::object& label, 
   q.refine = refine;
   if (!label.is_none()) {
     q.label = py::str(label).cast<std::string>();
+    if (q.label.empty())  // an empty label would mean "none" further on
+      throw InvalidInput("label", "must be a configuration of the catalogue (such as 234), not empty");
   } else if (py::isinstance<py::str>(spacecraft)) {
     q.spacecraft_file = spacecraft.cast<std::string>();  // read with the other checks, as the CLI does
   } else if (!spacecraft.is_none()) {

@@ -195,6 +195,11 @@ json normalise_layer(const json& layer, const std::string& where) {
     for (const auto& k : kShapeKeys)
       if (out.contains(k)) throw InvalidInput(key_path(where, k), "conflicts with spacecraft: give one or the other");
     if (out.contains("rb_km")) throw InvalidInput(key_path(where, "rb_km"), "conflicts with spacecraft: give it there");
+    const json& sc = out["spacecraft"];
+    if (out.contains("dry_mass") && sc.is_object() && (sc.contains("dry_mass_kg") || sc.contains("propellant_kg")))
+      throw InvalidInput(key_path(where, "dry_mass"),
+                         "conflicts with spacecraft." + std::string(sc.contains("dry_mass_kg") ? "dry_mass_kg" : "propellant_kg") +
+                             ": give one or the other");
     (void)spacecraft_to_nondimensional(out["spacecraft"], key_path(where, "spacecraft"));  // checked now, converted at resolve
   }
   return out;
@@ -225,6 +230,10 @@ json merge_layers(json base, const json& top) {
   if (top.contains("spacecraft"))
     for (const auto& k : kShapeKeys) base.erase(k);
   if (top.contains("spacecraft")) base.erase("rb_km");
+  // A dry mass in the upper spacecraft overrides a lower layer's nondimensional one.
+  if (top.contains("spacecraft") && top["spacecraft"].is_object() &&
+      (top["spacecraft"].contains("dry_mass_kg") || top["spacecraft"].contains("propellant_kg")))
+    base.erase("dry_mass");
   for (const auto& [k, v] : top.items()) base[k] = v;
   return base;
 }

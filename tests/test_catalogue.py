@@ -238,6 +238,35 @@ check(p.returncode == 0 and ans.get("solutions") == [] and 0 < ans["reachable_ba
       f"no solution: {p.returncode} {ans.get('reachable_band')}")
 p = run("lookup", "--catalogue", c234, "--label", "111", "--band", "0.5")
 check(p.returncode == 0 and "no control setting gives that band: reachable bands" in p.stdout, f"no solution text: {p.stdout!r}")
+# Lookup flags that contradict or mean nothing: one line, status 2.
+for args, expected in (
+        (["--label", "", "--band", "0.0086"], "orbmaint: label: must be a configuration of the catalogue (such as 234), not empty"),
+        (["--label", "111", "--band-km", "57", "--band-units", "nondim"],
+         "orbmaint: band-units: is for --band; --band-km is in km already"),
+        (["--label", "111", "--band", "0.0086", "--scan-points", "1.5"],
+         "orbmaint: --scan-points: must be a whole number from 2 to 1000000 (got '1.5')")):
+    p = run("lookup", "--catalogue", c234, *args)
+    check(p.returncode == 2 and p.stderr == expected + "\n" and p.stdout == "", f"lookup {args}: {p.returncode} {p.stderr!r}")
+# A run file's dry mass given twice: refused.
+sc = {"mass_kg": 20000, "area_m2": 10, "cd": 2.2, "thrust_to_drag": 75, "isp_s": 1000, "altitude_km": 260,
+      "rho_b_kg_m3": 1e-10, "scale_height_km": 47, "dry_mass_kg": 10000}
+twice = os.path.join(tmp, "twice.json")
+json.dump({"dry_mass": 0.9, "spacecraft": sc}, open(twice, "w"))
+p = run("simulate", "--config", twice)
+check(p.returncode == 2 and p.stderr == "orbmaint: config.dry_mass: conflicts with spacecraft.dry_mass_kg: give one or the other\n",
+      f"dry mass twice: {p.stderr!r}")
+
+# A configuration without one ok point (no thrust: every band decays) has no reachable range at all.
+dead_json, dead = os.path.join(tmp, "dead.json"), os.path.join(tmp, "dead.h5")
+json.dump({**json.load(open(small)), "grid": {"td": [0], "b_kg_m2": [50], "isp_s": [1000]}, "orbits": 400}, open(dead_json, "w"))
+p = run("catalogue", "--config", dead_json, "--out", dead)
+check(p.returncode == 0 and "9 decayed" in p.stdout and "err_est among ok points: none (no point is ok)" in p.stdout,
+      f"all decayed: {p.stdout!r}")
+p = run("lookup", "--catalogue", dead, "--label", "111", "--band", "0.0086", "--json")
+ans = json.loads(p.stdout) if p.returncode == 0 else {}
+check(ans.get("solutions") == [] and ans["reachable_band"] is None, f"nothing reachable: {ans.get('reachable_band')}")
+p = run("lookup", "--catalogue", dead, "--label", "111", "--band", "0.0086")
+check(p.returncode == 0 and "no point of this configuration's map is ok" in p.stdout, f"said in text: {p.stdout!r}")
 
 # --band-km is the actual band too: 57.088 km is 0.0086 r_b to the digits given (0.0086 r_b = 57.08798 km).
 pa = json.loads(run("lookup", "--catalogue", c234, "--label", "111", "--band", "0.0086", "--json").stdout)

@@ -310,6 +310,9 @@ Catalogue Catalogue::open(const std::string& path, double horizon_orbits) {
     c.file_ = std::make_shared<const h5::File>(h5::File::open_read(path));
     const h5::File& f = *c.file_;
     c.path = path;
+    // A GEO study (orbmaint geo) also has a config_json attribute; its datasets tell it apart.
+    if (f.has_attribute("/", "config_json") && f.has("ratio") && f.has("separation_h"))
+      fail("is a GEO study of orbmaint geo (datasets ratio, separation_h), not a catalogue of orbmaint catalogue");
     if (f.has_attribute("/", "config_json") || f.has("config"))
       fail(
           "has the layout of an earlier orbmaint (dimensions config and band, a config_json attribute): "

@@ -207,6 +207,7 @@ json lookup(const Catalogue& cat, const LookupTable& table, const std::string& c
 
   json sols = json::array(), jumps = json::array(), estimates = json::array();
   double reach_lo = 0, reach_hi = 0;
+  bool no_ok_point = false;
   json scan_info;
   if (on_grid) {
     // The reachable range of this configuration: its catalogue values at the ok points.
@@ -218,6 +219,7 @@ json lookup(const Catalogue& cat, const LookupTable& table, const std::string& c
       reach_hi = first ? p[kActband] : std::max(reach_hi, p[kActband]);
       first = false;
     }
+    no_ok_point = first;
     for (const LookupSolution& s : ans.solutions) {
       json js = {{"dr", s.dr},
                  {"eth", s.eth},
@@ -344,8 +346,9 @@ json lookup(const Catalogue& cat, const LookupTable& table, const std::string& c
               {"cells", ans.cells},
               {"weights", ans.weights},
               {"skipped_intervals", ans.skipped_intervals},
-              {"reachable_band", {reach_lo, reach_hi}},
-              {"reachable_band_km", {reach_lo * spec.rb_km, reach_hi * spec.rb_km}},
+              // null where no point of the configuration is ok (on the grid)
+              {"reachable_band", no_ok_point ? json(nullptr) : json{reach_lo, reach_hi}},
+              {"reachable_band_km", no_ok_point ? json(nullptr) : json{reach_lo * spec.rb_km, reach_hi * spec.rb_km}},
               {"solutions", sols}};
   if (!on_grid) {
     out["scan"] = scan_info;
