@@ -120,6 +120,15 @@ std::string key_path(const std::string& where, const std::string& key) {
   return where.empty() ? key : where + "." + key;
 }
 
+void require_distinct(const std::vector<double>& x, const std::string& where) {
+  const std::string key = where.substr(where.rfind('.') + 1);
+  for (std::size_t i = 1; i < x.size(); ++i)
+    for (std::size_t k = 0; k < i; ++k)
+      if (x[i] == x[k])
+        throw InvalidInput(where + "[" + std::to_string(i) + "]", "repeats " + key + "[" + std::to_string(k) + "] (" +
+                                                                    leo::number_text(x[i]) + "): give each value once");
+}
+
 void check_keys(const json& v, const std::string& where, const std::set<std::string>& allowed) {
   if (!v.is_object()) throw InvalidInput(where, "must be a JSON object {...}");
   for (const auto& [k, x] : v.items())

@@ -29,6 +29,10 @@ inline constexpr const char* kCommandLine = "--";
 // "--max-steps", when where is kCommandLine.
 std::string key_path(const std::string& where, const std::string& key);
 
+// Checks that no value of a list (read from key `where`) repeats an earlier one: a repeated
+// coordinate would make two points of one. InvalidInput("<where>[i]", "repeats <key>[k] (v): ...").
+void require_distinct(const std::vector<double>& values, const std::string& where);
+
 // Checks that v is an object whose keys are all in `allowed` (the message lists them).
 void check_keys(const nlohmann::json& v, const std::string& where, const std::set<std::string>& allowed);
 

@@ -191,6 +191,10 @@ def bad(change, expected):
 bad(lambda c: c["first_burn"].update(start="2012-03-29T13:00:00", stop="2012-03-29T14:00:00", step_h=0.7),
     "orbmaint: config.first_burn.step_h: must divide stop - start into whole steps")
 bad(lambda c: c["elements"].__setitem__("e", 1.0), "orbmaint: config.elements.e: must be in [0, 1) (elliptic orbit)")
+bad(lambda c: c["elements"].__setitem__("i_deg", 500.0), "orbmaint: config.elements.i_deg: must be in [0, 180] degrees")
+bad(lambda c: c.__setitem__("separation_h", [12, 9, 12]), "orbmaint: config.separation_h[2]: repeats separation_h[0] (12): give each value once")
+bad(lambda c: c.__setitem__("nominal_separation_h", 11.1),
+    "orbmaint: config.nominal_separation_h: must be one of separation_h (9, 9.25, 9.5, 9.75, 10, 10.25, 10.5, 10.75, ...)")
 bad(lambda c: c["elements"].__setitem__("a_km", -42086.0), "orbmaint: config.elements.a_km: must be > 0")
 bad(lambda c: c.__setitem__("first_burn", "2012-03-28T00:00:00"),
     "orbmaint: config.first_burn: is before the epoch: the epoch must not be after the burn")

@@ -85,14 +85,21 @@ std::string iso_of(double jd) {
   return buf;
 }
 
-// An angle given as <name>_deg or <name>_rad (exactly one), in radians.
-double angle(const json& el, const std::string& name, const std::string& where) {
+// An angle given as <name>_deg or <name>_rad (exactly one), in radians, within [lo_deg, hi_deg]
+// (an angle far outside one turn is a unit or typing slip, and loses its digits).
+double angle(const json& el, const std::string& name, const std::string& where, double lo_deg, double hi_deg) {
   const bool d = el.contains(name + "_deg"), r = el.contains(name + "_rad");
   if (d == r)
     throw InvalidInput(key_path(where, name + "_deg"), "give exactly one of " + name + "_deg and " + name + "_rad");
-  return d ? number(el[name + "_deg"], key_path(where, name + "_deg")) * kDeg
-           : number(el[name + "_rad"], key_path(where, name + "_rad"));
+  const std::string key = key_path(where, name + (d ? "_deg" : "_rad"));
+  const double x = d ? number(el[name + "_deg"], key) * kDeg : number(el[name + "_rad"], key);
+  if (!(x >= lo_deg * kDeg && x <= hi_deg * kDeg))
+    throw InvalidInput(key, d ? "must be in [" + leo::number_text(lo_deg) + ", " + leo::number_text(hi_deg) + "] degrees"
+                              : "must be in [" + leo::number_text(lo_deg * kDeg) + ", " +
+                                    leo::number_text(hi_deg * kDeg) + "] radians");
+  return x;
 }
+
 
 // time_model, frame and dut1_s (time_model.hpp), checked against the epoch when ERFA is used.
 EarthOrientation read_earth_orientation(const json& j, const std::string& where, double jd0, json& resolved) {
@@ -166,10 +173,10 @@ GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
     throw InvalidInput(ew + ".a_km", "must be within 10% of the geostationary radius " +
                                          std::to_string(geo_a).substr(0, 8) + " km (near-GEO drift theory)");
   if (g.elements.e > 0.1) throw InvalidInput(ew + ".e", "must be at most 0.1 (near-GEO drift theory)");
-  g.elements.i = angle(el, "i", ew);
-  g.elements.raan = angle(el, "raan", ew);
-  g.elements.argp = angle(el, "argp", ew);
-  g.elements.nu = angle(el, "nu", ew);
+  g.elements.i = angle(el, "i", ew, 0.0, 180.0);
+  g.elements.raan = angle(el, "raan", ew, -360.0, 360.0);
+  g.elements.argp = angle(el, "argp", ew, -360.0, 360.0);
+  g.elements.nu = angle(el, "nu", ew, -360.0, 360.0);
   if (g.elements.a * (1.0 - g.elements.e) <= 6378.137)
     throw InvalidInput(ew + ".a_km", "perigee a(1 - e) must be above the Earth's radius (6378.137 km)");
   r["elements"] = {{"a_km", g.elements.a},        {"e", g.elements.e},           {"i_rad", g.elements.i},
@@ -229,6 +236,8 @@ GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
   for (double x : g.ratio)
     if (!(x >= -1e-12 && x <= 1.0 + 1e-12))
       throw InvalidInput(key_path(where, "ratio"), "must lie within 0..1 (share of the delta-V in burn 1)");
+  io::require_distinct(g.separation_h, key_path(where, "separation_h"));
+  io::require_distinct(g.ratio, key_path(where, "ratio"));
   r["separation_h"] = g.separation_h;
   r["ratio"] = g.ratio;
   g.settings.t_after =
@@ -255,8 +264,17 @@ GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
                               : "v_burn";
   g.settings.dv_reference = dvr == "v_burn" ? DvReference::v_burn : DvReference::v_geo;
   r["dv_reference"] = dvr;
-  if (j.contains("nominal_separation_h"))
-    g.nominal_separation_h = hours(j["nominal_separation_h"], key_path(where, "nominal_separation_h"), false);
+  if (j.contains("nominal_separation_h")) {
+    // Given, it must be one of the separations; the default (12 h) falls back to the nearest.
+    const std::string nw = key_path(where, "nominal_separation_h");
+    g.nominal_separation_h = hours(j["nominal_separation_h"], nw, false);
+    if (std::fabs(g.separation_h[nominal_separation(g)] - g.nominal_separation_h) > 1e-9) {
+      std::string list;
+      for (std::size_t p = 0; p < g.separation_h.size() && p < 8; ++p)
+        list += (p ? ", " : "") + leo::number_text(g.separation_h[p]);
+      throw InvalidInput(nw, "must be one of separation_h (" + list + (g.separation_h.size() > 8 ? ", ..." : "") + ")");
+    }
+  }
   r["nominal_separation_h"] = g.nominal_separation_h;
   if (j.contains("history_step_s")) g.history_step_s = number(j["history_step_s"], key_path(where, "history_step_s"));
   if (!(g.history_step_s >= kMinStepS)) throw InvalidInput(key_path(where, "history_step_s"), "must be >= 0.001 s");

@@ -165,6 +165,10 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
   const std::string pkey = one_of(g, "pbar", "isp_s", key_path(where, "grid"));
   std::vector<double> bb = values(g[bkey], where + ".grid." + bkey);
   std::vector<double> pb = values(g[pkey], where + ".grid." + pkey);
+  // A value given twice would make two points of one (and a map with a vertical step): refused.
+  io::require_distinct(td, where + ".grid.td");
+  io::require_distinct(bb, where + ".grid." + bkey);
+  io::require_distinct(pb, where + ".grid." + pkey);
   for (std::size_t i = 0; i < td.size(); ++i)
     require(td[i] >= 0.0, (where + ".grid.td[" + std::to_string(i) + "]").c_str(), "must be >= 0");
   for (std::size_t i = 0; i < bb.size(); ++i) {
@@ -182,19 +186,7 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
   io::check_keys(bd, key_path(where, "bands"), {"band_km", "dr"});
   const std::string key = one_of(bd, "band_km", "dr", key_path(where, "bands"));
   const std::vector<double> v = values(bd[key], where + ".bands." + key);
-  // A value given twice would make two points of one (and a map with a vertical step): refused.
-  const auto distinct = [](const std::vector<double>& x, const std::string& name) {
-    for (std::size_t i = 1; i < x.size(); ++i)
-      for (std::size_t k = 0; k < i; ++k)
-        if (x[i] == x[k])
-          throw InvalidInput(name + "[" + std::to_string(i) + "]",
-                             "repeats " + name.substr(name.rfind('.') + 1) + "[" + std::to_string(k) + "] (" +
-                                 number_text(x[i]) + "): give each value once");
-  };
-  distinct(td, where + ".grid.td");
-  distinct(bb, where + ".grid." + bkey);
-  distinct(pb, where + ".grid." + pkey);
-  distinct(v, where + ".bands." + key);
+  io::require_distinct(v, where + ".bands." + key);
 
   // Each axis is bounded by json_values; their products are bounded here, before anything is built.
   const double configs =
