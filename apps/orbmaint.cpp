@@ -7,7 +7,7 @@
 //
 // This file holds the flags and the dispatch; each subcommand's work is in apps/cmd_*.cpp.
 // Exit status: 0 success, 2 bad input (one line on stderr naming the parameter; nothing written),
-// 1 any other failure.
+// 128 + the signal when SIGINT or SIGTERM stops it, 1 any other failure.
 #include <unistd.h>
 
 #include <algorithm>
@@ -29,6 +29,11 @@
 #include "orbmaint/version.hpp"
 
 namespace {
+
+// The exit statuses of every command but lookup (whose footer adds what "no setting" means).
+constexpr const char* kExitStatus =
+    "Exit status: 0 done, 2 bad input (one line on stderr naming the parameter; nothing written), 130 or 143 "
+    "interrupted by SIGINT or SIGTERM (a catalogue says how to resume), 1 any other failure.";
 
 using orbmaint::cli::json;
 using namespace orbmaint::cli;
@@ -152,27 +157,28 @@ int main(int argc, char** argv) {
   std::vector<NumberFlag> numbers = {
       {"--td", "td", "thrust capability / initial drag T/D (nondimensional, >= 0) [75]"},
       {"--bbar", "bbar", "ballistic coefficient B/(rho_b r_b) (nondimensional, > 0) [24039.01513]"},
-      {"--pbar", "pbar", "mass-flow parameter V_b/(g0 Isp) (nondimensional) [0.7902309754]"},
-      {"--beta-bar", "beta_bar", "atmosphere r_b / scale height (nondimensional) [140.728674]"},
+      {"--pbar", "pbar", "mass-flow parameter V_b/(g0 Isp) (nondimensional, >= 0) [0.7902309754]"},
+      {"--beta-bar", "beta_bar", "atmosphere r_b / scale height (nondimensional, >= 0) [140.728674]"},
       {"--alpha-deg", "alpha_deg", "thrust elevation above the local horizontal, degrees, |alpha| < 90 [70]"},
-      {"--r0", "r0", "initial circular radius, r_b [1]"},
-      {"--m0", "m0", "initial mass, m_b [1]"},
-      {"--dr", "dr", "allowed decay before thrusting, r_th = r0 - dr (r_b) [0.001035681]"},
+      {"--r0", "r0", "initial circular radius, r_b, > 0 [1]"},
+      {"--m0", "m0", "initial mass, m_b, > 0 [1]"},
+      {"--dr", "dr", "allowed decay before thrusting, r_th = r0 - dr (r_b, 0 <= dr < r0) [0.001035681]"},
       {"--eth", "eth", "thrust cut-off specific energy E_th (mu/r_b, < 0) [-0.499492695]"},
       {"--band-km", "band_km",
-       "ordered band (the control setting, not the achieved ACTBAND), km: sets "
-       "dr = (ordered band/2)/r_b and E_th = -1/(2(1+dr))"},
-      {"--rb-km", "rb_km", "base radius r_b for the ordered band --band-km, km [6638.137]"},
-      {"--orbits", "orbits", "length of run, orbits (2*pi t_b each) [50]"},
-      {"--tol", "tol", "dopri5/taylor/cvode relative and absolute tolerance [1e-12]"},
-      {"--steps-per-orbit", "steps_per_orbit", "rk4 and legacy fixed steps per orbit (legacy STEP = 1/this) [5000]"},
-      {"--print-interval", "print_interval", "series record interval, orbits [0.1 with --series]"},
-      {"--decay-floor", "decay_floor", "sliding: stop with status decayed below this radius, r_b [0.985]"},
+       "ordered band (the control setting, not the achieved ACTBAND), km, >= 0: sets "
+       "dr = (ordered band/2)/r_b and E_th = -1/(2(1+dr)) [none: --dr and --eth]"},
+      {"--rb-km", "rb_km", "base radius r_b for the ordered band --band-km, km, > 0 [6638.137]"},
+      {"--orbits", "orbits", "length of run, orbits (2*pi t_b each), in (0, 1e5] [50]"},
+      {"--tol", "tol", "dopri5/taylor/cvode relative and absolute tolerance, in [1e-15, 1e-2] [1e-12]"},
+      {"--steps-per-orbit", "steps_per_orbit", "rk4 and legacy fixed steps per orbit (legacy STEP = 1/this), in [8, 1e7] [5000]"},
+      {"--print-interval", "print_interval", "series record interval, orbits, >= 0 [0.1 with --series]"},
+      {"--decay-floor", "decay_floor", "sliding: stop with status decayed below this radius, r_b, in (0, r0 - dr) [0.985]"},
       {"--dry-mass", "dry_mass", "sliding: mass with the propellant spent, m_b, 0 <= dry mass < m0 [0: none]"},
       {"--settle-window", "settle_window",
        "sliding: the band is settled after this many orbits without growth [0: off]"},
   };
   for (NumberFlag& n : numbers) n.opt = sim->add_option(n.flag, n.text, n.help)->type_name("NUMBER");
+  sim->footer(kExitStatus);
   std::string sim_label;
   CLI::Option* o_sim_label = sim->add_option("--label", sim_label,
                                              "a Table 1 configuration by its three 1-based indices (T/D, B, Isp): "
@@ -225,6 +231,7 @@ int main(int argc, char** argv) {
                   "points per checkpoint batch at most (whole blocks: up to 1024 bands of one configuration) [1000]")
       ->check(whole_number(1, 1000000));
   cat->add_flag("--json", cat_json, "print the summary as JSON");
+  cat->footer(kExitStatus);
 
   CLI::App* look = app.add_subcommand(
       "lookup",
@@ -241,15 +248,15 @@ int main(int argc, char** argv) {
                                           "configuration label, e.g. 234 (Table 1 indices of "
                                           "T/D, B, Isp)");
   CLI::Option* o_ltd =
-      look->add_option("--td", l_td, "T/D (with --bbar and --pbar; off the grid: simulated)")->type_name("NUMBER");
-  CLI::Option* o_lb = look->add_option("--bbar", l_bbar, "nondimensional ballistic coefficient")->type_name("NUMBER");
-  CLI::Option* o_lp = look->add_option("--pbar", l_pbar, "nondimensional mass-flow parameter")->type_name("NUMBER");
+      look->add_option("--td", l_td, "thrust capability / initial drag T/D, > 0 (with --bbar and --pbar; off the grid: simulated)")->type_name("NUMBER");
+  CLI::Option* o_lb = look->add_option("--bbar", l_bbar, "ballistic coefficient B/(rho_b r_b) (nondimensional, > 0)")->type_name("NUMBER");
+  CLI::Option* o_lp = look->add_option("--pbar", l_pbar, "mass-flow parameter V_b/(g0 Isp) (nondimensional, > 0)")->type_name("NUMBER");
   CLI::Option* o_lsc = look->add_option("--spacecraft", lq.spacecraft,
                                         "a simulate run file (dimensional spacecraft "
                                         "block: results also in km, kg, days; or td/bbar/pbar)")
                            ->check(CLI::ExistingFile);
   CLI::Option* o_band =
-      look->add_option("--band", l_band, "requested actual band (ACTBAND), in --band-units")->type_name("NUMBER");
+      look->add_option("--band", l_band, "requested actual band (ACTBAND), > 0, in --band-units")->type_name("NUMBER");
   CLI::Option* o_band_km = look->add_option("--band-km", l_band_km,
                                             "requested actual band (ACTBAND), km "
                                             "(with the catalogue's r_b)")
@@ -257,7 +264,7 @@ int main(int argc, char** argv) {
   o_band->excludes(o_band_km);
   CLI::Option* o_bunits =
       look->add_option("--band-units", lq.band_units, "units of --band: nondim (r_b, default) or km");
-  look->add_option("--scan-points", lq.scan_points, "off the grid: settings scanned along the ordered-band line [800]")
+  look->add_option("--scan-points", lq.scan_points, "off the grid: settings scanned along the ordered-band line, 2 to 1e6 [800]")
       ->check(whole_number(2, 1000000));
   look->add_flag("--verify", lq.verify, "on the grid: re-simulate each solution and report the achieved band");
   look->add_flag("--refine", lq.refine,
@@ -291,10 +298,11 @@ int main(int argc, char** argv) {
   geo_cmd->add_option("--out", geo_out, "output HDF5 file (written beside, renamed into place when complete)")
       ->required();
   geo_cmd
-      ->add_option("--threads", geo_threads, "OpenMP threads (per rank under mpirun) [the cores this process may use]")
+      ->add_option("--threads", geo_threads, "OpenMP threads [the cores this process may use]")
       ->check(whole_number(1, 1024));
   geo_cmd->add_flag("--force", geo_force, "replace an existing output");
   geo_cmd->add_flag("--json", geo_json, "print the summary as one JSON object");
+  geo_cmd->footer(kExitStatus);
 
   // Under mpirun every rank sees the same flags and files: rank 0 alone reports what is wrong, each
   // line in one write so that the launcher's forwarding cannot split it.
