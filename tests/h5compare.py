@@ -2,7 +2,13 @@
 
 same_datasets(a, b) is true when both files hold the same datasets (every group visited) with the
 same dtype, shape and bits (floats compared as their bit patterns, so NaN equals NaN and -0 is not 0).
+first_difference(a, b) says where they first differ (None when they do not).
+
+As a command: /usr/bin/python3 tests/h5compare.py A.h5 B.h5 prints "identical datasets" and exits 0,
+or prints the first difference and exits 1 (2 when a file cannot be read).
 """
+import sys
+
 import h5py
 import numpy as np
 
@@ -14,16 +20,37 @@ def datasets(path):
     return out
 
 
-def same_datasets(a, b):
+def first_difference(a, b):
     da, db = datasets(a), datasets(b)
     if da.keys() != db.keys():
-        return False
-    for k in da:
+        only_a, only_b = sorted(da.keys() - db.keys()), sorted(db.keys() - da.keys())
+        return f"datasets only in the first: {only_a}, only in the second: {only_b}"
+    for k in sorted(da):
         x, y = np.asarray(da[k]), np.asarray(db[k])
         if x.dtype != y.dtype or x.shape != y.shape:
-            return False
-        if x.dtype.kind == "f":
-            x, y = x.reshape(-1).view(np.uint8), y.reshape(-1).view(np.uint8)
-        if not np.array_equal(x, y):
-            return False
-    return True
+            return f"{k}: {x.dtype}{list(x.shape)} against {y.dtype}{list(y.shape)}"
+        bits_x, bits_y = (x.reshape(-1).view(np.uint8), y.reshape(-1).view(np.uint8)) if x.dtype.kind == "f" else (x, y)
+        if not np.array_equal(bits_x, bits_y):
+            if x.dtype.kind != "f":
+                return f"{k}: differs"
+            bits = f"u{x.dtype.itemsize}"
+            where = np.flatnonzero(x.reshape(-1).view(bits) != y.reshape(-1).view(bits))
+            return f"{k}: {where.size} values differ, the first at flat index {where[0]}: {x.reshape(-1)[where[0]]!r} against {y.reshape(-1)[where[0]]!r}"
+    return None
+
+
+def same_datasets(a, b):
+    return first_difference(a, b) is None
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 3:
+        print("usage: h5compare.py A.h5 B.h5", file=sys.stderr)
+        sys.exit(2)
+    try:
+        diff = first_difference(sys.argv[1], sys.argv[2])
+    except OSError as e:
+        print(f"h5compare.py: cannot read: {e}", file=sys.stderr)
+        sys.exit(2)
+    print("identical datasets" if diff is None else diff)
+    sys.exit(0 if diff is None else 1)

@@ -231,6 +231,12 @@ for s in ans["solutions"]:
     check(abs(got / 0.006 - 1) <= 1e-6, f"simulate at the lookup's dr gives the band: {got}")
 check(sum(s["most_fuel_efficient"] for s in ans["solutions"]) == 1, "one solution marked most fuel-efficient")
 
+# tests/h5compare.py is also the README's command for comparing two files.
+for other, status, said in ((out1, 0, "identical datasets"), (c234, 1, "")):
+    q = subprocess.run(["/usr/bin/python3", os.path.join(SRC, "tests", "h5compare.py"), out1, other],
+                       capture_output=True, text=True)
+    check(q.returncode == status and said in q.stdout and q.stdout.count("\n") == 1, f"h5compare.py: {q.returncode} {q.stdout!r}")
+
 # No solution is an answer: exit 0, empty list, the reachable range, said in text.
 p = run("lookup", "--catalogue", out1, "--td", "90", "--bbar", "40000", "--pbar", "1.0", "--band", "0.5", "--json")
 ans = json.loads(p.stdout) if p.returncode == 0 else {}

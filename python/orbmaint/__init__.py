@@ -99,7 +99,14 @@ class SimulationResult:
       thrust_time, slide_time  time with thrust on, and in SLIDE, t_b
       t_end        time reached, t_b;  orbits_done  t_end / 2 pi
       steps, rhs_evals, events  integrator work and located events
-      status       "ok", "budget_exhausted" or "decayed"
+      status       "ok", "budget_exhausted", "decayed" or "propellant_exhausted"
+      horizons     with horizons: a list of dicts, one per horizon: orbits, actband, r_min, r_max, fuel,
+                   burns, slides, status over [0, orbits]
+      exhausted_orbit  the orbit at which the propellant ran out (None while it lasts)
+      settled, settle_orbit, settled_actband, fuel_per_orbit  with settle_window or until_settled:
+                   whether the band settled, the last orbit at which it grew, the band then (r_b),
+                   and the fuel per orbit since (m_b); lifetime_orbits with a dry mass: how long the
+                   propellant lasts at that rate (README "Long missions")
       inputs       the settings as given plus the defaults that applied (a run file: pass it back
                    as ``simulate(**result.inputs)`` to reproduce the run)
       resolved     every nondimensional number the run used
@@ -138,9 +145,12 @@ def simulate(*, series=False, config=None, legacy_input=None, **settings):
       rb_km (km) [6638.137], orbits [50], law ("sliding" or "legacy"), integrator ("taylor",
       "dopri5", "rk4", "cvode", "cvode-bdf"), tol [1e-12], steps_per_orbit [5000],
       print_interval (orbits) [0.1 with series], decay_floor (r_b) [0.985], max_steps [1e8],
-      max_events [1e6]; or instead of td/bbar/pbar/beta_bar/rb_km a dimensional
+      max_events [1e6]; the sliding law's long-mission settings dry_mass (m_b, 0 <= dry_mass < m0)
+      [0: none], horizons (a list of orbits, increasing, <= orbits), settle_window (orbits) [0: off]
+      and until_settled (bool) [False]; or instead of td/bbar/pbar/beta_bar/rb_km a dimensional
       spacecraft={"mass_kg", "area_m2", "cd", "thrust_n" or "thrust_to_drag", "isp_s",
-      "rb_km" or "altitude_km", "rho_b_kg_m3", "scale_height_km", optional "mu_km3_s2", "g0_m_s2"}.
+      "rb_km" or "altitude_km", "rho_b_kg_m3", "scale_height_km", optional "mu_km3_s2", "g0_m_s2",
+      "dry_mass_kg" or "propellant_kg"}.
     series: also return the series (every print_interval orbits) and the thrusting arcs as NumPy
       arrays, the numbers ``--series`` and ``--arcs`` write.
     config: a run file (path) under the settings, as ``--config``; legacy_input: the 1994
