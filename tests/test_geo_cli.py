@@ -175,6 +175,20 @@ for start in range(0, 23):
         if p.returncode != 0:
             refused.append((start, length, p.stderr.strip()))
 check(not refused, f"hourly first-burn ranges are accepted: {refused[:3]}")
+# The burns of Run A are whole hours after an epoch of whole seconds: exact (Python's datetime is the
+# independent count), also with a fraction of a second in the epoch.
+import datetime
+for epoch, frac in (("2012-03-28T12:13:31", 0.0), ("2012-03-28T12:13:31.0004", 0.0004)):
+    cfg = json.load(open(run_a))
+    cfg.update(epoch=epoch, separation_h=12.0, ratio=0.5)
+    path = os.path.join(tmp, "exact.json")
+    json.dump(cfg, open(path, "w"))
+    p = run("geo", "--config", path, "--out", os.path.join(tmp, "exact.h5"), "--force")
+    e = datetime.datetime(2012, 3, 28, 12, 13, 31)
+    want = np.array([(datetime.datetime(2012, 3, 29, h) - e).total_seconds() - frac for h in range(24)])
+    with h5py.File(os.path.join(tmp, "exact.h5")) as f:
+        got = f["start_h"][()] * 3600.0
+    check(p.returncode == 0 and np.max(np.abs(got - want)) < 1e-6, f"burn times after {epoch}: {np.max(np.abs(got - want))} s")
 
 # Bad input: status 2, one line naming the key, nothing written.
 def bad(change, expected):

@@ -40,9 +40,25 @@ std::string count_text(double n) {
   return buf;
 }
 
+// A date-time read from a run file: its Julian date (for the Earth's rotation), and its seconds
+// since 2000-01-01T00:00:00 counted from the calendar fields. The latter is exact to well below a
+// microsecond (|s| < 3.2e9), where a Julian date near 2.456e6 resolves only about 40 us: times
+// between two date-times (the burns after the epoch, a range's span) are taken from it.
+struct DateTime {
+  double jd;
+  double seconds;
+};
+
+// Days from 2000-01-01 to y-mo-d of the Gregorian calendar.
+long days_since_2000(int y, int mo, int d) {
+  const int yy = mo <= 2 ? y - 1 : y;
+  const long era_day = 365L * yy + yy / 4 - yy / 100 + yy / 400 + (153 * (mo + (mo > 2 ? -3 : 9)) + 2) / 5 + d - 1;
+  return era_day - 730425L;  // the same count for 2000-01-01
+}
+
 // "YYYY-MM-DDTHH:MM:SS(.sss)" -> Julian date (UTC). Years 1901-2099: the Julian-date formula
 // (earth_rotation.hpp) holds in that range only. No leap second: UTC is taken as uniform time.
-double parse_epoch(const json& v, const std::string& where) {
+DateTime parse_epoch(const json& v, const std::string& where) {
   const std::string form = "a date-time YYYY-MM-DDTHH:MM:SS";
   if (!v.is_string()) throw InvalidInput(where, "must be " + form + " (a string)");
   const std::string s = v.get<std::string>();
@@ -63,7 +79,8 @@ double parse_epoch(const json& v, const std::string& where) {
   if (h > 23) bad("the hour must be 00..23");
   if (mi > 59) bad("the minute must be 00..59");
   if (!(sec < 60.0)) bad("the seconds must be in [0, 60)");
-  return julian_date(y, mo, d, h, mi, sec);
+  return {julian_date(y, mo, d, h, mi, sec), 86400.0 * static_cast<double>(days_since_2000(y, mo, d)) +
+                                                (3600.0 * h + 60.0 * mi + sec)};
 }
 
 std::string iso_of(double jd) {
@@ -183,7 +200,8 @@ GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
                    {"raan_rad", g.elements.raan}, {"argp_rad", g.elements.argp}, {"nu_rad", g.elements.nu}};
 
   if (!j.contains("epoch")) throw InvalidInput(key_path(where, "epoch"), "is required");
-  g.settings.jd0 = parse_epoch(j["epoch"], key_path(where, "epoch"));
+  const DateTime epoch = parse_epoch(j["epoch"], key_path(where, "epoch"));
+  g.settings.jd0 = epoch.jd;
   g.epoch_iso = j["epoch"].get<std::string>();
   r["epoch"] = g.epoch_iso;
   g.settings.s0 = elements_to_state(g.elements);
@@ -193,18 +211,16 @@ GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
 
   if (!j.contains("first_burn")) throw InvalidInput(key_path(where, "first_burn"), "is required");
   const json& fb = j["first_burn"];
-  std::vector<double> start_jd;
+  std::vector<DateTime> starts;
   if (fb.is_string()) {
-    start_jd.push_back(parse_epoch(fb, key_path(where, "first_burn")));
+    starts.push_back(parse_epoch(fb, key_path(where, "first_burn")));
   } else if (fb.is_object()) {
     io::check_keys(fb, key_path(where, "first_burn"), {"start", "stop", "step_h"});
     if (!fb.contains("start")) throw InvalidInput(where + ".first_burn.start", "is required");
-    const double a = parse_epoch(fb["start"], where + ".first_burn.start");
-    const double b = fb.contains("stop") ? parse_epoch(fb["stop"], where + ".first_burn.stop") : a;
+    const DateTime a = parse_epoch(fb["start"], where + ".first_burn.start");
+    const DateTime b = fb.contains("stop") ? parse_epoch(fb["stop"], where + ".first_burn.stop") : a;
     const double step_h = fb.contains("step_h") ? hours(fb["step_h"], where + ".first_burn.step_h", false) : 1.0;
-    // The span to the millisecond: a Julian date near 2.456e6 resolves only about 40 us, so the
-    // difference of two would make whole hours fail the whole-steps check.
-    const double span_h = std::round((b - a) * 86400.0 * 1e3) / 1e3 / 3600.0;
+    const double span_h = (b.seconds - a.seconds) / 3600.0;  // from the calendar fields: whole hours are whole
     std::vector<double> hours_after;
     try {
       hours_after = range({{"start", 0.0}, {"stop", span_h}, {"step", step_h}}, key_path(where, "first_burn"));
@@ -212,18 +228,16 @@ GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
       const std::string what = std::string(e.what()).substr(e.param().size() + 2);
       throw InvalidInput(key_path(where, "first_burn") + ".step_h", what);
     }
-    for (double hh : hours_after) start_jd.push_back(a + hh / 24.0);
+    for (double hh : hours_after) starts.push_back({a.jd + hh / 24.0, a.seconds + hh * 3600.0});
   } else {
     throw InvalidInput(key_path(where, "first_burn"), "must be a date-time or {start, stop, step_h}");
   }
-  for (double jd : start_jd) {
-    const double t = (jd - g.settings.jd0) * 86400.0;
+  for (const DateTime& burn : starts) {
+    const double t = burn.seconds - epoch.seconds;
     if (!(t >= 0.0))
       throw InvalidInput(key_path(where, "first_burn"), "is before the epoch: the epoch must not be after the burn");
-    // To the millisecond: a Julian date near 2.456e6 resolves only about 40 us, so the difference of
-    // two is noisy below that; date-times are read to the millisecond.
-    g.start_s.push_back(std::round(t * 1e3) / 1e3);
-    g.start_iso.push_back(iso_of(jd));
+    g.start_s.push_back(t);
+    g.start_iso.push_back(iso_of(burn.jd));
   }
   r["first_burn"] = g.start_iso;
 
