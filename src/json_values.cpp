@@ -1,6 +1,7 @@
 // src/json_values.cpp: see json_values.hpp.
 #include "json_values.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace orbmaint::io {
@@ -121,12 +122,26 @@ std::string key_path(const std::string& where, const std::string& key) {
 }
 
 void require_distinct(const std::vector<double>& x, const std::string& where) {
+  // Sorted by value, then position (lists may hold a million values): a repeat is an equal
+  // neighbour; the one named is the earliest repeat in the list, with its first occurrence.
+  std::vector<std::size_t> order(x.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return x[a] < x[b] || (x[a] == x[b] && a < b); });
+  std::size_t repeat = x.size(), first = 0;
+  for (std::size_t j = 1, run_start = 0; j < order.size(); ++j) {
+    if (!(x[order[j]] == x[order[j - 1]])) {
+      run_start = j;
+      continue;
+    }
+    if (order[j] < repeat) {
+      repeat = order[j];
+      first = order[run_start];
+    }
+  }
+  if (repeat == x.size()) return;
   const std::string key = where.substr(where.rfind('.') + 1);
-  for (std::size_t i = 1; i < x.size(); ++i)
-    for (std::size_t k = 0; k < i; ++k)
-      if (x[i] == x[k])
-        throw InvalidInput(where + "[" + std::to_string(i) + "]", "repeats " + key + "[" + std::to_string(k) + "] (" +
-                                                                    leo::number_text(x[i]) + "): give each value once");
+  throw InvalidInput(where + "[" + std::to_string(repeat) + "]", "repeats " + key + "[" + std::to_string(first) + "] (" +
+                                                                   leo::number_text(x[repeat]) + "): give each value once");
 }
 
 void check_keys(const json& v, const std::string& where, const std::set<std::string>& allowed) {
