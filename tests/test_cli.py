@@ -97,11 +97,11 @@ check(rc == 0 and json.loads(out)["inputs"]["max_steps"] == 100000000 and json.l
       f"--max-steps 1e8 accepted: {rc} {err}")
 
 # --- bad input --------------------------------------------------------------------------------------
-bad_input(["simulate", "--bbar", "0"], "orbmaint: bbar: must be a finite number > 0")
-bad_input(["simulate", "--td", "-1"], "orbmaint: td: must be a finite number >= 0")
-bad_input(["simulate", "--orbits", "0"], "orbmaint: orbits: must be a number in (0, 1e5]")
-bad_input(["simulate", "--alpha-deg", "90"], "orbmaint: alpha_deg: must be a finite angle with |alpha| < 90 degrees")
-bad_input(["simulate", "--dr", "1"], "orbmaint: dr: must be a finite number with 0 <= dr < r0 (r0 = 1)")
+bad_input(["simulate", "--bbar", "0"], "orbmaint: --bbar: must be a finite number > 0")
+bad_input(["simulate", "--td", "-1"], "orbmaint: --td: must be a finite number >= 0")
+bad_input(["simulate", "--orbits", "0"], "orbmaint: --orbits: must be a number in (0, 1e5]")
+bad_input(["simulate", "--alpha-deg", "90"], "orbmaint: --alpha-deg: must be a finite angle with |alpha| < 90 degrees")
+bad_input(["simulate", "--dr", "1"], "orbmaint: --dr: must be a finite number with 0 <= dr < r0 (r0 = 1)")
 # The default decay floor (0.985) above r_th: the message shows the values that meet.
 bad_input(["simulate", "--dr", "0.02"], "orbmaint: decay_floor: must be in (0, r0 - dr): decay_floor 0.985 is not below "
           "r_th = r0 - dr = 1 - 0.02 (lower decay_floor, or give a smaller band or a higher r0)")
@@ -132,9 +132,9 @@ bad_input(["catalogue", "--config", cat_cfg, "--out", "never.h5", "--checkpoint-
 bad_input(["simualte", "--td", "75"],
           "orbmaint: 'simualte' is not a command (allowed: simulate, catalogue, lookup, geo; see orbmaint --help)")
 bad_input(["simulate", "--law", "legacy", "--dry-mass", "0.5"],
-          "orbmaint: dry_mass: needs the sliding law (the legacy law has no propellant limit)")
-bad_input(["simulate", "--law", "legacy", "--horizons", "10"], "orbmaint: horizons: need the sliding law")
-bad_input(["simulate", "--law", "legacy", "--until-settled"], "orbmaint: until_settled: settle detection needs the sliding law")
+          "orbmaint: --dry-mass: needs the sliding law (the legacy law has no propellant limit)")
+bad_input(["simulate", "--law", "legacy", "--horizons", "10"], "orbmaint: --horizons: need the sliding law")
+bad_input(["simulate", "--law", "legacy", "--until-settled"], "orbmaint: --until-settled: settle detection needs the sliding law")
 bad_input(["simulate", "--law", "smart"], "orbmaint: --law: must be sliding or legacy, not 'smart'")
 bad_input(["simulate", "--integrator", "euler"], "orbmaint: --integrator: must be dopri5, rk4, taylor, cvode or cvode-bdf, not 'euler'")
 bad_input(["simulate", "--config", f"{SRC}/tests/data/nonexistent.json"],

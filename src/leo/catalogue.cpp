@@ -238,6 +238,18 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
   const auto band_fault = [](const InvalidInput& e) {
     return e.param() == "dr" || e.param() == "eth" || e.param() == "decay_floor";
   };
+  {
+    // The run-wide settings first, with a band that asks nothing of them (dr = 0): a fault there,
+    // such as decay_floor 0 or r0 below the floor, is the run file's key, not a band's.
+    Problem p = s.problem(0, 0);
+    p.dr = 0.0;
+    p.eth = eth_for_dr(0.0);
+    try {
+      validate(p, s.options);
+    } catch (const InvalidInput& e) {
+      if (band_fault(e)) throw InvalidInput(key_path(where, e.param()), std::string(e.what()).substr(e.param().size() + 2));
+    }
+  }
   for (std::size_t b = 0; b < s.n_band(); ++b) {
     try {
       validate(s.problem(0, b), s.options);

@@ -5,24 +5,50 @@
 #include <cmath>
 #include <numbers>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "orbmaint/io/leo/cvode_sliding.hpp"
 #include "orbmaint/io/output_file.hpp"
 #include "orbmaint/io/report.hpp"
+#include "json_values.hpp"
 
 namespace orbmaint::leo {
+
+namespace {
+
+// A fault found once the layers are merged names a bare key ("dr"): name it as the layer that gave
+// it (the topmost holding it: "--dr", "config.dr"), or as the band that set it ("--band-km: dr:
+// ..."). A key no layer gave (a default, such as the decay floor) keeps its bare name.
+InvalidInput named_by_layer(const InvalidInput& e, const std::vector<std::pair<nlohmann::json, std::string>>& layers) {
+  const std::string& key = e.param();
+  const std::string rest = std::string(e.what()).substr(key.size() + 2);
+  for (auto layer = layers.rbegin(); layer != layers.rend(); ++layer) {
+    const auto& [values, where] = *layer;
+    if (values.contains(key)) return InvalidInput(io::key_path(where, key), rest);
+    if ((key == "dr" || key == "eth") && values.contains("band_km"))
+      return InvalidInput(io::key_path(where, "band_km"), e.what());
+  }
+  return e;
+}
+
+}  // namespace
 
 SimulateRun simulate_spec(const SimulateRequest& q) {
   using nlohmann::json;
   SimulateRun run;
   json merged = json::object();
-  if (!q.legacy.empty())
-    merged = io::merge_layers(merged, io::normalise_layer(io::read_legacy_input(q.legacy), "legacy-input"));
-  if (!q.config.empty()) merged = io::merge_layers(merged, io::normalise_layer(io::read_json_file(q.config), "config"));
-  merged = io::merge_layers(merged, io::normalise_layer(q.settings, q.settings_where));
+  std::vector<std::pair<json, std::string>> layers;  // lowest first
+  if (!q.legacy.empty()) layers.emplace_back(io::normalise_layer(io::read_legacy_input(q.legacy), "legacy-input"), "legacy-input");
+  if (!q.config.empty()) layers.emplace_back(io::normalise_layer(io::read_json_file(q.config), "config"), "config");
+  layers.emplace_back(io::normalise_layer(q.settings, q.settings_where), q.settings_where);
+  for (const auto& [values, where] : layers) merged = io::merge_layers(merged, values);
   if (q.series && !merged.contains("print_interval")) merged["print_interval"] = 0.1;
-  run.spec = io::resolve(merged);
+  try {
+    run.spec = io::resolve(merged);
+  } catch (const InvalidInput& e) {
+    throw named_by_layer(e, layers);
+  }
   if (q.series) {
     if (run.spec.options.print_interval <= 0.0)
       throw InvalidInput(q.print_interval_param, "must be > 0 orbits with " + q.series_option);

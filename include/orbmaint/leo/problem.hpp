@@ -164,7 +164,8 @@ inline void validate(const Problem& p, const Options& o) {
           "print_interval", "must be at least half a step (0.5 / steps_per_orbit orbits) with the legacy law");
   // The floor must lie below r_th: say which values meet there, since a default floor (0.985) is
   // usually met by a large band or a low start the user did set.
-  if (!(finite(o.decay_floor) && o.decay_floor > 0.0 && o.decay_floor < p.r0 - p.dr))
+  require(finite(o.decay_floor) && o.decay_floor > 0.0, "decay_floor", "must be a finite radius > 0 (r_b), below r0 - dr");
+  if (!(o.decay_floor < p.r0 - p.dr))
     throw InvalidInput("decay_floor", "must be in (0, r0 - dr): decay_floor " + number_text(o.decay_floor) +
                                           " is not below r_th = r0 - dr = " + number_text(p.r0) + " - " +
                                           number_text(p.dr) + " (lower decay_floor, or give a smaller band or a higher r0)");

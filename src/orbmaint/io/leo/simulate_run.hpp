@@ -17,7 +17,7 @@ namespace orbmaint::leo {
 struct SimulateRequest {
   std::string legacy, config;  // the 1994 nine-line input and a run file, lowest layers first (empty: none)
   nlohmann::json settings = nlohmann::json::object();  // the top layer
-  std::string settings_where = "--";                   // its name in messages: "--" names keys as flags, "" as keywords
+  std::string settings_where = "--";                   // its name in messages: "--" names keys as flags, "config" as a run file's
   bool series = false;               // collect the series every print_interval orbits (0.1 unless set)
   std::string series_csv, arcs_csv;  // files to write the series and the arcs to (empty: none)
   // The names of print_interval and of the series switch in messages, as the front end spells them.
