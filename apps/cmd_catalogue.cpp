@@ -32,8 +32,8 @@ int run_catalogue(const std::string& config, const orbmaint::leo::BuildOptions& 
   std::printf("orbmaint catalogue: %zu configurations x %zu bands = %zu points%s in %.2f s -> %s\n", spec.n_config(),
               spec.n_band(), out["points"].get<std::size_t>(), from_checkpoint.c_str(), out["seconds"].get<double>(),
               opt.out.c_str());
-  // With horizons, the counts and err_est are those of the whole run (its last horizon); the file
-  // holds every horizon's.
+  // With horizons, the counts and err_est are those of the whole run (to `orbits`); the file holds
+  // every horizon's.
   char over[96] = "";
   if (spec.layout().horizons > 0)
     std::snprintf(over, sizeof over, " over the whole run (%g orbits)", spec.base.orbits);
@@ -44,7 +44,7 @@ int run_catalogue(const std::string& config, const orbmaint::leo::BuildOptions& 
   if (status.contains("propellant_exhausted") && status["propellant_exhausted"].get<long>() > 0)
     std::printf(", %ld propellant_exhausted", status["propellant_exhausted"].get<long>());
   std::printf("\n");
-  if (spec.error_estimate && status["ok"].get<long>() == 0)
+  if (spec.error_estimate && out["max_err_est_ok"].is_null())
     std::printf("  largest err_est among ok points: none (no point is ok)\n");
   else if (spec.error_estimate)
     std::printf("  largest err_est among ok points%s: %.2e (relative ACTBAND)\n", spec.layout().horizons > 0 ? over : "",

@@ -23,6 +23,7 @@
 
 #include "commands.hpp"
 #include "mpi_team.hpp"
+#include "orbmaint/io/leo/lanes_setting.hpp"
 #include "orbmaint/io/leo/table1.hpp"
 #include "orbmaint/io/sweep.hpp"
 #include "orbmaint/leo/problem.hpp"
@@ -239,8 +240,8 @@ int main(int argc, char** argv) {
       "grid configuration, by simulating the spacecraft for any other");
   look->footer(
       "Exit status: 0 an answer (also when no setting gives the band: then `solutions` is empty and the "
-      "reachable band range is printed), 2 bad input (one line on stderr naming the parameter), 1 any "
-      "other failure.");
+      "text says why: the reachable band range, no ok point, or every setting dropped by --mission-orbits), "
+      "2 bad input (one line on stderr naming the parameter), 1 any other failure.");
   LookupRequest lq;
   std::string l_td, l_bbar, l_pbar, l_band, l_band_km;
   look->add_option("--catalogue", lq.catalogue, "catalogue HDF5 file from orbmaint catalogue")->required();
@@ -326,14 +327,7 @@ int main(int argc, char** argv) {
   }
 
   try {
-    // The lane override is for comparing the SIMD paths (docs/speed.md); a value that is not a
-    // width would otherwise be ignored without a word.
-    if (const char* lanes = std::getenv("ORBMAINT_LANES")) {
-      const std::string v = lanes;
-      if (v != "1" && v != "2" && v != "4" && v != "8")
-        throw orbmaint::leo::InvalidInput("ORBMAINT_LANES", "must be 1, 2, 4 or 8 (SIMD lanes per thread; a width "
-                                                            "this CPU lacks falls back to its widest), not '" + v + "'");
-    }
+    orbmaint::leo::check_lanes_setting();
     // Only the catalogue is shared by ranks; anything else would run once per rank, each the same.
     if (!cat->parsed() && orbmaint::cli::several_ranks())
       throw orbmaint::leo::InvalidInput("mpi", "only `orbmaint catalogue` runs across MPI ranks: run " +

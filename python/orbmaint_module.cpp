@@ -25,6 +25,7 @@
 #include "orbmaint/io/config.hpp"
 #include "orbmaint/io/geo/geo_run.hpp"
 #include "orbmaint/io/leo/catalogue_run.hpp"
+#include "orbmaint/io/leo/lanes_setting.hpp"
 #include "orbmaint/io/leo/lookup_request.hpp"
 #include "orbmaint/io/leo/simulate_run.hpp"
 #include "orbmaint/io/report.hpp"
@@ -200,6 +201,7 @@ py::dict simulate(const py::dict& settings, const std::string& config, const std
 py::object catalogue(py::handle config, const std::string& out, const py::object& threads, bool resume, bool force,
                      bool progress, std::size_t checkpoint_every) {
   using namespace orbmaint;
+  leo::check_lanes_setting();
   const leo::CatalogueSpec spec = leo::read_catalogue_spec(run_file(config, "config"), "config");
   leo::BuildOptions opt;
   opt.out = out;
@@ -234,6 +236,7 @@ class Lookup {
 
   // Reads what the request needs (with the GIL held); returns the request as solve() takes it.
   orbmaint::leo::LookupRequest prepare(orbmaint::leo::LookupRequest q) {
+    orbmaint::leo::check_lanes_setting();  // off the grid the answer runs side by side in the lanes
     q.settled = settled_;
     cat_->read(orbmaint::leo::lookup_configurations(cat_->spec, q, orbmaint::leo::lookup_spacecraft(q)));
     table_->update();

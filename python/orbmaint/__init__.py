@@ -180,9 +180,10 @@ def catalogue(config, out, threads=None, resume=False, force=False, progress=Tru
       checkpoint_every: points per checkpoint batch.
 
     Returns the summary of ``--json`` as a dict: out, configs, bands, points, resumed_points (of
-    them, taken from the checkpoint by resume), seconds (wall time
-    of the build), max_err_est_ok (relative ACTBAND), status (counts of ok, ill_conditioned,
-    budget_exhausted, decayed). Open the file with open_catalogue() or Lookup().
+    them, taken from the checkpoint by resume), seconds (wall time of the build), max_err_est_ok
+    (relative ACTBAND; None without error estimates or without an ok point), status (counts of ok,
+    ill_conditioned, budget_exhausted, decayed, and propellant_exhausted where it can occur; with
+    horizons, over the whole run). Open the file with open_catalogue() or Lookup().
     """
     threads = None if threads is None else _whole("threads", threads, 1, 1024)
     checkpoint_every = _whole("checkpoint_every", checkpoint_every, 1, 1000000)

@@ -25,7 +25,8 @@ nlohmann::json run_catalogue(const CatalogueSpec& spec, const BuildOptions& opt)
           {"points", sum.points},
           {"resumed_points", sum.resumed},
           {"seconds", dt},
-          {"max_err_est_ok", spec.error_estimate ? json(sum.max_err_est_ok) : json(nullptr)},
+          // null without error estimates, and where no point is ok (there is no largest then)
+          {"max_err_est_ok", spec.error_estimate && counts[0] > 0 ? json(sum.max_err_est_ok) : json(nullptr)},
           {"status", status}};
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "orbmaint/io/leo/cvode_sliding.hpp"
+#include "orbmaint/io/leo/lanes_setting.hpp"
 #include "orbmaint/leo/simulate.hpp"
 
 namespace orbmaint::leo {
@@ -23,15 +24,22 @@ int lanes_from_cpu() {
   return 2;  // SSE2 on x86-64; elsewhere the compiler's generic vectors
 }
 
+// The widths ORBMAINT_LANES may ask for (1: one run after another, without the kernel).
+constexpr int kLaneSettings[] = {1, 2, 4, 8};
+
+// ORBMAINT_LANES as a width, 0 when unset or empty, -1 when it is none of kLaneSettings.
+int lanes_setting() {
+  const char* env = std::getenv("ORBMAINT_LANES");
+  if (!env || !*env) return 0;
+  for (int w : kLaneSettings)
+    if (std::string(env) == std::to_string(w)) return w;
+  return -1;
+}
+
 // ORBMAINT_LANES, if set to a width this CPU can run; otherwise the CPU's widest.
 int choose_lanes() {
-  const int widest = widest_lanes();
-  if (const char* env = std::getenv("ORBMAINT_LANES")) {
-    const std::string v = env;
-    for (int w : {1, 2, 4, 8})
-      if (v == std::to_string(w) && w <= widest) return w;
-  }
-  return widest;
+  const int widest = widest_lanes(), asked = lanes_setting();
+  return asked > 0 && asked <= widest ? asked : widest;
 }
 
 using Loop = detail::SlidingLoop<TaylorLeo>;
@@ -78,6 +86,12 @@ JetKernel jet_kernel(int width) { return width == 8 ? jet_lanes_8 : (width == 4 
 int widest_lanes() {
   static const int w = lanes_from_cpu();
   return w;
+}
+
+void check_lanes_setting() {
+  if (lanes_setting() >= 0) return;
+  throw InvalidInput("ORBMAINT_LANES", "must be 1, 2, 4 or 8 (SIMD lanes per thread; a width this CPU lacks falls back "
+                                       "to its widest), not '" + std::string(std::getenv("ORBMAINT_LANES")) + "'");
 }
 
 int lane_width() {

@@ -97,8 +97,9 @@ def test_catalogue_existing_output(small_catalogue, tmp_path):
     with pytest.raises(ValueError) as e:
         orbmaint.catalogue(small, small_catalogue)
     # The command line's message, with its flag spelled as the keyword that does the same here.
-    cli = cli_bad_input("catalogue", "--config", small, "--out", small_catalogue, "--quiet")
-    assert "use --force" in cli and message(e) == cli.replace("--force", "force=True")
+    assert cli_bad_input("catalogue", "--config", small, "--out", small_catalogue, "--quiet") == \
+        f"out: '{small_catalogue}' exists: use --force to replace it"
+    assert message(e) == f"out: '{small_catalogue}' exists: use force=True to replace it"
     assert os.path.getmtime(small_catalogue) == before
 
 
@@ -203,3 +204,11 @@ def test_geo_bad_input_writes_nothing(tmp_path):
         orbmaint.geo(config, existing)
     assert message(e) == cli_bad_input("geo", "--config", config, "--out", existing).replace("--force", "force=True")
     assert existing.read_text() == ""
+
+
+def test_lanes_setting_is_checked(monkeypatch, tmp_path):
+    """ORBMAINT_LANES that is not a width is refused as on the command line (which test_catalogue.py checks)."""
+    monkeypatch.setenv("ORBMAINT_LANES", "3")
+    with pytest.raises(ValueError, match=r"^ORBMAINT_LANES: must be 1, 2, 4 or 8 .*, not '3'$"):
+        orbmaint.catalogue(os.path.join(DATA, "small-catalogue.json"), tmp_path / "c.h5", progress=False)
+    assert os.listdir(tmp_path) == []

@@ -13,7 +13,8 @@ namespace orbmaint::leo {
 // Builds the catalogue (build_catalogue: checked, locked, written when complete) and returns the
 // summary `orbmaint catalogue --json` prints: out, configs, bands, points, resumed_points (of them,
 // taken from a checkpoint by --resume), seconds (wall time of
-// the build), max_err_est_ok (null without error estimates), status (counts per status).
+// the build), max_err_est_ok (null without error estimates or without an ok point), status (counts
+// per status; with horizons, over the whole run).
 nlohmann::json run_catalogue(const CatalogueSpec& spec, const BuildOptions& opt);
 
 }  // namespace orbmaint::leo
