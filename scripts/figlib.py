@@ -1,8 +1,11 @@
 """Helpers shared by the figure scripts: one-line argument errors, saving a figure with its data, and
-the index that says what each figure shows and which numbers a reader should find on it."""
+the index that says what each figure shows and which numbers a reader should find on it, and
+running orbmaint for the numbers a figure needs."""
 import argparse
+import io
 import json
 import os
+import subprocess
 import sys
 
 import h5py
@@ -63,34 +66,48 @@ class Script:
 
         return OneLineParser(description=description)
 
+    def orbmaint_json(self, binary, args):
+        """The JSON that `BINARY ARGS` prints (ARGS include --json); its failure, or a binary that
+        cannot be run, is this script's one-line error."""
+        try:
+            p = subprocess.run([binary] + args, capture_output=True, text=True)
+        except OSError as e:
+            self.fail(f"orbmaint: cannot run '{binary}' ({e.strerror}): give --orbmaint")
+        if p.returncode != 0:
+            self.fail(f"orbmaint {args[0]} failed: {p.stderr.strip()}")
+        return json.loads(p.stdout)
+
     def set_out(self, out):
-        """The output directory; it is created (with its parents) when the first figure is saved, so
-        input refused before that leaves nothing behind."""
+        """The output directory. Nothing is written there until write_index(): the figures are kept
+        in memory (as PNG bytes) until every one is drawn, so input refused on the way, even by an
+        orbmaint run for the last figure, leaves nothing behind. It is created (with its parents)
+        if it does not exist."""
         if os.path.exists(out) and not os.path.isdir(out):
             self.fail(f"out: '{out}' exists and is not a directory")
         self.out = out
 
-    def _make_out(self):
+    def save(self, fig, name, data, source, shows, see):
+        """Draws NAME.png and keeps it with NAME.json (the plotted data) and the index entry: `source`
+        is the figure of the original work it reproduces, `shows` what is drawn, `see` the numbers to read."""
+        png = io.BytesIO()
+        fig.savefig(png, format="png", dpi=DPI)
+        plt.close(fig)
+        plain = [t.replace("$^2$", "^2") for t in (shows, see)]  # matplotlib's superscript, as plain text
+        self.entries.append((name, source, *plain, png.getvalue(), json.dumps(data)))
+
+    def write_index(self, title, intro):
+        """Writes every figure, its JSON and index.md."""
         try:
             os.makedirs(self.out, exist_ok=True)
         except OSError as e:
             self.fail(f"out: cannot create the directory '{self.out}' ({e.strerror})")
-
-    def save(self, fig, name, data, source, shows, see):
-        """Writes NAME.png and NAME.json (the plotted data) and records the index entry: `source` is the
-        figure of the original work it reproduces, `shows` what is drawn, `see` the numbers to read."""
-        self._make_out()
-        fig.savefig(os.path.join(self.out, name + ".png"), dpi=DPI)
-        plt.close(fig)
-        with open(os.path.join(self.out, name + ".json"), "w") as fh:
-            json.dump(data, fh)
-        plain = [t.replace("$^2$", "^2") for t in (shows, see)]  # matplotlib's superscript, as plain text
-        self.entries.append((name, source, *plain))
-
-    def write_index(self, title, intro):
-        self._make_out()
+        for name, _, _, _, png, data in self.entries:
+            with open(os.path.join(self.out, name + ".png"), "wb") as fh:
+                fh.write(png)
+            with open(os.path.join(self.out, name + ".json"), "w") as fh:
+                fh.write(data)
         with open(os.path.join(self.out, "index.md"), "w") as fh:
             fh.write(f"# {title}\n\n{intro}\n\n")
-            for name, source, shows, see in self.entries:
+            for name, source, shows, see, _, _ in self.entries:
                 fh.write(f"- [{name}.png]({name}.png): {source}. {shows} Reader should see: {see}\n")
         print(f"{self.name}: wrote {len(self.entries)} figures and index.md to {self.out}")

@@ -17,7 +17,6 @@ Uses matplotlib and h5py from Debian.
 import csv
 import json
 import os
-import subprocess
 import sys
 
 import numpy as np
@@ -168,11 +167,8 @@ def families(c):
 
 
 def lookup_marks(binary, catalogue, label, band):
-    p = subprocess.run([binary, "lookup", "--catalogue", catalogue, "--label", label, "--band", repr(band), "--json"],
-                       capture_output=True, text=True)
-    if p.returncode != 0:
-        fail(f"lookup failed: {p.stderr.strip()}")
-    return json.loads(p.stdout)["solutions"]
+    return S.orbmaint_json(binary, ["lookup", "--catalogue", catalogue, "--label", label, "--band", repr(band),
+                                    "--json"])["solutions"]
 
 
 def read_run(name, prefix):

@@ -13,10 +13,8 @@ the configuration with a dry mass (`simulate --dry-mass`: `lifetime_orbits`, or 
 where the propellant ran out). Each PNG has its plotted data beside it as JSON and index.md says
 what each shows and the numbers to read on it. Uses matplotlib and h5py from Debian.
 """
-import json
 import math
 import os
-import subprocess
 import sys
 
 import numpy as np
@@ -50,10 +48,7 @@ def text(x):
 
 
 def run(binary, args):
-    p = subprocess.run([binary] + args, capture_output=True, text=True)
-    if p.returncode != 0:
-        fail(f"orbmaint {args[0]} failed: {p.stderr.strip()}")
-    return json.loads(p.stdout)
+    return S.orbmaint_json(binary, args)
 
 
 def spacecraft_args(c, k):

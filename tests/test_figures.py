@@ -120,6 +120,13 @@ p = subprocess.run(args[:5] + [fresh] + args[6:] + ["--run50", "C=" + os.path.jo
                    capture_output=True, text=True)
 check(p.returncode == 2 and p.stderr.startswith("figures.py: run: ") and "no-such-run.csv' does not exist" in p.stderr
       and not os.path.exists(fresh), f"missing run: {p.stderr!r}, {os.path.exists(fresh)}")
+# Input that only orbmaint can refuse (the lookup of Figure 13, drawn after the maps), and an
+# orbmaint that cannot be run: one line, status 2, and still nothing written.
+for extra, said in ((["--band", "-1"], "figures.py: orbmaint lookup failed: orbmaint: band: "),
+                    (["--orbmaint", os.path.join(tmp, "no-such-binary")], "figures.py: orbmaint: cannot run ")):
+    p = subprocess.run(args[:5] + [fresh] + args[6:] + extra, capture_output=True, text=True)
+    check(p.returncode == 2 and p.stderr.startswith(said) and p.stderr.count("\n") == 1 and not os.path.exists(fresh),
+          f"{extra}: {p.returncode} {p.stderr!r}, {os.path.exists(fresh)}")
 
 p = subprocess.run(args[:2] + ["--out", out], capture_output=True, text=True)
 check(p.returncode == 2 and p.stderr == "figures.py: the following arguments are required: --catalogue\n",
@@ -187,5 +194,11 @@ p = subprocess.run(["/usr/bin/python3", os.path.join(SRC, "scripts/mission_figur
                     tmp, "--label", "111", "--dry-mass", "1.5", "--orbmaint", BIN], capture_output=True, text=True)
 check(p.returncode == 2 and p.stderr.startswith("mission_figures.py: dry-mass:") and not os.path.exists(
     os.path.join(tmp, "mission01.png")), f"a dry mass >= m0: {p.stderr!r}")
+# A settle window that only simulate refuses, for the last figure: the first two are not written either.
+mfresh = os.path.join(tmp, "mfresh")
+p = subprocess.run(["/usr/bin/python3", os.path.join(SRC, "scripts/mission_figures.py"), "--catalogue", mcat, "--out",
+                    mfresh, "--label", "111", "--settle-window", "1e9", "--orbmaint", BIN], capture_output=True, text=True)
+check(p.returncode == 2 and p.stderr.startswith("mission_figures.py: orbmaint simulate failed: ") and
+      not os.path.exists(mfresh), f"a settle window simulate refuses: {p.stderr!r}")
 
 finish()
