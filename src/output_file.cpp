@@ -39,7 +39,8 @@ std::string canonical(const std::string& path) {
 bool same_inode(const struct stat& a, const struct stat& b) { return a.st_dev == b.st_dev && a.st_ino == b.st_ino; }
 
 // What a SIGINT or SIGTERM that ends the process removes first (only async-signal-safe calls in
-// the handler: unlink, sigaction, raise): the temporaries written so far and the locks.
+// the handler: unlink, sigaction, raise): the temporaries written so far and the locks. Only a
+// signal whose handling before was the default one ends the process.
 constexpr int kMaxCleanup = 8;
 struct Cleanup {
   const char* tmp;
@@ -52,6 +53,15 @@ struct sigaction g_before_int {
 }, g_before_term{};
 
 extern "C" void remove_outputs_and_die(int sig) {
+  const struct sigaction& before = sig == SIGINT ? g_before_int : g_before_term;
+  // The signal was ignored before: it still is. A handler of the host program (Python's records the
+  // signal and returns) gets it and the process goes on: the outputs stay, to be removed as it
+  // unwinds (release()), since they are still being written.
+  if (!(before.sa_flags & SA_SIGINFO) && before.sa_handler == SIG_IGN) return;
+  if (!(before.sa_flags & SA_SIGINFO) && before.sa_handler != SIG_DFL) {
+    before.sa_handler(sig);
+    return;
+  }
   for (int i = 0; i < g_cleanup_count; ++i) {
     if (g_cleanup[i].tmp_written) ::unlink(g_cleanup[i].tmp);
     ::unlink(g_cleanup[i].lock);

@@ -212,3 +212,34 @@ def test_lanes_setting_is_checked(monkeypatch, tmp_path):
     with pytest.raises(ValueError, match=r"^ORBMAINT_LANES: must be 1, 2, 4 or 8 .*, not '3'$"):
         orbmaint.catalogue(os.path.join(DATA, "small-catalogue.json"), tmp_path / "c.h5", progress=False)
     assert os.listdir(tmp_path) == []
+
+
+def test_two_sigints_stop_a_catalogue_cleanly(tmp_path):
+    """In Python (whose own SIGINT handler stays in place), a first SIGINT stops the build after the
+    batch in flight and a second one during that batch goes to Python's handler instead of pulling
+    the temporary file away from under the build. Here the batch is the last one (one batch of 108
+    points), so the file is completed, and then Python raises KeyboardInterrupt for the second."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    with open(os.path.join(DATA, "small-catalogue.json")) as f:
+        config = dict(json.load(f), orbits=2000.0,
+                      grid={"td": [75, 100, 250], "b_kg_m2": [150, 300], "isp_s": [500, 1000]})
+    out = tmp_path / "c.h5"
+    child = ("import json, sys, orbmaint\n"
+             f"orbmaint.catalogue(json.loads(sys.argv[1]), {str(out)!r}, progress=False, checkpoint_every=1000)\n")
+    proc = subprocess.Popen([sys.executable, "-c", child, json.dumps(config)], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 60
+    while proc.poll() is None and not os.path.exists(str(out) + ".tmp") and time.time() < deadline:
+        time.sleep(0.005)
+    time.sleep(0.1)
+    proc.send_signal(signal.SIGINT)
+    time.sleep(0.02)
+    proc.send_signal(signal.SIGINT)
+    stdout, stderr = proc.communicate(timeout=120)
+    # Never a build that lost its file ("cannot write ... .tmp", as before the handler chained on).
+    assert "KeyboardInterrupt" in stderr and "cannot write" not in stderr, stderr
+    assert sorted(os.listdir(tmp_path)) == ["c.h5"]
