@@ -29,6 +29,7 @@ std::vector<double> range(const json& v, const std::string& where) { return io::
 
 // Limits on what one study may ask for, checked before any work (each names itself in the message).
 constexpr double kMaxCases = 1e7;           // start x separation x split cases (5 doubles each, twice)
+constexpr std::size_t kMaxConfigBytes = 60000;  // the resolved run file, an HDF5 attribute (at most 64 KiB)
 constexpr double kMaxHistorySamples = 1e6;  // samples of one history
 constexpr double kMaxRk4Steps = 1e10;       // RK4 steps of the whole sweep
 constexpr double kMaxHours = 1e6;           // any duration, hours (114 years)
@@ -317,6 +318,13 @@ GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
       throw InvalidInput(key_path(where, "rk4_step_s"),
                          "gives " + count_text(steps) + " RK4 steps over the study: at most 1e10");
   }
+  // The resolved run file, every sweep value listed, goes into the file as the config_json
+  // attribute, which HDF5 keeps in the object header: at most 64 KiB.
+  const std::size_t config_bytes = r.dump().size();
+  if (config_bytes > kMaxConfigBytes)
+    throw InvalidInput(key_path(where, "ratio"), "the resolved run file lists " + std::to_string(g.start_s.size() + g.separation_h.size() + g.ratio.size()) +
+                                             " sweep values (" + std::to_string(config_bytes) +
+                                             " bytes): at most 60000 bytes fit the file's config_json attribute; use fewer values");
   return g;
 }
 
