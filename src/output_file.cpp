@@ -54,14 +54,12 @@ struct sigaction g_before_int {
 
 extern "C" void remove_outputs_and_die(int sig) {
   const struct sigaction& before = sig == SIGINT ? g_before_int : g_before_term;
-  // The signal was ignored before: it still is. A handler of the host program (Python's records the
-  // signal and returns) gets it and the process goes on: the outputs stay, to be removed as it
-  // unwinds (release()), since they are still being written.
-  if (!(before.sa_flags & SA_SIGINFO) && before.sa_handler == SIG_IGN) return;
-  if (!(before.sa_flags & SA_SIGINFO) && before.sa_handler != SIG_DFL) {
-    before.sa_handler(sig);
-    return;
-  }
+  // Only a signal whose handling before was the default ends the process here. One that was
+  // ignored stays ignored. Under a host program with a handler of its own (Python, whose handler
+  // records the signal and returns) the process would go on writing: the signal is absorbed, and
+  // the outputs stay, to be removed as the call unwinds (release()). A sweep in progress has
+  // already been told to stop by the first signal.
+  if ((before.sa_flags & SA_SIGINFO) || before.sa_handler != SIG_DFL) return;
   for (int i = 0; i < g_cleanup_count; ++i) {
     if (g_cleanup[i].tmp_written) ::unlink(g_cleanup[i].tmp);
     ::unlink(g_cleanup[i].lock);

@@ -192,6 +192,10 @@ def catalogue(config, out, threads=None, resume=False, force=False, progress=Tru
                                    bool(progress), checkpoint_every)
     except ValueError as e:
         raise _python_spelling(e) from None
+    except RuntimeError as e:
+        if str(e).startswith("interrupted by "):  # the command line prints the command that continues
+            raise RuntimeError(f"{e}; to continue, call catalogue() again with resume=True") from None
+        raise
 
 
 def open_catalogue(path):

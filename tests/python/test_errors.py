@@ -214,11 +214,13 @@ def test_lanes_setting_is_checked(monkeypatch, tmp_path):
     assert os.listdir(tmp_path) == []
 
 
-def test_two_sigints_stop_a_catalogue_cleanly(tmp_path):
-    """In Python (whose own SIGINT handler stays in place), a first SIGINT stops the build after the
-    batch in flight and a second one during that batch goes to Python's handler instead of pulling
-    the temporary file away from under the build. Here the batch is the last one (one batch of 108
-    points), so the file is completed, and then Python raises KeyboardInterrupt for the second."""
+@pytest.mark.parametrize("batch", [1000, 5])
+def test_two_sigints_stop_a_catalogue_cleanly(batch, tmp_path):
+    """In Python (whose own SIGINT handler stays in place) a first SIGINT stops the build after the
+    batch in flight; a second one during that batch is absorbed instead of pulling the temporary
+    file away from under the build (or reaching Python's handler, whose KeyboardInterrupt would
+    then arrive in the middle of the interruption's traceback). In one batch of 108 points (batch
+    1000) the file is completed; in batches of 5 the call raises the interruption, with the way on."""
     import signal
     import subprocess
     import sys
@@ -229,7 +231,7 @@ def test_two_sigints_stop_a_catalogue_cleanly(tmp_path):
                       grid={"td": [75, 100, 250], "b_kg_m2": [150, 300], "isp_s": [500, 1000]})
     out = tmp_path / "c.h5"
     child = ("import json, sys, orbmaint\n"
-             f"orbmaint.catalogue(json.loads(sys.argv[1]), {str(out)!r}, progress=False, checkpoint_every=1000)\n")
+             f"orbmaint.catalogue(json.loads(sys.argv[1]), {str(out)!r}, progress=False, checkpoint_every={batch})\n")
     proc = subprocess.Popen([sys.executable, "-c", child, json.dumps(config)], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
     deadline = time.time() + 60
@@ -239,7 +241,12 @@ def test_two_sigints_stop_a_catalogue_cleanly(tmp_path):
     proc.send_signal(signal.SIGINT)
     time.sleep(0.02)
     proc.send_signal(signal.SIGINT)
-    stdout, stderr = proc.communicate(timeout=120)
-    # Never a build that lost its file ("cannot write ... .tmp", as before the handler chained on).
-    assert "KeyboardInterrupt" in stderr and "cannot write" not in stderr, stderr
-    assert sorted(os.listdir(tmp_path)) == ["c.h5"]
+    _, stderr = proc.communicate(timeout=120)
+    if batch == 1000:
+        assert proc.returncode == 0 and stderr == "", stderr
+        assert sorted(os.listdir(tmp_path)) == ["c.h5"]
+    else:
+        last = stderr.strip().splitlines()[-1]
+        assert last.startswith("RuntimeError: interrupted by SIGINT: ") and last.endswith(
+            "; to continue, call catalogue() again with resume=True") and "KeyboardInterrupt" not in stderr, stderr
+        assert sorted(os.listdir(tmp_path)) == ["c.h5.checkpoint"]
