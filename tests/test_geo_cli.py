@@ -206,6 +206,15 @@ bad(lambda c: c["first_burn"].update(start="2012-03-29T13:00:00", stop="2012-03-
     "orbmaint: config.first_burn.step_h: must divide stop - start into whole steps")
 bad(lambda c: c["elements"].__setitem__("e", 1.0), "orbmaint: config.elements.e: must be in [0, 1) (elliptic orbit)")
 bad(lambda c: c["elements"].__setitem__("i_deg", 500.0), "orbmaint: config.elements.i_deg: must be in [0, 180] degrees")
+# A first burn with a fraction of a second: computed with it, and written back with it, so the
+# stored run file reproduces the study.
+c = json.load(open(run_a))
+c.update(first_burn="2012-03-29T00:00:00.25", separation_h=12.0, ratio=0.5)
+json.dump(c, open(os.path.join(tmp, "frac.json"), "w"))
+p = run("geo", "--config", os.path.join(tmp, "frac.json"), "--out", os.path.join(tmp, "frac.h5"), "--json")
+d = json.loads(p.stdout) if p.returncode == 0 else {}
+check(d.get("inputs", {}).get("first_burn") == ["2012-03-29T00:00:00.25"] and
+      d["starts"][0]["first_burn_utc"] == "2012-03-29T00:00:00.25", f"a first burn's fraction of a second is kept: {p.stderr}")
 # A sweep too long for the file's config_json attribute (64 KiB): refused before any work, not an
 # HDF5 failure at the end.
 c = json.load(open(run_a))
@@ -215,6 +224,11 @@ p = run("geo", "--config", os.path.join(tmp, "long-sweep.json"), "--out", os.pat
 check(p.returncode == 2 and p.stderr.startswith("orbmaint: config.ratio: the resolved run file lists 100003 sweep values (")
       and p.stderr.endswith("bytes): at most 60000 bytes fit the file's config_json attribute; use fewer values\n")
       and not os.path.exists(os.path.join(tmp, "long-sweep.h5")), f"a sweep too long for the file: {p.stderr!r}")
+c.update(ratio=0.5, separation_h={"start": 1.0, "stop": 10000.0, "step": 0.25})
+json.dump(c, open(os.path.join(tmp, "long-sweep.json"), "w"))
+p = run("geo", "--config", os.path.join(tmp, "long-sweep.json"), "--out", os.path.join(tmp, "long-sweep.h5"))
+check(p.returncode == 2 and p.stderr.startswith("orbmaint: config.separation_h: the resolved run file lists"),
+      f"the longest sweep is named: {p.stderr!r}")
 bad(lambda c: c.__setitem__("separation_h", [12, 9, 12]), "orbmaint: config.separation_h[2]: repeats separation_h[0] (12): give each value once")
 bad(lambda c: c.__setitem__("nominal_separation_h", 11.1),
     "orbmaint: config.nominal_separation_h: must be one of separation_h (9, 9.25, 9.5, 9.75, 10, 10.25, 10.5, 10.75, ...)")

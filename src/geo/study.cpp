@@ -84,23 +84,32 @@ DateTime parse_epoch(const json& v, const std::string& where) {
                                                 (3600.0 * h + 60.0 * mi + sec)};
 }
 
-std::string iso_of(double jd) {
-  // Inverse of the Julian date (Meeus ch. 7) at whole seconds, for labels: round first, so that
-  // 23:59:59.6 becomes 00:00:00 of the next day rather than an impossible 24:00:00.
-  const long long total = std::llround((jd + 0.5) * 86400.0);
-  const double z = static_cast<double>(total / 86400);
-  const long secs = static_cast<long>(total % 86400);
-  const double alpha = std::floor((z - 1867216.25) / 36524.25);
-  const double a = z + 1 + alpha - std::floor(alpha / 4);
-  const double b = a + 1524, c = std::floor((b - 122.1) / 365.25), d = std::floor(365.25 * c);
-  const double e = std::floor((b - d) / 30.6001);
-  const int day = static_cast<int>(b - d - std::floor(30.6001 * e));
-  const int month = static_cast<int>(e < 14 ? e - 1 : e - 13);
-  const int year = static_cast<int>(month > 2 ? c - 4716 : c - 4715);
+// The date-time as the run file writes it, from its seconds since 2000-01-01 (the inverse of
+// days_since_2000, after H. Hinnant's civil_from_days), to the microsecond: fractions of a second
+// are kept (trailing zeros dropped), so a stored run file reads back to the same times.
+std::string iso_of(const DateTime& t) {
+  const long long total_us = std::llround(t.seconds * 1e6);
+  constexpr long long kDayUs = 86400LL * 1000000LL;
+  const long long day = total_us >= 0 ? total_us / kDayUs : -((-total_us + kDayUs - 1) / kDayUs);
+  const long long us_of_day = total_us - day * kDayUs;
+  const long long z = day + 730425;  // days since 0000-03-01
+  const long long era = z / 146097, doe = z - era * 146097;
+  const long long yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
+  const long long doy = doe - (365 * yoe + yoe / 4 - yoe / 100), mp = (5 * doy + 2) / 153;
+  const int d = static_cast<int>(doy - (153 * mp + 2) / 5 + 1), m = static_cast<int>(mp < 10 ? mp + 3 : mp - 9);
+  const int y = static_cast<int>(yoe + era * 400 + (m <= 2 ? 1 : 0));
+  const long long secs = us_of_day / 1000000, us = us_of_day % 1000000;
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02ld:%02ld:%02ld", year, month, day, secs / 3600, (secs / 60) % 60,
+  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02lld:%02lld:%02lld", y, m, d, secs / 3600, (secs / 60) % 60,
                 secs % 60);
-  return buf;
+  std::string out = buf;
+  if (us != 0) {
+    std::snprintf(buf, sizeof buf, ".%06lld", us);
+    std::string frac = buf;
+    while (frac.back() == '0') frac.pop_back();
+    out += frac;
+  }
+  return out;
 }
 
 // An angle given as <name>_deg or <name>_rad (exactly one), in radians, within [lo_deg, hi_deg]
@@ -238,7 +247,7 @@ GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
     if (!(t >= 0.0))
       throw InvalidInput(key_path(where, "first_burn"), "is before the epoch: the epoch must not be after the burn");
     g.start_s.push_back(t);
-    g.start_iso.push_back(iso_of(burn.jd));
+    g.start_iso.push_back(iso_of(burn));
   }
   r["first_burn"] = g.start_iso;
 
@@ -298,8 +307,10 @@ GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
   // What the study will run, bounded before it starts.
   const double ns = static_cast<double>(g.start_s.size()), np = static_cast<double>(g.separation_h.size()),
                nr = static_cast<double>(g.ratio.size());
+  // A study too large is named by its longest sweep, the one to shorten.
+  const std::string longest = key_path(where, nr >= np && nr >= ns ? "ratio" : (np >= ns ? "separation_h" : "first_burn"));
   if (ns * np * nr > kMaxCases)
-    throw InvalidInput(key_path(where, "ratio"), "the study has " + std::to_string(g.start_s.size()) + " first-burn times x " +
+    throw InvalidInput(longest, "the study has " + std::to_string(g.start_s.size()) + " first-burn times x " +
                                              std::to_string(g.separation_h.size()) + " separations x " +
                                              std::to_string(g.ratio.size()) + " splits: at most 1e7 cases");
   const double after_s = g.settings.t_after;
@@ -322,9 +333,10 @@ GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
   // attribute, which HDF5 keeps in the object header: at most 64 KiB.
   const std::size_t config_bytes = r.dump().size();
   if (config_bytes > kMaxConfigBytes)
-    throw InvalidInput(key_path(where, "ratio"), "the resolved run file lists " + std::to_string(g.start_s.size() + g.separation_h.size() + g.ratio.size()) +
-                                             " sweep values (" + std::to_string(config_bytes) +
-                                             " bytes): at most 60000 bytes fit the file's config_json attribute; use fewer values");
+    throw InvalidInput(longest, "the resolved run file lists " +
+                                    std::to_string(g.start_s.size() + g.separation_h.size() + g.ratio.size()) +
+                                    " sweep values (" + std::to_string(config_bytes) +
+                                    " bytes): at most 60000 bytes fit the file's config_json attribute; use fewer values");
   return g;
 }
 
