@@ -171,14 +171,47 @@ def lookup_marks(binary, catalogue, label, band):
                                     "--json"])["solutions"]
 
 
+# What the figures read of a run: its series' columns, its arcs' columns, its JSON's keys.
+SERIES_COLUMNS = ("orbit", "radius", "ecc", "fuel", "fkt_fuel", "energy")
+ARCS_COLUMNS = ("orbit_begin", "orbit_end", "mode")
+RUN_KEYS = ("inputs", "resolved", "actband", "r_min", "r_max", "burns", "slides", "fuel", "fuel_over_fkt")
+
+
 def read_run(name, prefix):
+    """A simulate run, PREFIX.csv (--series), PREFIX.json (--json) and PREFIX.arcs.csv (--arcs, if
+    there), checked to be one: anything else is a one-line error before any figure is drawn."""
     for ext in (".csv", ".json"):
         if not os.path.exists(prefix + ext):
             fail(f"run: '{prefix}{ext}' does not exist (a run needs --series PREFIX.csv and --json > PREFIX.json)")
-    series = list(csv.DictReader(open(prefix + ".csv")))
-    arcs = list(csv.DictReader(open(prefix + ".arcs.csv"))) if os.path.exists(prefix + ".arcs.csv") else []
-    col = {k: [float(r[k]) for r in series] for k in series[0]}
-    return {"name": name, "col": col, "arcs": arcs, "run": json.load(open(prefix + ".json"))}
+    try:
+        with open(prefix + ".csv") as fh:
+            series = list(csv.DictReader(fh))
+        missing = [k for k in SERIES_COLUMNS if not series or k not in series[0]]
+        if missing:
+            raise ValueError(f"{prefix}.csv has no {', '.join(missing)} column (not a --series file?)")
+        try:
+            col = {k: [float(r[k]) for r in series] for k in series[0]}
+        except (TypeError, ValueError):
+            raise ValueError(f"{prefix}.csv has a row that is not numbers (cut short?)") from None
+        arcs = []
+        if os.path.exists(prefix + ".arcs.csv"):
+            with open(prefix + ".arcs.csv") as fh:
+                arcs = list(csv.DictReader(fh))
+            for a in arcs:
+                if any(k not in a for k in ARCS_COLUMNS) or a["mode"] not in ("burn", "slide"):
+                    raise ValueError(f"{prefix}.arcs.csv is not an --arcs file (columns {', '.join(ARCS_COLUMNS)}; "
+                                     "mode burn or slide)")
+                float(a["orbit_begin"]), float(a["orbit_end"])
+        with open(prefix + ".json") as fh:
+            try:
+                run = json.load(fh)
+            except json.JSONDecodeError as e:
+                raise ValueError(f"{prefix}.json is not JSON ({e})") from None
+        if not isinstance(run, dict) or any(k not in run for k in RUN_KEYS):
+            raise ValueError(f"{prefix}.json is not the --json output of orbmaint simulate")
+    except (OSError, ValueError, TypeError) as e:  # json.JSONDecodeError is a ValueError
+        fail(f"run: '{name}': {e}")
+    return {"name": name, "col": col, "arcs": arcs, "run": run}
 
 
 BURN, SLIDE = "tab:red", "tab:orange"

@@ -120,6 +120,19 @@ p = subprocess.run(args[:5] + [fresh] + args[6:] + ["--run50", "C=" + os.path.jo
                    capture_output=True, text=True)
 check(p.returncode == 2 and p.stderr.startswith("figures.py: run: ") and "no-such-run.csv' does not exist" in p.stderr
       and not os.path.exists(fresh), f"missing run: {p.stderr!r}, {os.path.exists(fresh)}")
+# Files that are not a simulate run: one line each, nothing written.
+import shutil
+bad_runs = {"notjson": ("x", None), "lookup": ('{"solutions": []}', None), "arcs": (None, "arcs")}
+for tag, (json_text, series_from) in bad_runs.items():
+    prefix = os.path.join(tmp, "bad-" + tag)
+    shutil.copy(runs[0][1] + (".arcs.csv" if series_from == "arcs" else ".csv"), prefix + ".csv")
+    if json_text is None:
+        shutil.copy(runs[0][1] + ".json", prefix + ".json")
+    else:
+        open(prefix + ".json", "w").write(json_text)
+    p = subprocess.run(args[:5] + [fresh] + args[6:] + ["--run50", "B=" + prefix], capture_output=True, text=True)
+    check(p.returncode == 2 and p.stderr.startswith("figures.py: run: 'B': ") and p.stderr.count("\n") == 1
+          and not os.path.exists(fresh), f"a bad run ({tag}): {p.returncode} {p.stderr!r}")
 # Input that only orbmaint can refuse (the lookup of Figure 13, drawn after the maps), and an
 # orbmaint that cannot be run: one line, status 2, and still nothing written.
 for extra, said in ((["--band", "-1"], "figures.py: orbmaint lookup failed: orbmaint: band: "),
