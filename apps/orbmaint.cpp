@@ -98,15 +98,17 @@ CLI::Validator whole_number(long lo, long hi) {
   const std::string allowed = "a whole number from " + std::to_string(lo) + " to " + std::to_string(hi);
   return CLI::Validator(
       [lo, hi, allowed](std::string& text) -> std::string {
+        // Any decimal that is a whole number, 1000 or 1e3, as the budgets of simulate take them.
         std::size_t used = 0;
-        long v = 0;
+        double v = 0;
         try {
-          v = std::stol(text, &used);
+          v = std::stod(text, &used);
         } catch (const std::exception&) {
           used = 0;
         }
-        if (text.empty() || used != text.size() || v < lo || v > hi)
+        if (text.empty() || used != text.size() || !(v >= lo && v <= hi) || v != std::floor(v))
           return "must be " + allowed + " (got '" + text + "')";
+        text = std::to_string(static_cast<long>(v));  // what the option then reads as an integer
         return "";
       },
       "in [" + std::to_string(lo) + " - " + std::to_string(hi) + "]");
@@ -222,7 +224,7 @@ int main(int argc, char** argv) {
   cat->add_option("--out", build.out, "output HDF5 file (written beside, renamed into place when complete)")
       ->required();
   cat->add_option("--threads", build.threads, "OpenMP threads (per rank under mpirun) [the cores this process may use]")
-      ->check(whole_number(1, 1024));
+      ->transform(whole_number(1, 1024));
   cat->add_flag(
       "--resume", build.resume,
       "continue from the checkpoint OUT.checkpoint (an existing OUT is replaced only with a checkpoint or --force)");
@@ -230,7 +232,7 @@ int main(int argc, char** argv) {
   cat->add_flag("--quiet", build.quiet, "no progress bar");
   cat->add_option("--checkpoint-every", build.batch,
                   "points per checkpoint batch at most (whole blocks: up to 1024 bands of one configuration) [1000]")
-      ->check(whole_number(1, 1000000));
+      ->transform(whole_number(1, 1000000));
   cat->add_flag("--json", cat_json, "print the summary as JSON");
   cat->footer(kExitStatus);
 
@@ -266,7 +268,7 @@ int main(int argc, char** argv) {
   CLI::Option* o_bunits =
       look->add_option("--band-units", lq.band_units, "units of --band: nondim (r_b, default) or km");
   look->add_option("--scan-points", lq.scan_points, "off the grid: settings scanned along the ordered-band line, 2 to 1e6 [800]")
-      ->check(whole_number(2, 1000000));
+      ->transform(whole_number(2, 1000000));
   look->add_flag("--verify", lq.verify, "on the grid: re-simulate each solution and report the achieved band");
   look->add_flag("--refine", lq.refine,
                  "on the grid: solve for dr by simulation until the band matches to 1e-9 "
@@ -300,7 +302,7 @@ int main(int argc, char** argv) {
       ->required();
   geo_cmd
       ->add_option("--threads", geo_threads, "OpenMP threads [the cores this process may use]")
-      ->check(whole_number(1, 1024));
+      ->transform(whole_number(1, 1024));
   geo_cmd->add_flag("--force", geo_force, "replace an existing output");
   geo_cmd->add_flag("--json", geo_json, "print the summary as one JSON object");
   geo_cmd->footer(kExitStatus);

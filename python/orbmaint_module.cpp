@@ -144,6 +144,7 @@ orbmaint::leo::SimulateRequest simulate_request(const json& settings, const std:
 
 py::dict simulate(const py::dict& settings, const std::string& config, const std::string& legacy, bool series) {
   using namespace orbmaint;
+  leo::check_lanes_setting();  // as the command line checks it for every command
   const leo::SimulateRequest q = simulate_request(from_python(settings, "config"), config, legacy, series);
   leo::SimulateRun run;
   json out;

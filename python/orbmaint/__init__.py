@@ -73,9 +73,17 @@ def _whole(name, value, lo, hi):
     return int(value)
 
 
+# The command line's flags in messages the library shares with it, as this module's keywords.
+_KEYWORDS = (("--force", "force=True"), ("--resume", "resume=True"), ("--settled", "settled=True"),
+             ("--verify", "verify=True"), ("--refine", "refine=True"), ("--horizon", "horizon"),
+             ("--mission-orbits", "mission_orbits"), ("mission-orbits", "mission_orbits"), ("--label", "label"))
+
+
 def _python_spelling(error):
     """A ValueError of the command line's wording with its flags as this module's keywords."""
-    text = str(error).replace("--force", "force=True").replace("--resume", "resume=True")
+    text = str(error)
+    for flag, keyword in _KEYWORDS:
+        text = text.replace(flag, keyword)
     return ValueError(text)
 
 
@@ -231,7 +239,10 @@ class Lookup:
         first); settled: answer from its settled band instead (``--settled``)."""
         self.path = os.fsdecode(path)
         horizon = 0.0 if horizon is None else _number("horizon", horizon, positive=True)
-        self._table = _orbmaint.Lookup(self.path, horizon, bool(settled))
+        try:
+            self._table = _orbmaint.Lookup(self.path, horizon, bool(settled))
+        except ValueError as e:
+            raise _python_spelling(e) from None
 
     @property
     def labels(self):
@@ -266,8 +277,12 @@ class Lookup:
         and warning when the CLI gives one.
         """
         mission_orbits = 0.0 if mission_orbits is None else _number("mission_orbits", mission_orbits, positive=True)
-        return self._table.solve(_number("band", band, check_finite=False), label, td, bbar, pbar, _spacecraft(spacecraft),
-                                 _band_units(band_units), bool(verify), bool(refine), mission_orbits)
+        try:
+            return self._table.solve(_number("band", band, check_finite=False), label, td, bbar, pbar,
+                                     _spacecraft(spacecraft), _band_units(band_units), bool(verify), bool(refine),
+                                     mission_orbits)
+        except ValueError as e:
+            raise _python_spelling(e) from None
 
     def solve_many(self, bands, *, label=None, td=None, bbar=None, pbar=None, spacecraft=None, band_units="nondim"):
         """The catalogue's answer (no simulation) for each band of a NumPy array, for one spacecraft.

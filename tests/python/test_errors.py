@@ -250,3 +250,13 @@ def test_two_sigints_stop_a_catalogue_cleanly(batch, tmp_path):
         assert last.startswith("RuntimeError: interrupted by SIGINT: ") and last.endswith(
             "; to continue, call catalogue() again with resume=True") and "KeyboardInterrupt" not in stderr, stderr
         assert sorted(os.listdir(tmp_path)) == ["c.h5.checkpoint"]
+
+
+def test_lookup_messages_use_keywords(mission_catalogue):
+    """The library's messages name the command line's flags; from Python they name the keywords."""
+    with pytest.raises(ValueError, match=r"^settled: answers from the settled band: give either settled=True or horizon$"):
+        orbmaint.Lookup(mission_catalogue, settled=True, horizon=50)
+    with pytest.raises(ValueError, match=r"^settled: cannot be combined with verify=True or refine=True"):
+        orbmaint.Lookup(mission_catalogue, settled=True).solve(band=0.005, label="111", verify=True)
+    with pytest.raises(ValueError, match=r"^mission_orbits: must be a number of orbits in \(0, 200\]"):
+        orbmaint.Lookup(mission_catalogue).solve(band=0.005, label="111", mission_orbits=3000)
