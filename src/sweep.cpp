@@ -199,8 +199,11 @@ StopOnSignal::StopOnSignal() {
   sigaddset(&sa.sa_mask, SIGINT);
   sigaddset(&sa.sa_mask, SIGTERM);
   sa.sa_flags = SA_RESTART;
-  ::sigaction(SIGINT, &sa, &g_before_int);
-  ::sigaction(SIGTERM, &sa, &g_before_term);
+  // A signal the process was started ignoring (a background job of a script) stays ignored.
+  ::sigaction(SIGINT, nullptr, &g_before_int);
+  ::sigaction(SIGTERM, nullptr, &g_before_term);
+  if (g_before_int.sa_handler != SIG_IGN) ::sigaction(SIGINT, &sa, nullptr);
+  if (g_before_term.sa_handler != SIG_IGN) ::sigaction(SIGTERM, &sa, nullptr);
 }
 
 StopOnSignal::~StopOnSignal() {

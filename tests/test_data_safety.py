@@ -327,6 +327,19 @@ else:
     check(proc.returncode == 130 and "to continue, run: " in err and not leftovers(out),
           f"SIGINT in the last batch: exit {proc.returncode}, {err!r}")
 
+# Started with SIGINT ignored (as a background job of a script is), it stays ignored: the run completes.
+out = os.path.join(tmp, "ignored.h5")
+proc = subprocess.Popen([BIN, "catalogue", "--config", long_json, "--out", out, "--quiet", "--checkpoint-every", "20"],
+                        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN))
+while proc.poll() is None and not os.path.exists(out + ".tmp"):
+    time.sleep(0.002)
+time.sleep(0.05)
+proc.send_signal(signal.SIGINT)
+proc.communicate(timeout=300)
+check(proc.returncode == 0 and same_datasets(long_ref, out) and not leftovers(out),
+      f"SIGINT ignored from the start stays ignored: exit {proc.returncode}")
+
 # simulate has no checkpoint: SIGINT ends it as usual, and takes its lock files (and any temporary).
 series_csv = os.path.join(tmp, "long.csv")
 proc = subprocess.Popen([BIN, "simulate", "--orbits", "20000", "--print-interval", "100", "--series", series_csv,
