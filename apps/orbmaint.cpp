@@ -98,16 +98,11 @@ CLI::Validator whole_number(long lo, long hi) {
   const std::string allowed = "a whole number from " + std::to_string(lo) + " to " + std::to_string(hi);
   return CLI::Validator(
       [lo, hi, allowed](std::string& text) -> std::string {
-        // Any decimal that is a whole number, 1000 or 1e3, as the budgets of simulate take them.
-        std::size_t used = 0;
-        double v = 0;
-        try {
-          v = std::stod(text, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (text.empty() || used != text.size() || !(v >= lo && v <= hi) || v != std::floor(v))
-          return "must be " + allowed + " (got '" + text + "')";
+        // Any decimal that is a whole number, 1000 or 1e3 (the decimals flag_number reads; no hex,
+        // no spaces), as the budgets of simulate take them.
+        static const std::regex decimal(R"([+]?([0-9]+[.]?[0-9]*|[.][0-9]+)([eE][+-]?[0-9]+)?)");
+        const double v = std::regex_match(text, decimal) ? std::strtod(text.c_str(), nullptr) : -1.0;
+        if (!(v >= lo && v <= hi) || v != std::floor(v)) return "must be " + allowed + " (got '" + text + "')";
         text = std::to_string(static_cast<long>(v));  // what the option then reads as an integer
         return "";
       },

@@ -14,6 +14,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "orbmaint/io/sweep.hpp"
 #include "orbmaint/leo/problem.hpp"
 
 namespace orbmaint::io {
@@ -54,12 +55,18 @@ struct sigaction g_before_int {
 
 extern "C" void remove_outputs_and_die(int sig) {
   const struct sigaction& before = sig == SIGINT ? g_before_int : g_before_term;
-  // Only a signal whose handling before was the default ends the process here. One that was
-  // ignored stays ignored. Under a host program with a handler of its own (Python, whose handler
-  // records the signal and returns) the process would go on writing: the signal is absorbed, and
-  // the outputs stay, to be removed as the call unwinds (release()). A sweep in progress has
-  // already been told to stop by the first signal.
-  if ((before.sa_flags & SA_SIGINFO) || before.sa_handler != SIG_DFL) return;
+  // Only a signal whose handling before was the default ends the process here. Under a host
+  // program with a handler of its own (Python's records the signal and returns) the process goes
+  // on writing, so the outputs stay, to be removed as the call unwinds (release()): the host's
+  // handler gets the signal (KeyboardInterrupt once the call returns), unless a sweep was already
+  // told to stop by an earlier one, which is then absorbed (a KeyboardInterrupt raised into the
+  // interruption's own error would garble it).
+  if (before.sa_handler != SIG_DFL || (before.sa_flags & SA_SIGINFO)) {
+    if (sweep::StopOnSignal::received() != 0) return;
+    ::sigaction(sig, &before, nullptr);  // the host's handling from now on, and for this signal:
+    ::raise(sig);                        // delivered to it as this handler returns
+    return;
+  }
   for (int i = 0; i < g_cleanup_count; ++i) {
     if (g_cleanup[i].tmp_written) ::unlink(g_cleanup[i].tmp);
     ::unlink(g_cleanup[i].lock);

@@ -112,6 +112,15 @@ bad_input(["simulate", "--max-steps", "1e13"], "orbmaint: --max-steps: must be a
 bad_input(["simulate", "--rb-km", "-1"], "orbmaint: --rb-km: must be > 0")
 bad_input(["simulate", "--frobnicate", "3"], "orbmaint: --frobnicate: unknown option of orbmaint simulate (see orbmaint simulate --help)")
 cat_cfg = os.path.join(SRC, "tests", "data", "small-catalogue.json")
+# Whole-number flags take a whole decimal (1e0, 2.0), not hex or a fraction.
+with tempfile.TemporaryDirectory() as d:
+    rc, out, err = run("catalogue", "--config", cat_cfg, "--out", os.path.join(d, "c.h5"), "--quiet", "--threads", "1e0",
+                       "--checkpoint-every", "2.0e1")
+    check(rc == 0 and os.path.exists(os.path.join(d, "c.h5")), f"--threads 1e0 --checkpoint-every 2.0e1: {rc} {err!r}")
+    for bad in ("0x10", " 2", "1.5"):
+        rc, out, err = run("catalogue", "--config", cat_cfg, "--out", os.path.join(d, "x.h5"), "--threads", bad)
+        check(rc == 2 and err == f"orbmaint: --threads: must be a whole number from 1 to 1024 (got '{bad}')\n"
+              and not os.path.exists(os.path.join(d, "x.h5")), f"--threads {bad!r}: {rc} {err!r}")
 # A band given twice, a band too wide: named by their entries in the run file.
 with tempfile.TemporaryDirectory() as d:
     for change, expected in (
