@@ -201,7 +201,10 @@ def read_run(name, prefix):
                 if any(k not in a for k in ARCS_COLUMNS) or a["mode"] not in ("burn", "slide"):
                     raise ValueError(f"{prefix}.arcs.csv is not an --arcs file (columns {', '.join(ARCS_COLUMNS)}; "
                                      "mode burn or slide)")
-                float(a["orbit_begin"]), float(a["orbit_end"])
+                try:
+                    float(a["orbit_begin"]), float(a["orbit_end"])
+                except (TypeError, ValueError):
+                    raise ValueError(f"{prefix}.arcs.csv has a row whose orbits are not numbers") from None
         with open(prefix + ".json") as fh:
             try:
                 run = json.load(fh)

@@ -3,6 +3,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -88,7 +89,9 @@ DateTime parse_epoch(const json& v, const std::string& where) {
 // days_since_2000, after H. Hinnant's civil_from_days), to the microsecond: fractions of a second
 // are kept (trailing zeros dropped), so a stored run file reads back to the same times.
 std::string iso_of(const DateTime& t) {
-  const long long total_us = std::llround(t.seconds * 1e6);
+  // (An instant within half a microsecond of 2100-01-01 is written as the last microsecond of 2099,
+  // the parser's last year, so the label reads back.)
+  const long long total_us = std::min(std::llround(t.seconds * 1e6), 3155759999999999LL);
   constexpr long long kDayUs = 86400LL * 1000000LL;
   const long long day = total_us >= 0 ? total_us / kDayUs : -((-total_us + kDayUs - 1) / kDayUs);
   const long long us_of_day = total_us - day * kDayUs;
@@ -307,8 +310,12 @@ GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
   // What the study will run, bounded before it starts.
   const double ns = static_cast<double>(g.start_s.size()), np = static_cast<double>(g.separation_h.size()),
                nr = static_cast<double>(g.ratio.size());
-  // A study too large is named by its longest sweep, the one to shorten.
-  const std::string longest = key_path(where, nr >= np && nr >= ns ? "ratio" : (np >= ns ? "separation_h" : "first_burn"));
+  // A study too large is named by its largest sweep, the one to shorten: by its values for the
+  // cases, by its bytes in the resolved run file for the attribute below.
+  const auto largest = [&](double a, double b, double c) {
+    return key_path(where, a >= b && a >= c ? "ratio" : (b >= c ? "separation_h" : "first_burn"));
+  };
+  const std::string longest = largest(nr, np, ns);
   if (ns * np * nr > kMaxCases)
     throw InvalidInput(longest, "the study has " + std::to_string(g.start_s.size()) + " first-burn times x " +
                                              std::to_string(g.separation_h.size()) + " separations x " +
@@ -333,7 +340,10 @@ GeoStudySpec read_geo_spec(const json& j, const std::string& where) {
   // attribute, which HDF5 keeps in the object header: at most 64 KiB.
   const std::size_t config_bytes = r.dump().size();
   if (config_bytes > kMaxConfigBytes)
-    throw InvalidInput(longest, "the resolved run file lists " +
+    throw InvalidInput(largest(static_cast<double>(r["ratio"].dump().size()),
+                               static_cast<double>(r["separation_h"].dump().size()),
+                               static_cast<double>(r["first_burn"].dump().size())),
+                       "the resolved run file lists " +
                                     std::to_string(g.start_s.size() + g.separation_h.size() + g.ratio.size()) +
                                     " sweep values (" + std::to_string(config_bytes) +
                                     " bytes): at most 60000 bytes fit the file's config_json attribute; use fewer values");
