@@ -47,8 +47,7 @@ int run_catalogue(const std::string& config, const orbmaint::leo::BuildOptions& 
   if (spec.error_estimate && out["max_err_est_ok"].is_null())
     std::printf("  largest err_est among ok points: none (no point is ok)\n");
   else if (spec.error_estimate)
-    std::printf("  largest err_est among ok points%s: %.2e (relative ACTBAND)\n", spec.layout().horizons > 0 ? over : "",
-                out["max_err_est_ok"].get<double>());
+    std::printf("  largest err_est among ok points%s: %.2e (relative ACTBAND)\n", over, out["max_err_est_ok"].get<double>());
   return 0;
 }
 

@@ -67,9 +67,13 @@ std::string resume_command(int argc, char** argv) {
 
 // A number given on the command line: a decimal such as 75, -0.5 or 1e-3, finite. Numeric flags
 // are read as text and converted here, because CLI11 reads an empty value as 0 and accepts hex.
-double flag_number(const std::string& flag, const std::string& text) {
+bool is_decimal(const std::string& text) {
   static const std::regex decimal(R"([+-]?([0-9]+[.]?[0-9]*|[.][0-9]+)([eE][+-]?[0-9]+)?)");
-  if (!std::regex_match(text, decimal))
+  return std::regex_match(text, decimal);
+}
+
+double flag_number(const std::string& flag, const std::string& text) {
+  if (!is_decimal(text))
     throw orbmaint::leo::InvalidInput(flag, "'" + text + "' is not a number (give a decimal such as 75, 0.5 or 1e-3)");
   const double v = std::strtod(text.c_str(), nullptr);
   if (!std::isfinite(v))
@@ -100,8 +104,7 @@ CLI::Validator whole_number(long lo, long hi) {
       [lo, hi, allowed](std::string& text) -> std::string {
         // Any decimal that is a whole number, 1000 or 1e3 (the decimals flag_number reads; no hex,
         // no spaces), as the budgets of simulate take them.
-        static const std::regex decimal(R"([+]?([0-9]+[.]?[0-9]*|[.][0-9]+)([eE][+-]?[0-9]+)?)");
-        const double v = std::regex_match(text, decimal) ? std::strtod(text.c_str(), nullptr) : -1.0;
+        const double v = is_decimal(text) ? std::strtod(text.c_str(), nullptr) : std::nan("");
         if (!(v >= lo && v <= hi) || v != std::floor(v)) return "must be " + allowed + " (got '" + text + "')";
         text = std::to_string(static_cast<long>(v));  // what the option then reads as an integer
         return "";

@@ -180,17 +180,7 @@ OutputFiles::OutputFiles(const std::vector<OutputPath>& outputs, const std::vect
       g_cleanup[k] = {entries_[k].tmp.c_str(), entries_[k].lock.c_str(), 0};
     g_cleanup_count = static_cast<int>(entries_.size());
     registered_ = true;
-    struct sigaction sa {};
-    sa.sa_handler = remove_outputs_and_die;
-    sigemptyset(&sa.sa_mask);
-    sigaddset(&sa.sa_mask, SIGINT);
-    sigaddset(&sa.sa_mask, SIGTERM);
-    sa.sa_flags = SA_RESTART;
-    // A signal the process was started ignoring (a background job of a script) stays ignored.
-    ::sigaction(SIGINT, nullptr, &g_before_int);
-    ::sigaction(SIGTERM, nullptr, &g_before_term);
-    if (g_before_int.sa_handler != SIG_IGN) ::sigaction(SIGINT, &sa, nullptr);
-    if (g_before_term.sa_handler != SIG_IGN) ::sigaction(SIGTERM, &sa, nullptr);
+    sweep::catch_int_and_term(remove_outputs_and_die, g_before_int, g_before_term);
   }
 }
 

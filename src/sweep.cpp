@@ -191,19 +191,22 @@ void CheckpointLog::append(const std::vector<std::size_t>& indices, const double
   size_ += batch.size();
 }
 
-StopOnSignal::StopOnSignal() {
-  g_signal.store(0);
+void catch_int_and_term(void (*handler)(int), struct sigaction& before_int, struct sigaction& before_term) {
   struct sigaction sa {};
-  sa.sa_handler = record_signal;
-  sigemptyset(&sa.sa_mask);  // the other signal waits until the handlers from before are back
+  sa.sa_handler = handler;
+  sigemptyset(&sa.sa_mask);  // the other signal waits until the handler is done
   sigaddset(&sa.sa_mask, SIGINT);
   sigaddset(&sa.sa_mask, SIGTERM);
   sa.sa_flags = SA_RESTART;
-  // A signal the process was started ignoring (a background job of a script) stays ignored.
-  ::sigaction(SIGINT, nullptr, &g_before_int);
-  ::sigaction(SIGTERM, nullptr, &g_before_term);
-  if (g_before_int.sa_handler != SIG_IGN) ::sigaction(SIGINT, &sa, nullptr);
-  if (g_before_term.sa_handler != SIG_IGN) ::sigaction(SIGTERM, &sa, nullptr);
+  ::sigaction(SIGINT, nullptr, &before_int);
+  ::sigaction(SIGTERM, nullptr, &before_term);
+  if (before_int.sa_handler != SIG_IGN) ::sigaction(SIGINT, &sa, nullptr);
+  if (before_term.sa_handler != SIG_IGN) ::sigaction(SIGTERM, &sa, nullptr);
+}
+
+StopOnSignal::StopOnSignal() {
+  g_signal.store(0);
+  catch_int_and_term(record_signal, g_before_int, g_before_term);
 }
 
 StopOnSignal::~StopOnSignal() {

@@ -67,6 +67,12 @@ class CheckpointLog {
   std::size_t scan(std::size_t end, const RecordVisitor* visit) const;
 };
 
+// Installs `handler` for SIGINT and SIGTERM, each blocking both while it runs (and restarting
+// interrupted calls), and puts the handling before into before_int and before_term. A signal the
+// process was started ignoring (a background job of a script) stays ignored. StopOnSignal and the
+// output files' clean-up (output_file.hpp) install theirs with it.
+void catch_int_and_term(void (*handler)(int), struct sigaction& before_int, struct sigaction& before_term);
+
 // While a StopOnSignal lives, SIGINT and SIGTERM do not end the process: the first is recorded
 // (and the handling from before put back, so a second one ends the process at once) and sweep::run
 // stops after the batch in flight, whose records are then in the checkpoint.
