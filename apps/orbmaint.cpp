@@ -393,7 +393,9 @@ int main(int argc, char** argv) {
     if (!quiet) say(std::string("orbmaint: ") + e.what());
     return 2;
   } catch (const orbmaint::sweep::Interrupted& e) {
-    if (!quiet) say(std::string("orbmaint: ") + e.what() + "; to continue, run: " + resume_command(argc, argv));
+    if (!quiet)
+      say(std::string("orbmaint: ") + e.what() +
+          (e.resumable() ? "; to continue, run: " + resume_command(argc, argv) : std::string()));
     return 128 + e.signal();
   } catch (const std::exception& e) {
     if (!quiet) say(std::string("orbmaint: error: ") + e.what());

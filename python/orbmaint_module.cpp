@@ -29,6 +29,7 @@
 #include "orbmaint/io/leo/lookup_request.hpp"
 #include "orbmaint/io/leo/simulate_run.hpp"
 #include "orbmaint/io/report.hpp"
+#include "orbmaint/io/sweep.hpp"
 #include "orbmaint/version.hpp"
 
 namespace py = pybind11;
@@ -365,11 +366,20 @@ py::object geo(py::handle config, const std::string& out, const py::object& thre
   r.threads = thread_count(threads);
   r.force = force;
   // The GIL is free during the sweep only; the HDF5 file is encoded with it held.
-  const json summary = geo::run_geo(spec, r, [](const std::function<void()>& sweep) {
-    py::gil_scoped_release nogil;
-    sweep();
-  });
-  return to_python(summary);
+  try {
+    const json summary = geo::run_geo(spec, r, [](const std::function<void()>& sweep) {
+      py::gil_scoped_release nogil;
+      sweep();
+    });
+    return to_python(summary);
+  } catch (const sweep::Interrupted& e) {
+    // The study stopped on the signal and wrote nothing. Python's handling of it runs now, as if it
+    // had come after the call: Ctrl-C raises KeyboardInterrupt, a handler set with signal.signal
+    // runs; where that raises nothing (or Python leaves the signal at its default), RuntimeError.
+    PyErr_SetInterruptEx(e.signal());
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+    throw;
+  }
 }
 
 // ---- the C++ side of the per-call overhead benchmark ----------------------------------------------

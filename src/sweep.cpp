@@ -217,14 +217,21 @@ StopOnSignal::~StopOnSignal() {
 
 int StopOnSignal::received() { return g_signal.load(); }
 
+namespace {
+std::string interrupted_by(int signal) {
+  return std::string("interrupted by ") +
+         (signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : "a signal") + ": ";
+}
+}  // namespace
+
 Interrupted::Interrupted(int signal, std::size_t done, std::size_t total, const std::string& checkpoint)
-    : std::runtime_error(std::string("interrupted by ") +
-                         (signal == SIGINT    ? "SIGINT"
-                          : signal == SIGTERM ? "SIGTERM"
-                                              : "a signal") +
-                         ": " + std::to_string(done) + " of " + std::to_string(total) + " points are saved in '" +
-                         checkpoint + "'"),
-      signal_(signal) {}
+    : std::runtime_error(interrupted_by(signal) + std::to_string(done) + " of " + std::to_string(total) +
+                         " points are saved in '" + checkpoint + "'"),
+      signal_(signal),
+      resumable_(true) {}
+
+Interrupted::Interrupted(int signal, const std::string& what_happened)
+    : std::runtime_error(interrupted_by(signal) + what_happened), signal_(signal), resumable_(false) {}
 
 double wall_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();

@@ -370,6 +370,23 @@ check(proc.returncode == -signal.SIGINT, f"simulate ends on SIGINT: {proc.return
 check(not any(os.path.exists(f) for f in [series_csv, *leftovers(series_csv), series_csv + ".arcs",
                                           *leftovers(series_csv + ".arcs")]), "simulate on SIGINT: nothing left")
 
+# A GEO study has no checkpoint either: SIGINT stops it within a point; one line, exit 130, nothing left
+# (a study of several seconds: the RK4 propagator at a 60 s step, one thread).
+slow_geo = os.path.join(tmp, "slow-geo.json")
+with open(slow_geo, "w") as f:
+    json.dump({**json.load(open(geo_json)), "propagator": "rk4", "rk4_step_s": 60.0}, f)
+geo_out = os.path.join(tmp, "slow-geo.h5")
+proc = subprocess.Popen([BIN, "geo", "--config", slow_geo, "--out", geo_out, "--threads", "1"],
+                        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+while proc.poll() is None and not os.path.exists(geo_out + ".lock"):
+    time.sleep(0.002)
+time.sleep(0.2)  # into the sweep
+proc.send_signal(signal.SIGINT)
+_, err = proc.communicate(timeout=120)
+check(proc.returncode == 130 and err == "orbmaint: interrupted by SIGINT: the study stopped and nothing was written "
+      "(a study has no checkpoint)\n", f"geo on SIGINT: exit {proc.returncode}, {err!r}")
+check(not os.path.exists(geo_out) and not leftovers(geo_out), "geo on SIGINT: nothing left")
+
 # --- outputs checked before any work ---------------------------------------------------------------------
 def refused(args, what, expect):
     before = sorted(os.listdir(tmp))

@@ -320,6 +320,10 @@ def geo(config, out, threads=None, force=False):
     Returns the summary of ``orbmaint geo --json`` as a dict (drift in deg/day, delta-V in m/s,
     eccentricity, longitude in deg east, times in UTC and hours), with seconds (wall time of the
     sweep) and out.
+
+    A study has no checkpoint: Ctrl-C (SIGINT) stops it within a point, writes nothing and raises
+    KeyboardInterrupt (or runs the SIGINT handler set with ``signal.signal``); SIGTERM stops it the
+    same way and raises RuntimeError ``interrupted by SIGTERM: ...``.
     """
     threads = None if threads is None else _whole("threads", threads, 1, 1024)
     try:

@@ -17,8 +17,16 @@ nlohmann::json run_geo(const GeoStudySpec& spec, const GeoRunRequest& r, const S
     res = run_geo_study(spec, r.threads);
     dt = sweep::wall_seconds() - t0;
   };
-  if (around_sweep) around_sweep(sweep);
-  else sweep();
+  {
+    // A study keeps no checkpoint, so a signal stops it within a point (run_geo_study skips the rest)
+    // and the unwinding removes the outputs; the caller hears of it (sweep::Interrupted) and hands
+    // the signal on, so Python's Ctrl-C raises KeyboardInterrupt at once, not after the study.
+    sweep::StopOnSignal stop;
+    if (around_sweep) around_sweep(sweep);
+    else sweep();
+    if (const int sig = sweep::StopOnSignal::received())
+      throw sweep::Interrupted(sig, "the study stopped and nothing was written (a study has no checkpoint)");
+  }
   const GeoSelection sel = select(spec, res);
   const std::size_t p = nominal_separation(spec);
   const GeoHistory best = history(spec, 0, spec.separation_h[p], sel.best_ratio[p]);

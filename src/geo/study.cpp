@@ -386,6 +386,8 @@ GeoResults run_geo_study(const GeoStudySpec& g, int threads) {
   sweep::run<5>(
       out, done,
       [&](std::size_t i) {
+        // Stopped by a signal (run_geo): the rest is skipped, and the study is not used.
+        if (sweep::StopOnSignal::received()) return std::array<double, 5>{};
         const std::size_t s = i / (np * nr), p = (i / nr) % np, k = i % nr;
         const TwoBurnOutcome o =
             run_two_burn(at_t1[s], g.start_s[s], g.separation_h[p] * 3600.0, g.ratio[k], dv[s], cfg);

@@ -252,6 +252,38 @@ def test_two_sigints_stop_a_catalogue_cleanly(batch, tmp_path):
         assert sorted(os.listdir(tmp_path)) == ["c.h5.checkpoint"]
 
 
+@pytest.mark.parametrize("sig", ["SIGINT", "SIGTERM"])
+def test_a_signal_stops_a_geo_study_at_once(sig, tmp_path):
+    """A study has no checkpoint: a signal stops it within a point and nothing is written. SIGINT
+    then raises KeyboardInterrupt (Python's handling of it, as after any call), SIGTERM RuntimeError.
+    Before, the study ran to its end and wrote its file first."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    with open(os.path.join(CONFIGS, "chouw-2013-run-a.json")) as f:
+        config = dict(json.load(f), propagator="rk4", rk4_step_s=60.0)  # seconds of work on one thread
+    out = tmp_path / "g.h5"
+    child = ("import json, sys, orbmaint\n"
+             f"orbmaint.geo(json.loads(sys.argv[1]), {str(out)!r}, threads=1)\n")
+    proc = subprocess.Popen([sys.executable, "-c", child, json.dumps(config)], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 60
+    while proc.poll() is None and not os.path.exists(str(out) + ".lock") and time.time() < deadline:
+        time.sleep(0.005)
+    time.sleep(0.2)  # into the sweep
+    proc.send_signal(getattr(signal, sig))
+    _, stderr = proc.communicate(timeout=120)
+    last = stderr.strip().splitlines()[-1]
+    if sig == "SIGINT":
+        assert last == "KeyboardInterrupt" and proc.returncode == -signal.SIGINT, (proc.returncode, stderr)
+    else:
+        assert last == ("RuntimeError: interrupted by SIGTERM: the study stopped and nothing was written "
+                        "(a study has no checkpoint)") and proc.returncode == 1, (proc.returncode, stderr)
+    assert os.listdir(tmp_path) == []
+
+
 def test_lookup_messages_use_keywords(mission_catalogue):
     """The library's messages name the command line's flags; from Python they name the keywords."""
     with pytest.raises(ValueError, match=r"^settled: answers from the settled band: give either settled=True or horizon$"):

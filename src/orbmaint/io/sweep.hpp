@@ -85,14 +85,18 @@ class StopOnSignal {
   static int received();  // the signal number, 0 if none (one guard at a time)
 };
 
-// A sweep stopped by a signal; what() says how much is saved where. Exit status 128 + signal.
+// A sweep stopped by a signal; what() says how much is saved where, or that nothing is (a run
+// without a checkpoint: resumable() false). Exit status 128 + signal.
 class Interrupted : public std::runtime_error {
  public:
   Interrupted(int signal, std::size_t done, std::size_t total, const std::string& checkpoint);
+  Interrupted(int signal, const std::string& what_happened);
   int signal() const { return signal_; }
+  bool resumable() const { return resumable_; }
 
  private:
   int signal_;
+  bool resumable_;
 };
 
 // Progress on stderr (bar, rate, ETA) when it is a terminal and not silenced; redrawn at most

@@ -40,6 +40,8 @@ struct GeoResults {
   }
 };
 
+// Every point of the sweep on `threads` OpenMP threads (0: all). While a sweep::StopOnSignal has
+// recorded a signal, the points not yet begun are skipped (left zero): the caller discards them.
 GeoResults run_geo_study(const GeoStudySpec& spec, int threads);
 
 // Selections per (start, separation): the minimum-eccentricity split, and (with a target) the split
