@@ -343,9 +343,9 @@ int main(int argc, char** argv) {
       if (o_sim_label->count()) {
         for (const char* k : {"td", "bbar", "pbar"})
           if (flags.contains(k))
-            throw orbmaint::leo::InvalidInput("label",
+            throw orbmaint::leo::InvalidInput("--label",
                                               std::string("conflicts with --") + k + ": give one or the other");
-        const orbmaint::leo::Table1Configuration c = orbmaint::leo::table1_configuration(sim_label, "label");
+        const orbmaint::leo::Table1Configuration c = orbmaint::leo::table1_configuration(sim_label, "--label");
         flags["td"] = c.td;
         flags["bbar"] = c.bbar;
         flags["pbar"] = c.pbar;
@@ -380,7 +380,7 @@ int main(int argc, char** argv) {
       if (o_bunits->count() && o_band_km->count())
         throw orbmaint::leo::InvalidInput("band-units", "is for --band; --band-km is in km already");
       if (o_label->count() && lq.label.empty())  // an empty label would mean "none" further on
-        throw orbmaint::leo::InvalidInput("label", "must be a configuration of the catalogue (such as 234), not empty");
+        throw orbmaint::leo::InvalidInput("--label", "must be a configuration of the catalogue (such as 234), not empty");
       lq.has_band = o_band->count() > 0;
       lq.has_band_km = o_band_km->count() > 0;
       if (!lq.has_band && !lq.has_band_km)
@@ -390,7 +390,11 @@ int main(int argc, char** argv) {
   } catch (const orbmaint::sweep::QuietExit&) {
     return 0;
   } catch (const orbmaint::leo::InvalidInput& e) {
-    if (!quiet) say(std::string("orbmaint: ") + e.what());
+    // The lookup library, shared with Python, names its parameters bare (`label:`); here they are
+    // flags, named as typed. (Every other command names its flags itself: a bare key there is a
+    // run file's or a default's.)
+    const bool a_flag = look->parsed() && look->get_option_no_throw("--" + e.param()) != nullptr;
+    if (!quiet) say(std::string("orbmaint: ") + (a_flag ? "--" : "") + e.what());
     return 2;
   } catch (const orbmaint::sweep::Interrupted& e) {
     if (!quiet)

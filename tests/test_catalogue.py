@@ -201,7 +201,7 @@ ref_sols = json.loads(p.stdout)["solutions"]
 check(all(s.get("refine_status") == "converged" and abs(s["refined_rel_error"]) <= 1e-9 for s in ref_sols),
       f"refine converges to 1e-9: {[s.get('refine_status') for s in ref_sols]}")
 p = run("lookup", "--catalogue", c234, "--label", "999", "--band", "0.0086")
-check(p.returncode == 2 and p.stderr == "orbmaint: label: '999' is not a configuration of this catalogue\n",
+check(p.returncode == 2 and p.stderr == "orbmaint: --label: '999' is not a configuration of this catalogue\n",
       f"unknown label: {p.stderr!r}")
 p = run("lookup", "--catalogue", os.path.join(tmp, "none.h5"), "--label", "111", "--band", "0.0086")
 check(p.returncode == 2 and "cannot read" in p.stderr, f"missing catalogue: {p.stderr!r}")
@@ -213,7 +213,7 @@ ans = json.loads(p.stdout)
 check(len(ans["cells"]) == 8 and abs(sum(ans["weights"]) - 1) < 1e-12, f"8 cells, weights sum to 1: {ans['cells']}")
 check(ans["method"] == "simulation" and ans["scan"]["points"] >= 800, f"off-grid answered by simulation: {ans.get('scan')}")
 p = run("lookup", "--catalogue", out1, "--td", "600", "--bbar", "30000", "--pbar", "1.2", "--band", "0.005")
-check(p.returncode == 2 and p.stderr.startswith("orbmaint: td: outside the catalogue's grid"), f"outside: {p.stderr!r}")
+check(p.returncode == 2 and p.stderr.startswith("orbmaint: --td: outside the catalogue's grid"), f"outside: {p.stderr!r}")
 
 # Off-grid solutions checked through `simulate` itself with the small catalogue's settings.
 small_cfg = json.load(open(small))
@@ -246,9 +246,9 @@ p = run("lookup", "--catalogue", c234, "--label", "111", "--band", "0.5")
 check(p.returncode == 0 and "no control setting gives that band: reachable bands" in p.stdout, f"no solution text: {p.stdout!r}")
 # Lookup flags that contradict or mean nothing: one line, status 2.
 for args, expected in (
-        (["--label", "", "--band", "0.0086"], "orbmaint: label: must be a configuration of the catalogue (such as 234), not empty"),
+        (["--label", "", "--band", "0.0086"], "orbmaint: --label: must be a configuration of the catalogue (such as 234), not empty"),
         (["--label", "111", "--band-km", "57", "--band-units", "nondim"],
-         "orbmaint: band-units: is for --band; --band-km is in km already"),
+         "orbmaint: --band-units: is for --band; --band-km is in km already"),
         (["--label", "111", "--band", "0.0086", "--scan-points", "1.5"],
          "orbmaint: --scan-points: must be a whole number from 2 to 1000000 (got '1.5')")):
     p = run("lookup", "--catalogue", c234, *args)
@@ -333,7 +333,7 @@ p = run("simulate", "--label", "234", "--band-km", "40", "--orbits", "5", "--jso
 r = json.loads(p.stdout)["resolved"] if p.returncode == 0 else {}
 check(p.returncode == 0 and r["td"] == 75 and r["bbar"] == 2.403901513e4 and r["pbar"] == 0.7902309754,
       f"simulate --label 234: {p.stderr} {r}")
-for args, what in [(["--label", "264"], "label"), (["--label", "23"], "label"), (["--label", "234", "--td", "80"], "label")]:
+for args, what in [(["--label", "264"], "--label"), (["--label", "23"], "--label"), (["--label", "234", "--td", "80"], "--label")]:
     p = run("simulate", *args, "--orbits", "5")
     check(p.returncode == 2 and p.stderr.startswith(f"orbmaint: {what}: ") and p.stderr.count("\n") == 1,
           f"simulate {args}: {p.stderr!r}")

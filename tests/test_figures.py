@@ -135,7 +135,7 @@ for tag, (json_text, series_from) in bad_runs.items():
           and not os.path.exists(fresh), f"a bad run ({tag}): {p.returncode} {p.stderr!r}")
 # Input that only orbmaint can refuse (the lookup of Figure 13, drawn after the maps), and an
 # orbmaint that cannot be run: one line, status 2, and still nothing written.
-for extra, said in ((["--band", "-1"], "figures.py: orbmaint lookup failed: orbmaint: band: "),
+for extra, said in ((["--band", "-1"], "figures.py: orbmaint lookup failed: orbmaint: --band: "),
                     (["--orbmaint", os.path.join(tmp, "no-such-binary")], "figures.py: orbmaint: cannot run ")):
     p = subprocess.run(args[:5] + [fresh] + args[6:] + extra, capture_output=True, text=True)
     check(p.returncode == 2 and p.stderr.startswith(said) and p.stderr.count("\n") == 1 and not os.path.exists(fresh),

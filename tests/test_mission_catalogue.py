@@ -148,7 +148,7 @@ for h, orbits in enumerate(horizons):
         lo, hi = sorted([float(ds.dr[1]), float(ds.dr[2])])
         check(any(lo <= s_["dr"] <= hi for s_ in sols), f"lookup --horizon {orbits} answers from that horizon: {sols}")
 q = run("lookup", "--catalogue", out, "--label", "212", "--band", "0.005", "--horizon", "70")
-check(q.returncode == 2 and q.stderr == "orbmaint: horizon: must be one of the catalogue's horizons (50, 100, 200 orbits)\n",
+check(q.returncode == 2 and q.stderr == "orbmaint: --horizon: must be one of the catalogue's horizons (50, 100, 200 orbits)\n",
       f"lookup --horizon not in the catalogue: {q.stderr!r}")
 for bad_h in ["-1", "0", "abc"]:
     q = run("lookup", "--catalogue", out, "--label", "212", "--band", "0.005", "--horizon", bad_h)

@@ -164,7 +164,7 @@ GridCell grid_cell(const CatalogueSpec& s, double td, double bbar, double pbar) 
     std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return axis[a] < axis[b]; });
     const double lo = axis[idx.front()], hi = axis[idx.back()];
     if (!(v >= lo * (1 - 1e-12) && v <= hi * (1 + 1e-12)))
-      throw InvalidInput(name, "outside the catalogue's grid [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      throw InvalidInput(name, "outside the catalogue's grid [" + number_text(lo) + ", " + number_text(hi) + "]");
     for (std::size_t k : idx)
       if (std::fabs(axis[k] - v) <= 1e-12 * std::fabs(v)) return Side{k, k, 0.0};
     for (std::size_t m = 0; m + 1 < idx.size(); ++m) {
