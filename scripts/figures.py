@@ -344,21 +344,29 @@ def main():
     ap.add_argument("--label", default="234", help="configuration of the Figure 13 map [234]")
     ap.add_argument("--band", type=float, default=0.0086, help="requested band marked on Figure 13, r_b [0.0086]")
     ap.add_argument("--orbmaint", default="build/release/orbmaint", help="orbmaint binary, for the lookup [build/release/orbmaint]")
-    ap.add_argument("--run50", action="append", default=[], help="NAME=PREFIX of a 50-orbit simulate series")
-    ap.add_argument("--run100", action="append", default=[], help="NAME=PREFIX of a 100-orbit simulate series")
+    ap.add_argument("--run50", action="append", default=[],
+                    help="NAME=PREFIX of a simulate run for Figures 14-20 (the thesis's: 50 orbits)")
+    ap.add_argument("--run100", action="append", default=[],
+                    help="NAME=PREFIX of a simulate run for Figures 21-24 (the thesis's: 100 orbits)")
     a = ap.parse_args()
     S.set_out(a.out)
     c = load_catalogue(a.catalogue)
     if a.label not in c["label"]:
         fail(f"label: '{a.label}' is not a configuration of the catalogue")
     run_sets = []  # every input is read before the first figure is drawn, so bad input draws none
-    for opt, first, text in ((a.run50, 14, "50 orbits"), (a.run100, 21, "100 orbits")):
+    for flag, opt, first in (("--run50", a.run50, 14), ("--run100", a.run100, 21)):
         runs = []
         for item in opt:
             if "=" not in item:
                 fail(f"run: '{item}' must be NAME=PREFIX")
             runs.append(read_run(*item.split("=", 1)))
-        run_sets.append((runs, first, text))
+        # The titles say the span the runs were asked for (the thesis's are 50 and 100 orbits); the
+        # runs of one set share their plots, so they must share their span.
+        spans = sorted({float(r["run"]["inputs"].get("orbits", float("nan"))) for r in runs})
+        if len(spans) > 1:
+            fail(f"{flag}: its runs cover different spans ({', '.join(f'{x:g}' for x in spans)} orbits); "
+                 "the runs of one set are plotted together: give them one span")
+        run_sets.append((runs, first, f"{spans[0]:g} orbits" if spans else ""))
     families(c)
     marks = lookup_marks(a.orbmaint, a.catalogue, a.label, a.band)
     k = c["label"].index(a.label)

@@ -109,6 +109,10 @@ for f in ("fig18", "fig19", "fig20"):
         check(key.startswith(f"{name}: ordered band {band} km") and "ACTBAND" in key and "T/D 75" in key
               and "Isp 1000 s" in key, f"{f} key of {name}: {key!r}")
 
+# The titles give the span the runs were asked for (6 orbits here, not the thesis's 50).
+fig17 = index.split("(fig17.png)")[1].split("\n")[0]
+check("over 6 orbits" in fig17 and "50 orbits" not in fig17, f"fig17 says the runs' span: {fig17!r}")
+
 # Bad input: one line, status 2.
 p = subprocess.run(args[:3] + [os.path.join(tmp, "none.h5"), "--out", out], capture_output=True, text=True)
 check(p.returncode == 2 and p.stderr.startswith("figures.py: catalogue: cannot read"), f"missing catalogue: {p.stderr!r}")
@@ -133,6 +137,15 @@ for tag, (json_text, series_from) in bad_runs.items():
     p = subprocess.run(args[:5] + [fresh] + args[6:] + ["--run50", "B=" + prefix], capture_output=True, text=True)
     check(p.returncode == 2 and p.stderr.startswith("figures.py: run: 'B': ") and p.stderr.count("\n") == 1
           and not os.path.exists(fresh), f"a bad run ({tag}): {p.returncode} {p.stderr!r}")
+# Runs of one set with different spans share their plots: refused, nothing written.
+short = os.path.join(tmp, "short")
+p = subprocess.run([BIN, "simulate", "--td", "75", "--band-km", "30", "--orbits", "3", "--series", short + ".csv",
+                    "--print-interval", "0.1", "--json"], capture_output=True, text=True)
+open(short + ".json", "w").write(p.stdout)
+p = subprocess.run(args[:5] + [fresh] + args[6:] + ["--run100", "A=" + runs[0][1], "--run100", "S=" + short],
+                   capture_output=True, text=True)
+check(p.returncode == 2 and p.stderr.startswith("figures.py: --run100: its runs cover different spans (3, 6 orbits)")
+      and p.stderr.count("\n") == 1 and not os.path.exists(fresh), f"mixed spans: {p.returncode} {p.stderr!r}")
 # Input that only orbmaint can refuse (the lookup of Figure 13, drawn after the maps), and an
 # orbmaint that cannot be run: one line, status 2, and still nothing written.
 for extra, said in ((["--band", "-1"], "figures.py: orbmaint lookup failed: orbmaint: --band: "),
