@@ -20,7 +20,8 @@ namespace {
 // The mark of a solution that must not be trusted as printed.
 std::string doubt_of(const json& s) {
   if (s.contains("refine_status") && !s.value("refine_converged", false)) return "refinement not converged";
-  if (s.contains("verified_rel_error") && std::fabs(s["verified_rel_error"].get<double>()) > 1e-3)
+  if (s.contains("verified_rel_error") && s["verified_rel_error"].is_number() &&
+      std::fabs(s["verified_rel_error"].get<double>()) > 1e-3)
     return s.value("refine_converged", false) ? "verified band off by more than 1e-3: use the refined dr"
                                               : "verified band off by more than 1e-3";
   return "";
@@ -134,12 +135,13 @@ int run_lookup(const LookupRequest& q) {
                 s["most_fuel_efficient"].get<bool>() ? "*" : " ", s["dr"].get<double>(), s["eth"].get<double>(),
                 s["band_km"].get<double>(), s["fuel"].get<double>(), s["fkt_fuel"].get<double>());
     if (!on_grid) std::printf("  simulated %.9f (%+.1e)", s["actband"].get<double>(), s["rel_error"].get<double>());
-    if (s.contains("verified_actband"))
+    if (s.contains("verified_actband") && s["verified_actband"].is_number())
       std::printf("  verified %.9f (%+.1e)", s["verified_actband"].get<double>(),
                   s["verified_rel_error"].get<double>());
     if (on_grid && s.contains("refined_dr"))
-      std::printf("  refined dr %.12f band %.9f (%+.1e)", s["refined_dr"].get<double>(),
-                  s["refined_actband"].get<double>(), s["refined_rel_error"].get<double>());
+      std::printf("  refined dr %.12f band %.9f (%+.1e) fuel %.6f", s["refined_dr"].get<double>(),
+                  s["refined_actband"].get<double>(), s["refined_rel_error"].get<double>(),
+                  s["refined_fuel"].get<double>());
     const std::string doubt = doubt_of(s);
     if (!doubt.empty()) {
       std::printf("  !! %s", doubt.c_str());
@@ -165,6 +167,12 @@ int run_lookup(const LookupRequest& q) {
     std::printf("  !! the band jumps over the request at dr %.9f (from %.9f to %.9f): no setting gives it there\n",
                 j["dr"].get<double>(), j["band_below"].get<double>(), j["band_above"].get<double>());
   if (!sols.empty()) std::printf("  (* most fuel-efficient%s)\n", any_doubt ? "; !! do not trust as printed" : "");
+  // Interpolated settings that nothing re-simulated: say how far they may be trusted.
+  bool checked = !on_grid || q.refine;
+  for (const json& s : sols) checked = checked || s.contains("verified_actband");
+  if (!checked)
+    std::printf("  settings interpolated between the catalogue's bands, not simulated: --verify re-simulates "
+                "each, --refine solves for dr\n");
   // A band can keep growing after the catalogue's last orbit: say how far the answer reaches.
   if (out.contains("mission_orbits") && !(sols.empty() && dropped > 0))
     std::printf("  %zu setting%s dropped: band past the request or propellant out within %g orbits\n",

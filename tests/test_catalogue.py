@@ -200,6 +200,16 @@ p = run("lookup", "--catalogue", c234, "--label", "111", "--band", "0.0086", "--
 ref_sols = json.loads(p.stdout)["solutions"]
 check(all(s.get("refine_status") == "converged" and abs(s["refined_rel_error"]) <= 1e-9 for s in ref_sols),
       f"refine converges to 1e-9: {[s.get('refine_status') for s in ref_sols]}")
+# Refined, the settings are ranked (and the least marked) by their refined fuel, not the interpolated one.
+ref_fuels = [s["refined_fuel"] for s in ref_sols]
+check(ref_fuels == sorted(ref_fuels) and [s["most_fuel_efficient"] for s in ref_sols] == [True] + [False] * (len(ref_sols) - 1),
+      f"ranked by refined fuel: {ref_fuels}")
+# Without --verify or --refine the text says the settings are interpolated, not simulated.
+p = run("lookup", "--catalogue", c234, "--label", "111", "--band", "0.0086")
+check(p.returncode == 0 and "settings interpolated between the catalogue's bands, not simulated" in p.stdout,
+      f"interpolated settings are said to be: {p.stdout}")
+p = run("lookup", "--catalogue", c234, "--label", "111", "--band", "0.0086", "--verify")
+check(p.returncode == 0 and "not simulated" not in p.stdout, "verified settings are not called unsimulated")
 p = run("lookup", "--catalogue", c234, "--label", "999", "--band", "0.0086")
 check(p.returncode == 2 and p.stderr == "orbmaint: --label: '999' is not a configuration of this catalogue\n",
       f"unknown label: {p.stderr!r}")

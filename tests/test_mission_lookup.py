@@ -96,6 +96,28 @@ kept2 = lookup("--label", "212", "--band", repr(band_ok), "--mission-orbits", "2
 check(any(abs(s["dr"] - float(ds.dr[1])) <= 1e-12 * float(ds.dr[1]) for s in kept2["solutions"]),
       "a setting that holds its band through 200 orbits is kept")
 
+# --- the re-simulation verifies each interpolated setting; --refine's mission values are the refined setting's --
+# Between grid bands (a request between configuration 212's first two bands) the setting is interpolated.
+between = 0.5 * (float(ds.actband[c2, 0, 0]) + float(ds.actband[c2, 1, 0]))
+plain_ans = lookup("--label", "212", "--band", repr(between))
+check(len(plain_ans["solutions"]) >= 1, f"an answer between grid bands: {plain_ans}")
+for s in plain_ans["solutions"]:
+    check(s["verified_actband"] == s["bands_by_horizon"][0]["actband"]
+          and s["verified_rel_error"] == (s["verified_actband"] - between) / between,
+          f"verified by the mission re-simulation at the horizon asked: {s.get('verified_actband')}")
+refined = lookup("--label", "212", "--band", repr(between), "--refine")
+for s in refined["solutions"]:
+    check(s["refine_converged"] and abs(s["refined_actband"] / between - 1.0) <= 1e-9, f"refined: {s.get('refine_status')}")
+    sim = simulate_horizons(c2, s["refined_dr"])
+    if sim:
+        check([h["actband"] for h in s["bands_by_horizon"]] == [h["actband"] for h in sim["horizons"]],
+              "with --refine the bands by horizon are the refined setting's (simulate at refined_dr)")
+        check(s["settled"]["actband"] == sim["settled_actband"], "and so is the settled band")
+    check("verified_actband" not in s, "a refined setting is not 'verified' at the interpolated dr")
+fuels = [s["refined_fuel"] for s in refined["solutions"]]
+check(fuels == sorted(fuels) and [s["most_fuel_efficient"] for s in refined["solutions"]][:1] == [True],
+      f"with --refine the settings are ranked by their refined fuel: {fuels}")
+
 # --- --settled ----------------------------------------------------------------------------------
 settled_band = float(ds.settled_actband[c2, 1])
 check(math.isfinite(settled_band), "the 212 22.5 km point settled")

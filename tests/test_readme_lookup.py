@@ -5,7 +5,9 @@ The quick start shows a fenced block of commands ('$ orbmaint ...') each followe
 test takes the block that holds the 'orbmaint lookup' command, runs every command in it as written
 (from the repository root, with 'orbmaint' standing for the binary and the catalogue file moved to a
 scratch directory), and compares each printed line with the README's exactly. The only thing masked is
-the catalogue's elapsed time ('in 1.41 s'), which depends on the machine.
+the catalogue's elapsed time ('in 1.41 s'), which depends on the machine. On the catalogue it built, it
+also checks that `lookup --refine` ranks settings by their refined fuel (configuration 233, 0.012 r_b,
+where the interpolated fuel ranks them the other way).
 
 Usage: test_readme_lookup.py ORBMAINT_BINARY SOURCE_DIR. Prints 'N passed, N failed' and exits non-zero on
 failure.
@@ -80,5 +82,20 @@ with tempfile.TemporaryDirectory() as scratch:
         check(len(printed) == len(expected), f"{cmd!r}: printed {len(printed)} lines, the README shows {len(expected)}")
         for n, (got, want) in enumerate(zip(printed, expected), 1):
             check(got == want, f"{cmd!r} line {n}:\n  printed {got!r}\n  README  {want!r}")
+
+    # On the thesis catalogue just built: configuration 233 at 0.012 r_b has two settings whose
+    # interpolated and refined fuels rank them in opposite orders; --refine ranks by the refined fuel.
+    thesis = next((v for v in moved.values() if v.endswith(".h5")), None) if pairs else None
+    if thesis:
+        import json
+        p = subprocess.run([BIN, "lookup", "--catalogue", thesis, "--label", "233", "--band", "0.012", "--json"],
+                           capture_output=True, text=True)
+        q = subprocess.run([BIN, "lookup", "--catalogue", thesis, "--label", "233", "--band", "0.012", "--refine",
+                            "--json"], capture_output=True, text=True)
+        plain, refined = json.loads(p.stdout)["solutions"], json.loads(q.stdout)["solutions"]
+        check(len(plain) == 2 and plain[0]["fuel"] < plain[1]["fuel"], f"233: two settings by fuel: {plain}")
+        check(len(refined) == 2 and all(s["refine_converged"] for s in refined)
+              and refined[0]["refined_fuel"] < refined[1]["refined_fuel"] and refined[0]["most_fuel_efficient"]
+              and refined[0]["dr"] == plain[1]["dr"], f"233 --refine: the least refined fuel first and marked: {refined}")
 
 finish()

@@ -236,8 +236,10 @@ json lookup(const Catalogue& cat, const LookupTable& table, const std::string& c
         js["verified_actband_km"] = got * spec.rb_km;
         js["verified_rel_error"] = (got - band) / band;
       }
+      double setting_dr = s.dr;  // the setting the mission values are for: the refined one once solved
       if (q.refine) {
         const Refinement rf = refine_by_simulation(spec, td, bbar, pbar, s, band);
+        if (rf.converged) setting_dr = rf.dr;
         js["refine_status"] = rf.status;
         js["refine_converged"] = rf.converged;
         js["refine_simulations"] = rf.simulations;
@@ -252,10 +254,16 @@ json lookup(const Catalogue& cat, const LookupTable& table, const std::string& c
         }
       }
       if (mission) {
-        const Result r = mission_run(cat, td, bbar, pbar, s.dr, q.mission_orbits);
+        const Result r = mission_run(cat, td, bbar, pbar, setting_dr, q.mission_orbits);
         json bands = json::array();
         double grown_orbits = 0, grown_band = 0;
         const double answered = q.settled ? r.settled_actband : band_at(r, spec.base.orbits);
+        if (!q.verify && setting_dr == s.dr) {
+          // The re-simulation verifies the interpolated setting: its band where the request was asked.
+          js["verified_actband"] = value_or_null(answered);
+          js["verified_actband_km"] = value_or_null(answered * spec.rb_km);
+          js["verified_rel_error"] = value_or_null((answered - band) / band);
+        }
         for (double h : cat.horizons) {
           const double a = band_at(r, h);
           bands.push_back(
@@ -286,8 +294,13 @@ json lookup(const Catalogue& cat, const LookupTable& table, const std::string& c
       }
       sols.push_back(js);
     }
-    // The most fuel-efficient of the settings kept.
-    if (dropped > 0 && !sols.empty()) {
+    // The most fuel-efficient of the settings kept, by the refined fuel where a refinement solved
+    // for dr (the interpolated fuel is an estimate of it).
+    if ((dropped > 0 || q.refine) && !sols.empty()) {
+      const auto fuel_of = [](const json& js) {
+        return js.value("refine_converged", false) ? js["refined_fuel"].get<double>() : js["fuel"].get<double>();
+      };
+      std::stable_sort(sols.begin(), sols.end(), [&](const json& a, const json& b) { return fuel_of(a) < fuel_of(b); });
       for (json& js : sols) js["most_fuel_efficient"] = false;
       sols.front()["most_fuel_efficient"] = true;
     }
