@@ -19,6 +19,7 @@ namespace {
 
 // The mark of a solution that must not be trusted as printed.
 std::string doubt_of(const json& s) {
+  if (s.value("propellant_short", false)) return "burns more propellant than the spacecraft carries";
   if (s.contains("refine_status") && !s.value("refine_converged", false)) return "refinement not converged";
   if (s.contains("verified_rel_error") && s["verified_rel_error"].is_number() &&
       std::fabs(s["verified_rel_error"].get<double>()) > 1e-3)
@@ -191,7 +192,11 @@ int run_lookup(const LookupRequest& q) {
                 cat.horizon + 1, cat.horizons.size());
   if (const std::size_t skipped = out["skipped_intervals"].get<std::size_t>())
     std::printf("  %zu grid intervals skipped: a point there is not ok\n", skipped);
-  if (out.contains("warning")) std::printf("  warning: %s\n", out["warning"].get_ref<const std::string&>().c_str());
+  if (out.contains("propellant")) {
+    std::printf("  the spacecraft carries %.6f m_b of propellant", out["propellant"].get<double>());
+    if (out.contains("propellant_kg")) std::printf(" (%.3f kg)", out["propellant_kg"].get<double>());
+    std::printf(": !! marks a setting that burns more over %g orbits\n", orbits);
+  }
   return 0;
 }
 

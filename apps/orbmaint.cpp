@@ -384,16 +384,19 @@ int main(int argc, char** argv) {
       lq.has_band = o_band->count() > 0;
       lq.has_band_km = o_band_km->count() > 0;
       if (!lq.has_band && !lq.has_band_km)
-        throw orbmaint::leo::InvalidInput("band", "is required: --band or --band-km");
+        throw orbmaint::leo::InvalidInput("--band", "is required: --band or --band-km");
       return run_lookup(lq);
     }
   } catch (const orbmaint::sweep::QuietExit&) {
     return 0;
   } catch (const orbmaint::leo::InvalidInput& e) {
-    // The lookup library, shared with Python, names its parameters bare (`label:`); here they are
-    // flags, named as typed. (Every other command names its flags itself: a bare key there is a
-    // run file's or a default's.)
-    const bool a_flag = look->parsed() && look->get_option_no_throw("--" + e.param()) != nullptr;
+    // The libraries, shared with Python, name a parameter bare (`label:`, `out:`); where it came
+    // from a flag the user typed, it is named as typed. A bare name that no flag gave stays as it
+    // is: a run file's key, a default's, or a value read from a --spacecraft file.
+    bool a_flag = false;
+    for (const CLI::App* sub : {sim, cat, look, geo_cmd})
+      if (sub->parsed())
+        if (const CLI::Option* o = sub->get_option_no_throw("--" + e.param())) a_flag = o->count() > 0;
     if (!quiet) say(std::string("orbmaint: ") + (a_flag ? "--" : "") + e.what());
     return 2;
   } catch (const orbmaint::sweep::Interrupted& e) {

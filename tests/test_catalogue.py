@@ -139,7 +139,7 @@ check(os.path.exists(killed + ".checkpoint"), "checkpoint left after kill -9")
 p = run("catalogue", "--config", big, "--out", killed, "--quiet")
 check(p.returncode == 2 and "--resume" in p.stderr, f"existing checkpoint without --resume refused: {p.stderr!r}")
 p = run("catalogue", "--config", small, "--out", killed, "--resume", "--quiet")
-check(p.returncode == 2 and p.stderr.startswith("orbmaint: resume: checkpoint") and "different configuration" in p.stderr,
+check(p.returncode == 2 and p.stderr.startswith("orbmaint: --resume: checkpoint") and "different configuration" in p.stderr,
       f"foreign checkpoint refused: {p.stderr!r}")
 p = run("catalogue", "--config", big, "--out", killed, "--resume", "--quiet")
 check(p.returncode == 0, f"resume exit {p.returncode}: {p.stderr}")
@@ -168,7 +168,7 @@ bad({**base, "orbits": -5}, "orbmaint: config.orbits: must be a number in (0, 1e
 bad({**base, "bands": {"band_km": {"start": 40, "stop": 0, "step": 3}}},
     "orbmaint: config.bands.band_km.step: must divide stop - start into whole steps")
 p = run("catalogue", "--config", small, "--out", out1, "--quiet")
-check(p.returncode == 2 and p.stderr == f"orbmaint: out: '{out1}' exists: use --force to replace it\n",
+check(p.returncode == 2 and p.stderr == f"orbmaint: --out: '{out1}' exists: use --force to replace it\n",
       f"existing output refused: {p.stderr!r}")
 p = run("catalogue", "--config", small, "--out", "/nonexistent-dir/x.h5", "--quiet")
 check(p.returncode == 2 and "does not exist or is not writable" in p.stderr, f"unwritable: {p.stderr!r}")
@@ -310,18 +310,31 @@ def sc_file(name, obj):
     return path
 platform = json.load(open(os.path.join(SRC, "configs", "platform-20t.json")))
 no_mass = {k: v for k, v in platform["spacecraft"].items() if k != "mass_kg"}
+platform.pop("band_km")
+inside = {**platform["spacecraft"], "thrust_to_drag": 80.0, "isp_s": 700.0}  # inside the small grid
 for args, what in [(["--label", "111", "--band", "0"], "band"), (["--label", "111", "--band", "-1"], "band"),
                    (["--label", "111", "--band", "nan"], "band"), (["--label", "111", "--band", "inf"], "band"),
                    (["--label", "111", "--band-km", "0"], "band-km"),
                    (["--label", "111", "--band", "0.1", "--band-km", "5"], "band"),
                    (["--label", "111"], "band"),
-                   (["--spacecraft", sc_file("empty.json", {}), "--band", "0.0086"], "spacecraft.td"),
+                   (["--spacecraft", sc_file("empty.json", {}), "--band", "0.0086"], "--spacecraft: td is required"),
                    (["--spacecraft", sc_file("no-mass.json", {"spacecraft": no_mass}), "--band", "0.0086"],
-                    "spacecraft.spacecraft.mass_kg"),
+                    "--spacecraft: spacecraft.mass_kg "),
                    (["--spacecraft", sc_file("neg.json", {"spacecraft": {**platform["spacecraft"], "mass_kg": -5}}),
-                     "--band", "0.0086"], "spacecraft.spacecraft.mass_kg"),
+                     "--band", "0.0086"], "--spacecraft: spacecraft.mass_kg must be > 0"),
                    (["--spacecraft", sc_file("neg-td.json", {"td": -75, "bbar": 3e4, "pbar": 0.8}), "--band", "0.0086"],
-                    "td")]:
+                    "--spacecraft: td must be"),
+                   # Settings the catalogue fixes, given otherwise: the answer would be another spacecraft's.
+                   (["--spacecraft", sc_file("h60.json", {"spacecraft": {**inside, "scale_height_km": 60.0}}),
+                     "--band", "0.005"], "--spacecraft: its beta_bar (r_b / scale height) 110.6"),
+                   (["--spacecraft", sc_file("a30.json", {**platform, "spacecraft": inside, "alpha_deg": 30.0}), "--band", "0.005"],
+                    "--spacecraft: its alpha_deg 30 is not the catalogue's 70"),
+                   (["--spacecraft", sc_file("o100.json", {**platform, "spacecraft": inside, "orbits": 100.0}), "--band", "0.005"],
+                    "--spacecraft: its orbits 100 are not the span answered"),
+                   (["--spacecraft", sc_file("legacy.json", {**platform, "spacecraft": inside, "law": "legacy"}), "--band", "0.005"],
+                    "--spacecraft: its law legacy is not the catalogue's sliding"),
+                   (["--spacecraft", sc_file("alt400.json", {"spacecraft": {**inside, "altitude_km": 400.0}}),
+                     "--band", "0.005"], "--spacecraft: its beta_bar")]:
     p = run("lookup", "--catalogue", out1, *args)
     check(p.returncode == 2 and p.stderr.count("\n") == 1 and p.stdout == "", f"{args}: exit {p.returncode} {p.stderr!r}")
     check(what in p.stderr, f"{args}: names {what}: {p.stderr!r}")
@@ -337,6 +350,23 @@ for s in ans.get("solutions", []):
           s["thrust_time_days"] > 0 and s["r_min_km"] < s["r_max_km"], f"km/kg/days keys: {sorted(s)}")
 p = run("lookup", "--catalogue", out1, "--spacecraft", dim, "--band", "0.005")
 check(p.returncode == 0 and " kg" in p.stdout and " days" in p.stdout, f"dimensional text: {p.stdout!r}")
+check("propellant" not in ans and not any("propellant_short" in s for s in ans.get("solutions", [])),
+      "no propellant marks for a spacecraft without a dry mass")
+# Its own propellant: a setting that burns more over the span is marked (JSON, and !! in the text).
+fuels = [s["fuel"] for s in ans.get("solutions", [])]
+check(len(fuels) >= 1, f"a setting to mark: {fuels}")
+for share, short_of in ((0.5, True), (2.0, False)):
+    propellant = share * max(fuels + [0.0])
+    short = sc_file("short.json", {"spacecraft": {**inside, "propellant_kg": propellant * 20000.0}})
+    p = run("lookup", "--catalogue", out1, "--spacecraft", short, "--band", "0.005", "--json")
+    marked = json.loads(p.stdout) if p.returncode == 0 else {}
+    check(p.returncode == 0 and abs(marked["propellant"] - propellant) < 1e-12
+          and abs(marked["propellant_kg"] - propellant * 20000.0) < 1e-6, f"the spacecraft's propellant: {p.stderr}")
+    check([s.get("propellant_short") for s in marked.get("solutions", [])] == [f > propellant for f in fuels]
+          and any(f > propellant for f in fuels) == short_of, f"marked where the fuel exceeds {propellant}")
+    p = run("lookup", "--catalogue", out1, "--spacecraft", short, "--band", "0.005")
+    check(p.stdout.count("!! burns more propellant than the spacecraft carries") == sum(f > propellant for f in fuels)
+          and "the spacecraft carries" in p.stdout, f"text marks them: {p.stdout!r}")
 
 # simulate --label: a Table 1 configuration by its T/D, B and Isp indices (234 = T/D 75, B 150 kg/m^2, Isp 1000 s).
 p = run("simulate", "--label", "234", "--band-km", "40", "--orbits", "5", "--json")

@@ -149,13 +149,13 @@ bad_input(["simulate", "--integrator", "euler"], "orbmaint: --integrator: must b
 bad_input(["simulate", "--config", f"{SRC}/tests/data/nonexistent.json"],
           f"orbmaint: --config: File does not exist: {SRC}/tests/data/nonexistent.json")
 bad_input(["simulate", "--config", f"{SRC}/tests/data/malformed.json"],
-          f"orbmaint: config: '{SRC}/tests/data/malformed.json' is not valid JSON (byte 21)")
+          f"orbmaint: --config: '{SRC}/tests/data/malformed.json' is not valid JSON (byte 21)")
 bad_input(["simulate", "--legacy-input", f"{SRC}/tests/data/short.input"],
-          f"orbmaint: legacy-input: '{SRC}/tests/data/short.input' has 8 value lines, expected 9")
+          f"orbmaint: --legacy-input: '{SRC}/tests/data/short.input' has 8 value lines, expected 9")
 bad_input(["simulate", "--band-km", "10", "--dr", "0.001"],
           "orbmaint: --band-km: conflicts with dr/eth: give the band or the control parameters")
 rc, out, err = run("simulate", "--series", "/nonexistent-dir/s.csv")
-check(rc == 2 and err == "orbmaint: series: directory of '/nonexistent-dir/s.csv' does not exist or is not "
+check(rc == 2 and err == "orbmaint: --series: directory of '/nonexistent-dir/s.csv' does not exist or is not "
       "writable\n", f"unwritable series: {rc} {err!r}")
 
 # --- the README examples run as written ------------------------------------------------------------------

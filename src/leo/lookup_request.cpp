@@ -51,19 +51,32 @@ void add_setting(json& js, const SimulatedSetting& s, const Units& u, const std:
   }
 }
 
-// The warning for a spacecraft file whose atmosphere, thrust angle or r_b is not the catalogue's
-// (empty when they agree).
-std::string constants_warning(const CatalogueSpec& spec, const json& sc) {
-  if (sc.is_null()) return "";
-  const double db = std::fabs(sc["beta_bar"].get<double>() / spec.base.sc.beta_bar - 1.0);
-  const double rb = sc["rb_km"].get<double>();
-  if (db <= 1e-6 && sc["alpha_deg"].get<double>() == spec.base.sc.alpha_deg &&
-      !(rb > 0.0 && std::fabs(rb / spec.rb_km - 1.0) > 1e-9))
-    return "";
-  return "the spacecraft's beta_bar " + std::to_string(sc["beta_bar"].get<double>()) + ", alpha " +
-         std::to_string(sc["alpha_deg"].get<double>()) + " deg or r_b are not the catalogue's (" +
-         std::to_string(spec.base.sc.beta_bar) + ", " + std::to_string(spec.base.sc.alpha_deg) + " deg, " +
-         std::to_string(spec.rb_km) + " km): the catalogue's are used";
+// A spacecraft file describes a spacecraft that the catalogue answers for only where it shares the
+// catalogue's fixed settings: its atmosphere (beta_bar), thrust angle, r_b, initial mass, law and
+// span. Any it gives otherwise is refused (the answer would be for another spacecraft). Its
+// propellant may differ: solutions that need more are marked (propellant_short).
+void check_spacecraft_constants(const CatalogueSpec& spec, const json& sc, bool settled) {
+  if (sc.is_null()) return;
+  const auto refuse = [](const std::string& what, double got, double want) {
+    throw InvalidInput("spacecraft", "its " + what + " " + number_text(got) + " is not the catalogue's " +
+                                         number_text(want) +
+                                         ": the catalogue answers for its own; build one with that value");
+  };
+  const Problem& b = spec.base;
+  if (std::fabs(sc["beta_bar"].get<double>() / b.sc.beta_bar - 1.0) > 1e-6)
+    refuse("beta_bar (r_b / scale height)", sc["beta_bar"].get<double>(), b.sc.beta_bar);
+  if (sc["alpha_deg"].get<double>() != b.sc.alpha_deg) refuse("alpha_deg", sc["alpha_deg"].get<double>(), b.sc.alpha_deg);
+  if (const double rb = sc["rb_km"].get<double>(); rb > 0.0 && std::fabs(rb / spec.rb_km - 1.0) > 1e-9)
+    refuse("r_b (km)", rb, spec.rb_km);
+  if (sc.contains("m0") && sc["m0"].get<double>() != b.m0) refuse("m0", sc["m0"].get<double>(), b.m0);
+  if (sc.contains("law") && sc["law"].get<std::string>() != to_string(spec.options.law))
+    throw InvalidInput("spacecraft", "its law " + sc["law"].get<std::string>() + " is not the catalogue's " +
+                                         to_string(spec.options.law));
+  if (!settled && sc.contains("orbits") && sc["orbits"].get<double>() != b.orbits)
+    throw InvalidInput("spacecraft", "its orbits " + number_text(sc["orbits"].get<double>()) +
+                                         " are not the span answered, " + number_text(b.orbits) +
+                                         " orbits: drop orbits from the file, or use --horizon with a catalogue "
+                                         "that has that horizon");
 }
 
 // Relative slack of "within the request": a band more than this above it has grown past it.
@@ -100,6 +113,19 @@ double band_at(const Result& r, double orbits) {
   return std::nan("");
 }
 
+// A value read from a --spacecraft file is named by the file and its key there
+// (`spacecraft: spacecraft.mass_kg must be > 0`, `spacecraft: td outside ...`), not as the flag of
+// the same name that the user did not give.
+template <class F>
+auto naming_file_values(const LookupSpacecraft& sc, F&& f) {
+  try {
+    return f();
+  } catch (const InvalidInput& e) {
+    if (sc.file_constants.is_null()) throw;
+    throw InvalidInput("spacecraft", e.param() + std::string(e.what()).substr(e.param().size() + 1));
+  }
+}
+
 }  // namespace
 
 Catalogue load_lookup_catalogue(const std::string& path, double horizon_orbits, bool settled) {
@@ -119,10 +145,11 @@ Catalogue load_lookup_catalogue(const std::string& path, double horizon_orbits, 
 }
 
 std::vector<std::size_t> lookup_configurations(const CatalogueSpec& spec, const LookupRequest& q, LookupSpacecraft sc) {
+  check_spacecraft_constants(spec, sc.file_constants, q.settled);  // before any value of the grid
   const std::size_t config = grid_configuration(spec, q, sc);
   if (config < spec.n_config()) return {config};
   if (q.settled || q.mission_orbits != 0.0) return {};
-  return grid_cell(spec, sc.td, sc.bbar, sc.pbar).configs;
+  return naming_file_values(sc, [&] { return grid_cell(spec, sc.td, sc.bbar, sc.pbar).configs; });
 }
 
 LookupSpacecraft lookup_spacecraft(const LookupRequest& q) {
@@ -132,19 +159,26 @@ LookupSpacecraft lookup_spacecraft(const LookupRequest& q) {
   LookupSpacecraft sc{q.td, q.bbar, q.pbar, false, 0, 0, nullptr};
   const json file = q.spacecraft_file.empty() ? q.spacecraft : io::read_json_file(q.spacecraft_file, "spacecraft");
   if (!file.is_null()) {
-    const json layer = io::normalise_layer(file, "spacecraft");
+    sc.file_constants = json::object();  // from a file: its values are named as its (naming_file_values)
+    const json layer = naming_file_values(sc, [&] { return io::normalise_layer(file, ""); });
     if (!layer.contains("spacecraft"))
       for (const char* k : {"td", "bbar", "pbar"})
         if (!layer.contains(k))
-          throw InvalidInput(std::string("spacecraft.") + k,
-                             "is required (give td, bbar and pbar, or a dimensional \"spacecraft\" block)");
-    const io::RunSpec run = io::resolve(layer);
+          throw InvalidInput("spacecraft", std::string(k) +
+                                               " is required (give td, bbar and pbar, or a dimensional "
+                                               "\"spacecraft\" block)");
+    const io::RunSpec run = naming_file_values(sc, [&] { return io::resolve(layer); });
     sc.td = run.problem.sc.td;
     sc.bbar = run.problem.sc.bbar;
     sc.pbar = run.problem.sc.pbar;
     sc.file_constants = {{"beta_bar", run.problem.sc.beta_bar},
                          {"alpha_deg", run.problem.sc.alpha_deg},
                          {"rb_km", run.resolved.value("rb_km", 0.0)}};
+    // What the file gives itself, not by default: checked against the catalogue's (lookup()).
+    if (layer.contains("m0")) sc.file_constants["m0"] = run.problem.m0;
+    if (layer.contains("law")) sc.file_constants["law"] = to_string(run.options.law);
+    if (layer.contains("orbits")) sc.file_constants["orbits"] = run.problem.orbits;
+    if (run.problem.dry_mass > 0.0) sc.file_constants["dry_mass"] = run.problem.dry_mass;
     if (layer.contains("spacecraft")) {
       const json& block = layer["spacecraft"];
       sc.dimensional = true;
@@ -154,7 +188,8 @@ LookupSpacecraft lookup_spacecraft(const LookupRequest& q) {
   }
   if (q.label.empty())
     for (const auto& [v, name] : {std::pair{sc.td, "td"}, std::pair{sc.bbar, "bbar"}, std::pair{sc.pbar, "pbar"}})
-      if (!std::isfinite(v) || !(v > 0.0)) throw InvalidInput(name, "must be a finite number > 0");
+      if (!std::isfinite(v) || !(v > 0.0))
+        naming_file_values(sc, [&]() -> int { throw InvalidInput(name, "must be a finite number > 0"); });
   return sc;
 }
 
@@ -180,7 +215,7 @@ json lookup(const Catalogue& cat, const LookupTable& table, const std::string& c
   const CatalogueSpec& spec = cat.spec;
   const Units units{spec.rb_km, sc.dimensional, sc.mass_kg, sc.tb_s};
   const double band = q.band_in_km ? q.band / spec.rb_km : q.band;
-  const std::string warning = constants_warning(spec, sc.file_constants);
+  check_spacecraft_constants(spec, sc.file_constants, q.settled);
   const std::size_t config = grid_configuration(spec, q, sc);
   const double td = sc.td, bbar = sc.bbar, pbar = sc.pbar;
   const bool on_grid = config < spec.n_config();
@@ -203,7 +238,8 @@ json lookup(const Catalogue& cat, const LookupTable& table, const std::string& c
   const bool mission = on_grid && (!cat.horizons.empty() || settle_detection(cat));
   std::size_t dropped = 0;
   // Off the grid the interpolated answer is the scan's seed and is refused outside the grid.
-  const LookupAnswer ans = on_grid ? table.by_config(config, band) : table.by_parameters(td, bbar, pbar, band);
+  const LookupAnswer ans = on_grid ? table.by_config(config, band)
+                                   : naming_file_values(sc, [&] { return table.by_parameters(td, bbar, pbar, band); });
 
   json sols = json::array(), jumps = json::array(), estimates = json::array();
   double reach_lo = 0, reach_hi = 0;
@@ -374,7 +410,17 @@ json lookup(const Catalogue& cat, const LookupTable& table, const std::string& c
     out["dropped_for_mission"] = dropped;
   }
   if (units.dimensional) out["units"] = {{"m_b_kg", units.mass_kg}, {"t_b_s", units.tb_s}, {"r_b_km", spec.rb_km}};
-  if (!warning.empty()) out["warning"] = warning;
+  // The spacecraft's own propellant (its dry mass), where it carries less than the catalogue's runs:
+  // a setting that burns more over the span answered runs out within it.
+  if (sc.file_constants.contains("dry_mass") && sc.file_constants["dry_mass"].get<double>() > spec.base.dry_mass) {
+    const double propellant = spec.base.m0 - sc.file_constants["dry_mass"].get<double>();
+    out["propellant"] = propellant;
+    if (units.dimensional) out["propellant_kg"] = propellant * units.mass_kg;
+    for (json& js : out["solutions"]) {
+      const std::string p = js.value("refine_converged", false) && js.contains("refined_fuel") ? "refined_" : "";
+      js["propellant_short"] = js[p + "fuel"].get<double>() > propellant;
+    }
+  }
   return out;
 }
 

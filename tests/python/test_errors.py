@@ -150,11 +150,11 @@ def test_lookup_bad_input(small_catalogue, tmp_path):
     missing = tmp_path / "missing.h5"
     with pytest.raises(ValueError) as e:
         orbmaint.Lookup(missing)
-    assert "--" + message(e) == cli_bad_input("lookup", "--catalogue", missing, "--label", "111", "--band", "0.005")
+    assert message(e) == cli_bad_input("lookup", "--catalogue", missing, "--label", "111", "--band", "0.005")
     not_hdf5 = os.path.join(CONFIGS, "sample-234.json")
     with pytest.raises(ValueError) as e:
         orbmaint.Lookup(not_hdf5)
-    assert "--" + message(e) == cli_bad_input("lookup", "--catalogue", not_hdf5, "--label", "111", "--band", "0.005")
+    assert message(e) == cli_bad_input("lookup", "--catalogue", not_hdf5, "--label", "111", "--band", "0.005")
 
     table = orbmaint.Lookup(small_catalogue)
     for query, flags in [({"label": "999", "band": 0.005}, ["--label", "999", "--band", "0.005"]),
@@ -165,13 +165,12 @@ def test_lookup_bad_input(small_catalogue, tmp_path):
                           ["--td", "-1", "--bbar", "30000", "--pbar", "1", "--band", "0.005"])]:
         with pytest.raises(ValueError) as e:
             table.solve(**query)
-        # The command line names the flag (--label), Python the keyword (label).
-        assert "--" + message(e) == cli_bad_input("lookup", "--catalogue", small_catalogue, *flags)
+        assert message(e) == cli_bad_input("lookup", "--catalogue", small_catalogue, *flags)
     # The command line refuses "nan" as a flag that is not a number; a float NaN gets the message of
     # any band that is not finite and > 0, the one for -1 above.
     with pytest.raises(ValueError) as e:
         table.solve(label="111", band=float("nan"))
-    assert "--" + message(e) == cli_bad_input("lookup", "--catalogue", small_catalogue, "--label", "111", "--band", "-1")
+    assert message(e) == cli_bad_input("lookup", "--catalogue", small_catalogue, "--label", "111", "--band", "-1")
     with pytest.raises(ValueError, match=r"^lookup: give exactly one of label, td/bbar/pbar, spacecraft$"):
         table.solve(label="111", td=75.0, band=0.005)
     with pytest.raises(ValueError, match=r"^lookup: give exactly one of label, td/bbar/pbar, spacecraft$"):

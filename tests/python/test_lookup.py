@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import orbmaint
-from conftest import CONFIGS, cli_json
+from conftest import CONFIGS, cli_bad_input, cli_json
 from identical import assert_identical
 
 BANDS = [0.002, 0.0035, 0.005, 0.0086, 0.011, 0.02]  # the last beyond every ordered band: no solution
@@ -51,20 +51,21 @@ def test_spacecraft_file_and_dict(table, small_catalogue, tmp_path):
     with open(os.path.join(CONFIGS, "platform-20t.json")) as f:
         settings = json.load(f)
     settings["spacecraft"]["isp_s"] = 800.0
+    del settings["orbits"]  # the span is the catalogue's (20 orbits); a file giving another is refused
     path = tmp_path / "platform-isp800.json"
     path.write_text(json.dumps(settings))
     expected = cli_json("lookup", "--catalogue", small_catalogue, "--spacecraft", path, "--band", "0.005")
     assert len(expected["cells"]) > 1 and "warning" not in expected  # interpolated in B and Isp
     assert_identical(table.solve(spacecraft=path, band=0.005), expected)
     assert_identical(table.solve(spacecraft=settings, band=0.005), expected)
-    # A thrust angle not the catalogue's: the CLI's warning, word for word.
+    # A thrust angle not the catalogue's: refused, with the CLI's message (which names the flag).
     other = dict(settings, alpha_deg=30.0)
     other_path = tmp_path / "alpha30.json"
     other_path.write_text(json.dumps(other))
-    expected = cli_json("lookup", "--catalogue", small_catalogue, "--spacecraft", other_path, "--band", "0.005")
-    got = table.solve(spacecraft=other, band=0.005)
-    assert "warning" in got
-    assert_identical(got, expected)
+    expected = cli_bad_input("lookup", "--catalogue", small_catalogue, "--spacecraft", other_path, "--band", "0.005")
+    with pytest.raises(ValueError) as e:
+        table.solve(spacecraft=other, band=0.005)
+    assert str(e.value) == expected and "alpha_deg 30 is not the catalogue's 70" in expected
 
 
 def test_verify_and_refine(table, small_catalogue):
