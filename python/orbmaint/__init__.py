@@ -274,7 +274,9 @@ class Lookup:
         actband (r_b), fuel and fkt_fuel (m_b), most_fuel_efficient, and grid_dr on the grid or
         scan_dr, rel_error and the simulated radii and thrust time off it); off the grid also scan,
         jumps and catalogue_estimates; units for a dimensional spacecraft (then also *_kg keys);
-        and warning when the CLI gives one.
+        propellant and per solution propellant_short for a spacecraft with its own dry mass. A
+        spacecraft whose atmosphere, thrust angle, r_b, m0, law or orbits are not the catalogue's
+        raises ValueError.
         """
         mission_orbits = 0.0 if mission_orbits is None else _number("mission_orbits", mission_orbits, positive=True)
         try:
