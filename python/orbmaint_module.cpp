@@ -376,7 +376,11 @@ py::object geo(py::handle config, const std::string& out, const py::object& thre
     // The study stopped on the signal and wrote nothing. Python's handling of it runs now, as if it
     // had come after the call: Ctrl-C raises KeyboardInterrupt, a handler set with signal.signal
     // runs; where that raises nothing (or Python leaves the signal at its default), RuntimeError.
+#if PY_VERSION_HEX >= 0x030A0000
     PyErr_SetInterruptEx(e.signal());
+#else
+    if (e.signal() == SIGINT) PyErr_SetInterrupt();
+#endif
     if (PyErr_CheckSignals() != 0) throw py::error_already_set();
     throw;
   }

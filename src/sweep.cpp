@@ -210,9 +210,14 @@ StopOnSignal::StopOnSignal() {
 }
 
 StopOnSignal::~StopOnSignal() {
+  if (!finished_) finish();
+}
+
+int StopOnSignal::finish() {
+  finished_ = true;
   ::sigaction(SIGINT, &g_before_int, nullptr);
   ::sigaction(SIGTERM, &g_before_term, nullptr);
-  g_signal.store(0);  // no later sweep may see this one's signal
+  return g_signal.exchange(0);  // no later sweep may see this one's signal
 }
 
 int StopOnSignal::received() { return g_signal.load(); }

@@ -9,7 +9,8 @@ orbit is 2*pi, energy mu/r_b, force m_b r_b/t_b^2. Names ending in ``_km``, ``_d
 ``_m_s`` carry those units.
 
 Errors: bad input raises ``ValueError`` with the command line's one-line message (the parameter
-and what it may be), and nothing is written; other failures raise ``RuntimeError``.
+and what it may be; a flag the command line names, such as ``--out``, as this module's argument,
+``out``), and nothing is written; other failures raise ``RuntimeError``.
 
 Example::
 
@@ -323,9 +324,10 @@ def geo(config, out, threads=None, force=False):
     eccentricity, longitude in deg east, times in UTC and hours), with seconds (wall time of the
     sweep) and out.
 
-    A study has no checkpoint: Ctrl-C (SIGINT) stops it within a point, writes nothing and raises
-    KeyboardInterrupt (or runs the SIGINT handler set with ``signal.signal``); SIGTERM stops it the
-    same way and raises RuntimeError ``interrupted by SIGTERM: ...``.
+    A study has no checkpoint: Ctrl-C (SIGINT) stops it within a point (or before its file is
+    committed), writes nothing and raises KeyboardInterrupt. A handler set with ``signal.signal``
+    runs instead; unless it raises, the call then raises RuntimeError ``interrupted by SIGINT: ...``,
+    as it does for SIGTERM. A signal after the file is committed comes to Python after the call.
     """
     threads = None if threads is None else _whole("threads", threads, 1, 1024)
     try:

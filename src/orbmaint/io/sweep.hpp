@@ -79,10 +79,16 @@ void catch_int_and_term(void (*handler)(int), struct sigaction& before_int, stru
 class StopOnSignal {
  public:
   StopOnSignal();
-  ~StopOnSignal();
+  ~StopOnSignal();  // finish(), if not called
   StopOnSignal(const StopOnSignal&) = delete;
   StopOnSignal& operator=(const StopOnSignal&) = delete;
   static int received();  // the signal number, 0 if none (one guard at a time)
+  // Puts the handling from before back, then returns the signal recorded until then (0 if none):
+  // none is lost, since a later one goes to the handling put back.
+  int finish();
+
+ private:
+  bool finished_ = false;
 };
 
 // A sweep stopped by a signal; what() says how much is saved where, or that nothing is (a run
