@@ -8,7 +8,8 @@ From the catalogue: the map families (thesis Figures 1-12: ACTBAND versus dr (a)
 varying Isp, B or T/D with the other two fixed) and the map of one configuration with the
 requested band's solutions marked (Figure 13). From `orbmaint simulate --series PREFIX.csv --arcs
 PREFIX.arcs.csv` runs: radius per trajectory and combined, eccentricity, fuel against the FKT and
-specific energy over 50 orbits (Figures 14-20) and over 100 orbits (21-24), with burn and slide
+specific energy of the --run50 set (Figures 14-20; the thesis's runs are 50 orbits) and of the
+--run100 set (21-24; 100 orbits), titled with the span the runs were asked for, with burn and slide
 arcs shaded. A run PREFIX also needs PREFIX.json (`simulate --json`) for its ordered band, r_th and
 spacecraft. Every figure's plotted data are written beside it as JSON (figNN.json), and index.md
 says for each figure which thesis figure it reproduces, what it shows and the numbers to read on it.
@@ -210,7 +211,8 @@ def read_run(name, prefix):
                 run = json.load(fh)
             except json.JSONDecodeError as e:
                 raise ValueError(f"{prefix}.json is not JSON ({e})") from None
-        if not isinstance(run, dict) or any(k not in run for k in RUN_KEYS):
+        if (not isinstance(run, dict) or any(k not in run for k in RUN_KEYS) or not isinstance(run["inputs"], dict)
+                or not isinstance(run["inputs"].get("orbits"), (int, float))):
             raise ValueError(f"{prefix}.json is not the --json output of orbmaint simulate")
     except (OSError, ValueError, TypeError) as e:  # json.JSONDecodeError is a ValueError
         fail(f"run: '{name}': {e}")
@@ -269,7 +271,7 @@ def bottom_legend(fig, handles, labels, rect_top=1.0):
 
 
 def trajectory_figures(c, runs, first_fig, orbits_text):
-    """Radius per run and per panel, eccentricity, fuel vs FKT, energy (50 orbits: Figures 14-20)."""
+    """Radius per run and per panel, eccentricity, fuel vs FKT, energy (first_fig 14: Figures 14-20)."""
     # The thesis draws three trajectories: Figures 14-16 one radius each, 17-20 all of them (21-24 for
     # 100 orbits). The numbers follow the thesis whatever the number of runs: a fourth run's own
     # radius figure is fig16a, and the combined figures always start at 17.
