@@ -195,6 +195,8 @@ json normalise_layer(const json& layer, const std::string& where) {
     for (const auto& k : kShapeKeys)
       if (out.contains(k)) throw InvalidInput(key_path(where, k), "conflicts with spacecraft: give one or the other");
     if (out.contains("rb_km")) throw InvalidInput(key_path(where, "rb_km"), "conflicts with spacecraft: give it there");
+    if (out.contains("m0"))
+      throw InvalidInput(key_path(where, "m0"), "conflicts with spacecraft: its mass_kg is the unit of mass, m0 = 1");
     const json& sc = out["spacecraft"];
     if (out.contains("dry_mass") && sc.is_object() && (sc.contains("dry_mass_kg") || sc.contains("propellant_kg")))
       throw InvalidInput(key_path(where, "dry_mass"),
@@ -218,6 +220,14 @@ json merge_layers(json base, const json& top) {
   if (top.contains("band_km")) {
     base.erase("dr");
     base.erase("eth");
+  }
+  // A lower spacecraft fixes r_b (its altitude) and the unit of mass (its mass_kg): an upper layer
+  // giving them instead would be ignored, or would scale every kg wrongly.
+  if (base.contains("spacecraft") && !top.contains("spacecraft")) {
+    if (top.contains("rb_km"))
+      throw InvalidInput("rb_km", "conflicts with the run file's spacecraft: give its altitude_km or rb_km there");
+    if (top.contains("m0"))
+      throw InvalidInput("m0", "conflicts with the run file's spacecraft: its mass_kg is the unit of mass, m0 = 1");
   }
   bool top_shape = false;
   for (const auto& k : kShapeKeys) top_shape = top_shape || top.contains(k);

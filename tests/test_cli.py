@@ -154,6 +154,19 @@ bad_input(["simulate", "--legacy-input", f"{SRC}/tests/data/short.input"],
           f"orbmaint: --legacy-input: '{SRC}/tests/data/short.input' has 8 value lines, expected 9")
 bad_input(["simulate", "--band-km", "10", "--dr", "0.001"],
           "orbmaint: --band-km: conflicts with dr/eth: give the band or the control parameters")
+# A spacecraft block fixes r_b (its altitude) and the unit of mass (its mass_kg): a flag or key giving
+# them instead was ignored (--rb-km) or scaled every kg wrongly (m0).
+platform = f"{SRC}/configs/platform-20t.json"
+bad_input(["simulate", "--config", platform, "--rb-km", "7000"],
+          "orbmaint: --rb-km: conflicts with the run file's spacecraft: give its altitude_km or rb_km there")
+bad_input(["simulate", "--config", platform, "--m0", "2"],
+          "orbmaint: --m0: conflicts with the run file's spacecraft: its mass_kg is the unit of mass, m0 = 1")
+with tempfile.TemporaryDirectory() as d:
+    with_m0 = os.path.join(d, "m0.json")
+    json.dump({**json.load(open(platform)), "m0": 2.0}, open(with_m0, "w"))
+    rc, out, err = run("simulate", "--config", with_m0)
+    check(rc == 2 and err == "orbmaint: config.m0: conflicts with spacecraft: its mass_kg is the unit of mass, m0 = 1\n",
+          f"m0 beside a spacecraft: {rc} {err!r}")
 rc, out, err = run("simulate", "--series", "/nonexistent-dir/s.csv")
 check(rc == 2 and err == "orbmaint: --series: directory of '/nonexistent-dir/s.csv' does not exist or is not "
       "writable\n", f"unwritable series: {rc} {err!r}")

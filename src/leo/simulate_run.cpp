@@ -42,9 +42,9 @@ SimulateRun simulate_spec(const SimulateRequest& q) {
   if (!q.legacy.empty()) layers.emplace_back(io::normalise_layer(io::read_legacy_input(q.legacy), "legacy-input"), "legacy-input");
   if (!q.config.empty()) layers.emplace_back(io::normalise_layer(io::read_json_file(q.config), "config"), "config");
   layers.emplace_back(io::normalise_layer(q.settings, q.settings_where), q.settings_where);
-  for (const auto& [values, where] : layers) merged = io::merge_layers(merged, values);
-  if (q.series && !merged.contains("print_interval")) merged["print_interval"] = 0.1;
   try {
+    for (const auto& [values, where] : layers) merged = io::merge_layers(merged, values);
+    if (q.series && !merged.contains("print_interval")) merged["print_interval"] = 0.1;
     run.spec = io::resolve(merged);
   } catch (const InvalidInput& e) {
     throw named_by_layer(e, layers);
