@@ -191,7 +191,7 @@ int run_lookup(const LookupRequest& q) {
     std::printf("  bands over %g orbits (horizon %zu of %zu of this catalogue; --horizon N for another)\n", orbits,
                 cat.horizon + 1, cat.horizons.size());
   if (const std::size_t skipped = out["skipped_intervals"].get<std::size_t>())
-    std::printf("  %zu grid intervals skipped: a point there is not ok\n", skipped);
+    std::printf("  %zu grid interval%s skipped: a point there is not ok\n", skipped, skipped == 1 ? "" : "s");
   if (out.contains("propellant")) {
     std::printf("  the spacecraft carries %.6f m_b of propellant", out["propellant"].get<double>());
     if (out.contains("propellant_kg")) std::printf(" (%.3f kg)", out["propellant_kg"].get<double>());

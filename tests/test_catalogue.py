@@ -314,6 +314,8 @@ platform.pop("band_km")
 inside = {**platform["spacecraft"], "thrust_to_drag": 80.0, "isp_s": 700.0}  # inside the small grid
 for args, what in [(["--label", "111", "--band", "0"], "band"), (["--label", "111", "--band", "-1"], "band"),
                    (["--label", "111", "--band", "nan"], "band"), (["--label", "111", "--band", "inf"], "band"),
+                   (["--label", "111", "--band", "1e306"], "--band: must be below r_b (6638.137 km), not 1e+306 r_b"),
+                   (["--label", "111", "--band-km", "7000"], "--band-km: must be below r_b"),
                    (["--label", "111", "--band-km", "0"], "band-km"),
                    (["--label", "111", "--band", "0.1", "--band-km", "5"], "band"),
                    (["--label", "111"], "band"),

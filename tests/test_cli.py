@@ -144,6 +144,7 @@ bad_input(["simulate", "--law", "legacy", "--dry-mass", "0.5"],
           "orbmaint: --dry-mass: needs the sliding law (the legacy law has no propellant limit)")
 bad_input(["simulate", "--law", "legacy", "--horizons", "10"], "orbmaint: --horizons: need the sliding law")
 bad_input(["simulate", "--law", "legacy", "--until-settled"], "orbmaint: --until-settled: settle detection needs the sliding law")
+bad_input(["simulate", "--law", "legacy", "--settle-window", "10"], "orbmaint: --settle-window: settle detection needs the sliding law")
 bad_input(["simulate", "--law", "smart"], "orbmaint: --law: must be sliding or legacy, not 'smart'")
 bad_input(["simulate", "--integrator", "euler"], "orbmaint: --integrator: must be dopri5, rk4, taylor, cvode or cvode-bdf, not 'euler'")
 bad_input(["simulate", "--config", f"{SRC}/tests/data/nonexistent.json"],

@@ -215,6 +215,9 @@ json lookup(const Catalogue& cat, const LookupTable& table, const std::string& c
   const CatalogueSpec& spec = cat.spec;
   const Units units{spec.rb_km, sc.dimensional, sc.mass_kg, sc.tb_s};
   const double band = q.band_in_km ? q.band / spec.rb_km : q.band;
+  if (!(band < 1.0))  // a band as wide as the orbit's radius: no orbit of this model has it
+    throw InvalidInput(q.band_param, "must be below r_b (" + number_text(spec.rb_km) + " km), not " +
+                                         number_text(q.band) + (q.band_in_km ? " km" : " r_b"));
   check_spacecraft_constants(spec, sc.file_constants, q.settled);
   const std::size_t config = grid_configuration(spec, q, sc);
   const double td = sc.td, bbar = sc.bbar, pbar = sc.pbar;

@@ -182,7 +182,8 @@ inline void validate(const Problem& p, const Options& o) {
   if (o.law == Law::legacy) {
     require(p.dry_mass == 0.0, "dry_mass", "needs the sliding law (the legacy law has no propellant limit)");
     require(o.horizons.empty(), "horizons", "need the sliding law");
-    require(o.settle_window == 0.0 && !o.until_settled, "until_settled", "settle detection needs the sliding law");
+    require(o.settle_window == 0.0, "settle_window", "settle detection needs the sliding law");
+    require(!o.until_settled, "until_settled", "settle detection needs the sliding law");
   }
 }
 
