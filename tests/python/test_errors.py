@@ -214,6 +214,23 @@ def test_lanes_setting_is_checked(monkeypatch, tmp_path):
     assert os.listdir(tmp_path) == []
 
 
+def python_child_once_file_exists(call, config, path, then_wait):
+    """A Python child running `call` on the run file `config` (its sys.argv[1], as JSON), returned
+    `then_wait` seconds after `path` appeared (or it ended, or a minute passed)."""
+    import subprocess
+    import sys
+    import time
+
+    child = "import json, sys, orbmaint\n" + call + "\n"
+    proc = subprocess.Popen([sys.executable, "-c", child, json.dumps(config)], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 60
+    while proc.poll() is None and not os.path.exists(path) and time.time() < deadline:
+        time.sleep(0.005)
+    time.sleep(then_wait)
+    return proc
+
+
 @pytest.mark.parametrize("batch", [1000, 5])
 def test_two_sigints_stop_a_catalogue_cleanly(batch, tmp_path):
     """In Python (whose own SIGINT handler stays in place) a first SIGINT stops the build after the
@@ -222,22 +239,15 @@ def test_two_sigints_stop_a_catalogue_cleanly(batch, tmp_path):
     then arrive in the middle of the interruption's traceback). In one batch of 108 points (batch
     1000) the file is completed; in batches of 5 the call raises the interruption, with the way on."""
     import signal
-    import subprocess
-    import sys
     import time
 
     with open(os.path.join(DATA, "small-catalogue.json")) as f:
         config = dict(json.load(f), orbits=2000.0,
                       grid={"td": [75, 100, 250], "b_kg_m2": [150, 300], "isp_s": [500, 1000]})
     out = tmp_path / "c.h5"
-    child = ("import json, sys, orbmaint\n"
-             f"orbmaint.catalogue(json.loads(sys.argv[1]), {str(out)!r}, progress=False, checkpoint_every={batch})\n")
-    proc = subprocess.Popen([sys.executable, "-c", child, json.dumps(config)], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
-    deadline = time.time() + 60
-    while proc.poll() is None and not os.path.exists(str(out) + ".tmp") and time.time() < deadline:
-        time.sleep(0.005)
-    time.sleep(0.1)
+    proc = python_child_once_file_exists(
+        f"orbmaint.catalogue(json.loads(sys.argv[1]), {str(out)!r}, progress=False, checkpoint_every={batch})",
+        config, str(out) + ".tmp", 0.1)
     proc.send_signal(signal.SIGINT)
     time.sleep(0.02)
     proc.send_signal(signal.SIGINT)
@@ -258,21 +268,13 @@ def test_a_signal_stops_a_geo_study_at_once(sig, tmp_path):
     then raises KeyboardInterrupt (Python's handling of it, as after any call), SIGTERM RuntimeError.
     Before, the study ran to its end and wrote its file first."""
     import signal
-    import subprocess
-    import sys
-    import time
 
     with open(os.path.join(CONFIGS, "chouw-2013-run-a.json")) as f:
         config = dict(json.load(f), propagator="rk4", rk4_step_s=60.0)  # seconds of work on one thread
     out = tmp_path / "g.h5"
-    child = ("import json, sys, orbmaint\n"
-             f"orbmaint.geo(json.loads(sys.argv[1]), {str(out)!r}, threads=1)\n")
-    proc = subprocess.Popen([sys.executable, "-c", child, json.dumps(config)], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
-    deadline = time.time() + 60
-    while proc.poll() is None and not os.path.exists(str(out) + ".lock") and time.time() < deadline:
-        time.sleep(0.005)
-    time.sleep(0.2)  # into the sweep
+    # 0.2 s after the lock: into the sweep.
+    proc = python_child_once_file_exists(f"orbmaint.geo(json.loads(sys.argv[1]), {str(out)!r}, threads=1)",
+                                         config, str(out) + ".lock", 0.2)
     proc.send_signal(getattr(signal, sig))
     _, stderr = proc.communicate(timeout=120)
     last = stderr.strip().splitlines()[-1]
