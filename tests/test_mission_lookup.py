@@ -157,5 +157,9 @@ for args, name in bad:
 q = run("lookup", "--catalogue", out, "--td", "80", "--bbar", "24039.01513", "--pbar", "0.79", "--band",
         repr(band_ok), "--settled")
 check(q.returncode == 2 and len(q.stderr.strip().splitlines()) == 1, f"off the grid --settled: {q.stderr!r}")
+# The message names the nearest configuration: T/D 80 is 6.7 % from 75, p_bar 0.79 is 0.03 % from 0.7902309754.
+near = [lab for i, lab in enumerate(labels) if float(ds.td[i]) == 75.0 and abs(float(ds.pbar[i]) - 0.7902309754) < 1e-9]
+check(len(near) == 1 and f"the nearest, {near[0]} (T/D 75, B_bar 24039.01513, p_bar 0.7902309754), differs by up to 0.067 relative"
+      in q.stderr, f"off the grid --settled names the nearest configuration: {q.stderr!r}")
 
 finish()
