@@ -195,7 +195,7 @@ json normalise_layer(const json& layer, const std::string& where) {
     for (const auto& k : kShapeKeys)
       if (out.contains(k)) throw InvalidInput(key_path(where, k), "conflicts with spacecraft: give one or the other");
     if (out.contains("rb_km")) throw InvalidInput(key_path(where, "rb_km"), "conflicts with spacecraft: give it there");
-    if (out.contains("m0"))
+    if (out.contains("m0") && json_number(out["m0"], key_path(where, "m0")) != 1.0)  // 1: as a run's inputs say
       throw InvalidInput(key_path(where, "m0"), "conflicts with spacecraft: its mass_kg is the unit of mass, m0 = 1");
     const json& sc = out["spacecraft"];
     if (out.contains("dry_mass") && sc.is_object() && (sc.contains("dry_mass_kg") || sc.contains("propellant_kg")))
@@ -226,7 +226,7 @@ json merge_layers(json base, const json& top) {
   if (base.contains("spacecraft") && !top.contains("spacecraft")) {
     if (top.contains("rb_km"))
       throw InvalidInput("rb_km", "conflicts with the run file's spacecraft: give its altitude_km or rb_km there");
-    if (top.contains("m0"))
+    if (top.contains("m0") && top["m0"].is_number() && top["m0"].get<double>() != 1.0)
       throw InvalidInput("m0", "conflicts with the run file's spacecraft: its mass_kg is the unit of mass, m0 = 1");
   }
   bool top_shape = false;
