@@ -169,7 +169,7 @@ int run_lookup(const LookupRequest& q) {
                 j["dr"].get<double>(), j["band_below"].get<double>(), j["band_above"].get<double>());
   if (!sols.empty()) std::printf("  (* most fuel-efficient%s)\n", any_doubt ? "; !! do not trust as printed" : "");
   // Interpolated settings that nothing re-simulated: say how far they may be trusted.
-  bool checked = !on_grid || q.refine;
+  bool checked = !on_grid || q.refine || sols.empty();
   for (const json& s : sols) checked = checked || s.contains("verified_actband");
   if (!checked)
     std::printf("  settings interpolated between the catalogue's bands, not simulated: --verify re-simulates "

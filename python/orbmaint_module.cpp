@@ -263,6 +263,9 @@ class Lookup {
       if (!std::isfinite(b[i]) || !(b[i] > 0.0))
         throw InvalidInput("bands[" + std::to_string(i) + "]", "must be a finite band > 0");
       nd[static_cast<std::size_t>(i)] = q.band_in_km ? b[i] / cat_->spec.rb_km : b[i];
+      if (!(nd[static_cast<std::size_t>(i)] < 1.0))  // as solve() refuses it
+        throw InvalidInput("bands[" + std::to_string(i) + "]",
+                           "must be below r_b (" + leo::number_text(cat_->spec.rb_km) + " km)");
     }
     q.band = 1.0;  // checked per band above
     leo::LookupSpacecraft sc = leo::lookup_spacecraft(q);

@@ -118,6 +118,29 @@ fuels = [s["refined_fuel"] for s in refined["solutions"]]
 check(fuels == sorted(fuels) and [s["most_fuel_efficient"] for s in refined["solutions"]][:1] == [True],
       f"with --refine the settings are ranked by their refined fuel: {fuels}")
 
+# --- a spacecraft file with less propellant than the catalogue's runs ------------------------------
+# Configuration 212's 22.5 km setting, with propellant between what it burns by orbit 50 and by 200:
+# not short over 50 orbits, short over 200, and dropped by --mission-orbits 200 (it would run out).
+kept_sol = [s for s in kept2["solutions"] if abs(s["dr"] - float(ds.dr[1])) <= 1e-12 * float(ds.dr[1])]
+sim212 = simulate_horizons(c2, kept_sol[0]["dr"]) if kept_sol else None
+check(sim212 is not None, "the 212 22.5 km setting is answered and simulated")
+if sim212:
+    f50, f200 = sim212["horizons"][0]["fuel"], sim212["horizons"][2]["fuel"]
+    propellant = 0.5 * (f50 + f200)
+    own = os.path.join(tmp, "own-propellant.json")
+    json.dump({"td": float(ds.td[c2]), "bbar": float(ds.bbar[c2]), "pbar": float(ds.pbar[c2]),
+               "dry_mass": 1.0 - propellant}, open(own, "w"))
+    def own_setting(*args):
+        a = lookup("--spacecraft", own, "--band", repr(band_ok), *args)
+        return a, [s for s in a["solutions"] if abs(s["dr"] - float(ds.dr[1])) <= 1e-12 * float(ds.dr[1])]
+    a50, s50 = own_setting()
+    check(abs(a50.get("propellant", 0) - propellant) < 1e-15 and len(s50) == 1 and s50[0]["propellant_short"] is False
+          and s50[0]["verified_fuel"] == f50, f"over 50 orbits it lasts: {s50}")
+    a200, s200 = own_setting("--horizon", "200")
+    check(len(s200) == 1 and s200[0]["propellant_short"] is True, f"over 200 orbits it is short: {s200}")
+    a_m, s_m = own_setting("--mission-orbits", "200")
+    check(s_m == [] and a_m.get("dropped_for_mission", 0) >= 1, f"--mission-orbits 200 drops it: {a_m.get('solutions')}")
+
 # --- --settled ----------------------------------------------------------------------------------
 settled_band = float(ds.settled_actband[c2, 1])
 check(math.isfinite(settled_band), "the 212 22.5 km point settled")

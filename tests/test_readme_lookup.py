@@ -7,7 +7,8 @@ test takes the block that holds the 'orbmaint lookup' command, runs every comman
 scratch directory), and compares each printed line with the README's exactly. The only thing masked is
 the catalogue's elapsed time ('in 1.41 s'), which depends on the machine. On the catalogue it built, it
 also checks that `lookup --refine` ranks settings by their refined fuel (configuration 233, 0.012 r_b,
-where the interpolated fuel ranks them the other way).
+where the interpolated fuel ranks them the other way), and lists a setting that two grid intervals
+refine to once (configuration 342, 0.0086 r_b).
 
 Usage: test_readme_lookup.py ORBMAINT_BINARY SOURCE_DIR. Prints 'N passed, N failed' and exits non-zero on
 failure.
@@ -97,5 +98,11 @@ with tempfile.TemporaryDirectory() as scratch:
         check(len(refined) == 2 and all(s["refine_converged"] for s in refined)
               and refined[0]["refined_fuel"] < refined[1]["refined_fuel"] and refined[0]["most_fuel_efficient"]
               and refined[0]["dr"] == plain[1]["dr"], f"233 --refine: the least refined fuel first and marked: {refined}")
+        # Configuration 342 at 0.0086 r_b: two grid intervals refine to one setting, listed once.
+        q = subprocess.run([BIN, "lookup", "--catalogue", thesis, "--label", "342", "--band", "0.0086", "--refine",
+                            "--json"], capture_output=True, text=True)
+        drs = sorted(s["refined_dr"] for s in json.loads(q.stdout)["solutions"] if s["refine_converged"])
+        check(len(drs) >= 1 and all(b - a > 1e-8 * a for a, b in zip(drs, drs[1:])),
+              f"342 --refine: each refined setting once: {drs}")
 
 finish()

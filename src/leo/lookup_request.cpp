@@ -69,6 +69,7 @@ void check_spacecraft_constants(const CatalogueSpec& spec, const json& sc, bool 
   if (const double rb = sc["rb_km"].get<double>(); rb > 0.0 && std::fabs(rb / spec.rb_km - 1.0) > 1e-9)
     refuse("r_b (km)", rb, spec.rb_km);
   if (sc.contains("m0") && sc["m0"].get<double>() != b.m0) refuse("m0", sc["m0"].get<double>(), b.m0);
+  if (sc.contains("r0") && sc["r0"].get<double>() != b.r0) refuse("r0", sc["r0"].get<double>(), b.r0);
   if (sc.contains("law") && sc["law"].get<std::string>() != to_string(spec.options.law))
     throw InvalidInput("spacecraft", "its law " + sc["law"].get<std::string>() + " is not the catalogue's " +
                                          to_string(spec.options.law));
@@ -107,22 +108,32 @@ Result mission_run(const Catalogue& cat, double td, double bbar, double pbar, do
 // Nothing to report (NaN) is null, in the CLI's JSON and the Python module's dict alike.
 json value_or_null(double x) { return std::isnan(x) ? json(nullptr) : json(x); }
 
-double band_at(const Result& r, double orbits) {
+const HorizonResult* horizon_at(const Result& r, double orbits) {
   for (const HorizonResult& h : r.horizons)
-    if (h.orbits == orbits) return h.actband;
-  return std::nan("");
+    if (h.orbits == orbits) return &h;
+  return nullptr;
+}
+
+double band_at(const Result& r, double orbits) {
+  const HorizonResult* h = horizon_at(r, orbits);
+  return h ? h->actband : std::nan("");
+}
+
+double fuel_at(const Result& r, double orbits) {
+  const HorizonResult* h = horizon_at(r, orbits);
+  return h ? h->fuel : std::nan("");
 }
 
 // A value read from a --spacecraft file is named by the file and its key there
-// (`spacecraft: spacecraft.mass_kg must be > 0`, `spacecraft: td outside ...`), not as the flag of
-// the same name that the user did not give.
+// (`spacecraft: spacecraft.mass_kg: must be > 0`, `spacecraft: td: outside ...`), not as the flag
+// of the same name that the user did not give.
 template <class F>
 auto naming_file_values(const LookupSpacecraft& sc, F&& f) {
   try {
     return f();
   } catch (const InvalidInput& e) {
     if (sc.file_constants.is_null()) throw;
-    throw InvalidInput("spacecraft", e.param() + std::string(e.what()).substr(e.param().size() + 1));
+    throw InvalidInput("spacecraft", e.what());
   }
 }
 
@@ -165,7 +176,7 @@ LookupSpacecraft lookup_spacecraft(const LookupRequest& q) {
       for (const char* k : {"td", "bbar", "pbar"})
         if (!layer.contains(k))
           throw InvalidInput("spacecraft", std::string(k) +
-                                               " is required (give td, bbar and pbar, or a dimensional "
+                                               ": is required (give td, bbar and pbar, or a dimensional "
                                                "\"spacecraft\" block)");
     const io::RunSpec run = naming_file_values(sc, [&] { return io::resolve(layer); });
     sc.td = run.problem.sc.td;
@@ -176,6 +187,7 @@ LookupSpacecraft lookup_spacecraft(const LookupRequest& q) {
                          {"rb_km", run.resolved.value("rb_km", 0.0)}};
     // What the file gives itself, not by default: checked against the catalogue's (lookup()).
     if (layer.contains("m0")) sc.file_constants["m0"] = run.problem.m0;
+    if (layer.contains("r0")) sc.file_constants["r0"] = run.problem.r0;
     if (layer.contains("law")) sc.file_constants["law"] = to_string(run.options.law);
     if (layer.contains("orbits")) sc.file_constants["orbits"] = run.problem.orbits;
     if (run.problem.dry_mass > 0.0) sc.file_constants["dry_mass"] = run.problem.dry_mass;
@@ -214,6 +226,11 @@ json lookup(const Catalogue& cat, const LookupTable& table, const std::string& c
             LookupSpacecraft sc) {
   const CatalogueSpec& spec = cat.spec;
   const Units units{spec.rb_km, sc.dimensional, sc.mass_kg, sc.tb_s};
+  // The spacecraft's own propellant, where it carries less than the catalogue's runs could burn
+  // (infinite otherwise): a setting that burns more over the span answered would run out within it.
+  const bool own_propellant =
+      sc.file_constants.contains("dry_mass") && sc.file_constants["dry_mass"].get<double>() > spec.base.dry_mass;
+  const double propellant = own_propellant ? spec.base.m0 - sc.file_constants["dry_mass"].get<double>() : HUGE_VAL;
   const double band = q.band_in_km ? q.band / spec.rb_km : q.band;
   if (!(band < 1.0))  // a band as wide as the orbit's radius: no orbit of this model has it
     throw InvalidInput(q.band_param, "must be below r_b (" + number_text(spec.rb_km) + " km), not " +
@@ -284,16 +301,19 @@ json lookup(const Catalogue& cat, const LookupTable& table, const std::string& c
                  {"grid_dr", {s.dr_lo, s.dr_hi}},
                  {"most_fuel_efficient", s.most_fuel_efficient}};
       add_units(js, units, s.actband, s.fuel, s.fkt_fuel);
+      double known_fuel = s.fuel;  // the fuel of the setting, simulated where it was
       if (q.verify) {
-        const double got = simulated_band(spec, td, bbar, pbar, s.dr);
-        js["verified_actband"] = got;
-        js["verified_actband_km"] = got * spec.rb_km;
-        js["verified_rel_error"] = (got - band) / band;
+        const SimulatedSetting got = simulate_setting(spec, td, bbar, pbar, s.dr);
+        js["verified_actband"] = got.actband;
+        js["verified_actband_km"] = got.actband * spec.rb_km;
+        js["verified_rel_error"] = (got.actband - band) / band;
+        js["verified_fuel"] = got.fuel;
+        known_fuel = got.fuel;
       }
       double setting_dr = s.dr;  // the setting the mission values are for: the refined one once solved
       if (q.refine) {
         const Refinement rf = refine_by_simulation(spec, td, bbar, pbar, s, band);
-        if (rf.converged) setting_dr = rf.dr;
+        if (rf.converged) setting_dr = rf.dr, known_fuel = rf.at.fuel;
         js["refine_status"] = rf.status;
         js["refine_converged"] = rf.converged;
         js["refine_simulations"] = rf.simulations;
@@ -312,11 +332,15 @@ json lookup(const Catalogue& cat, const LookupTable& table, const std::string& c
         json bands = json::array();
         double grown_orbits = 0, grown_band = 0;
         const double answered = q.settled ? r.settled_actband : band_at(r, spec.base.orbits);
+        // Fuel beside a settled band is the last horizon's (load_lookup_catalogue).
+        const double answered_fuel = fuel_at(r, q.settled ? cat.horizons.back() : spec.base.orbits);
         if (!q.verify && setting_dr == s.dr) {
           // The re-simulation verifies the interpolated setting: its band where the request was asked.
           js["verified_actband"] = value_or_null(answered);
           js["verified_actband_km"] = value_or_null(answered * spec.rb_km);
           js["verified_rel_error"] = value_or_null((answered - band) / band);
+          js["verified_fuel"] = value_or_null(answered_fuel);
+          known_fuel = answered_fuel;
         }
         for (double h : cat.horizons) {
           const double a = band_at(r, h);
@@ -339,13 +363,15 @@ json lookup(const Catalogue& cat, const LookupTable& table, const std::string& c
           js["grows"] = {{"orbits", grown_orbits}, {"actband", grown_band}, {"actband_km", grown_band * spec.rb_km}};
         if (q.mission_orbits != 0.0) {
           const double through = band_at(r, q.mission_orbits);
-          const bool lasts = std::isnan(r.exhausted_orbit) || r.exhausted_orbit > q.mission_orbits;
+          const bool lasts = (std::isnan(r.exhausted_orbit) || r.exhausted_orbit > q.mission_orbits) &&
+                             !(fuel_at(r, q.mission_orbits) > propellant);
           if (!(through <= band * (1.0 + kBandSlack)) || !lasts) {
             ++dropped;
             continue;
           }
         }
       }
+      if (own_propellant) js["propellant_short"] = known_fuel > propellant;
       sols.push_back(js);
     }
     // The most fuel-efficient of the settings kept, by the refined fuel where a refinement solved
@@ -355,6 +381,14 @@ json lookup(const Catalogue& cat, const LookupTable& table, const std::string& c
         return js.value("refine_converged", false) ? js["refined_fuel"].get<double>() : js["fuel"].get<double>();
       };
       std::stable_sort(sols.begin(), sols.end(), [&](const json& a, const json& b) { return fuel_of(a) < fuel_of(b); });
+      // Two grid intervals can refine to the one setting (to 1e-9 of the band, so their dr agree far
+      // closer than any two settings of the map): it is listed once, where it ranks.
+      const auto same_refined = [](const json& a, const json& b) {
+        if (!a.value("refine_converged", false) || !b.value("refine_converged", false)) return false;
+        const double x = a["refined_dr"].get<double>(), y = b["refined_dr"].get<double>();
+        return std::fabs(x - y) <= 1e-8 * std::fabs(x);
+      };
+      sols.erase(std::unique(sols.begin(), sols.end(), same_refined), sols.end());
       for (json& js : sols) js["most_fuel_efficient"] = false;
       sols.front()["most_fuel_efficient"] = true;
     }
@@ -428,16 +462,11 @@ json lookup(const Catalogue& cat, const LookupTable& table, const std::string& c
     out["dropped_for_mission"] = dropped;
   }
   if (units.dimensional) out["units"] = {{"m_b_kg", units.mass_kg}, {"t_b_s", units.tb_s}, {"r_b_km", spec.rb_km}};
-  // The spacecraft's own propellant (its dry mass), where it carries less than the catalogue's runs:
-  // a setting that burns more over the span answered runs out within it.
-  if (sc.file_constants.contains("dry_mass") && sc.file_constants["dry_mass"].get<double>() > spec.base.dry_mass) {
-    const double propellant = spec.base.m0 - sc.file_constants["dry_mass"].get<double>();
+  if (own_propellant) {
     out["propellant"] = propellant;
     if (units.dimensional) out["propellant_kg"] = propellant * units.mass_kg;
-    for (json& js : out["solutions"]) {
-      const std::string p = js.value("refine_converged", false) && js.contains("refined_fuel") ? "refined_" : "";
-      js["propellant_short"] = js[p + "fuel"].get<double>() > propellant;
-    }
+    if (!on_grid)  // each solution is a simulation: its fuel is known
+      for (json& js : out["solutions"]) js["propellant_short"] = js["fuel"].get<double>() > propellant;
   }
   return out;
 }

@@ -181,6 +181,8 @@ def test_lookup_bad_input(small_catalogue, tmp_path):
         table.solve(label="111", band=5.0, band_units="miles")
     with pytest.raises(ValueError, match=r"^bands\[1\]: must be a finite band > 0$"):
         table.solve_many(np.array([0.005, -1.0]), label="111")
+    with pytest.raises(ValueError, match=r"^bands\[1\]: must be below r_b \(6638.137 km\)$"):
+        table.solve_many(np.array([0.005, 1.5]), label="111")
 
 
 def test_geo_bad_input_writes_nothing(tmp_path):
