@@ -136,7 +136,7 @@ orbmaint::leo::SimulateRequest simulate_request(const json& settings, const std:
   q.legacy = legacy;
   q.config = config;
   q.settings = settings;
-  q.settings_where = "config";
+  q.settings_where = "";  // a keyword is named as itself (`orbits:`), a run file's key as `config.orbits:`
   q.series = series;
   q.print_interval_param = "print_interval";
   q.series_option = "series=True";

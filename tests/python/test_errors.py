@@ -14,7 +14,8 @@ def message(excinfo):
     return str(excinfo.value)
 
 
-# Settings the resolver refuses: the same message as a run file holding them.
+# Settings the resolver refuses: the same message as a run file holding them, which names the key
+# as the file's (config.td), where the call names it as its keyword (td).
 BAD_SETTINGS = [
     {"orbitz": 5},
     {"td": -1.0},
@@ -38,7 +39,7 @@ def test_simulate_bad_settings(settings, tmp_path):
     expected = cli_bad_input("simulate", "--config", path)
     with pytest.raises(ValueError) as e:
         orbmaint.simulate(**settings)
-    assert message(e) == expected
+    assert "config." + message(e) == expected
     with pytest.raises(ValueError) as e:
         orbmaint.simulate(config=path)
     assert message(e) == expected
