@@ -124,6 +124,23 @@ double fuel_at(const Result& r, double orbits) {
   return h ? h->fuel : std::nan("");
 }
 
+// The configuration nearest to (td, bbar, pbar) by the largest relative difference of the three,
+// as a hint: a spacecraft given in physical units rounds its way off its configuration.
+std::string nearest_configuration(const CatalogueSpec& spec, double td, double bbar, double pbar) {
+  std::size_t near = 0;
+  double near_off = HUGE_VAL;
+  for (std::size_t i = 0; i < spec.n_config(); ++i) {
+    const double off = std::max({std::fabs(td / spec.td[i] - 1.0), std::fabs(bbar / spec.bbar[i] - 1.0),
+                                 std::fabs(pbar / spec.pbar[i] - 1.0)});
+    if (off < near_off) near = i, near_off = off;
+  }
+  char off_text[32];
+  std::snprintf(off_text, sizeof off_text, "%.2g", near_off);
+  return "the nearest, " + spec.label[near] + " (T/D " + number_text(spec.td[near]) + ", B_bar " +
+         number_text(spec.bbar[near]) + ", p_bar " + number_text(spec.pbar[near]) + "), differs by up to " + off_text +
+         " relative";
+}
+
 // A value read from a --spacecraft file is named by the file and its key there
 // (`spacecraft: spacecraft.mass_kg: must be > 0`, `spacecraft: td: outside ...`), not as the flag
 // of the same name that the user did not give.
@@ -241,23 +258,9 @@ json lookup(const Catalogue& cat, const LookupTable& table, const std::string& c
   const bool on_grid = config < spec.n_config();
   if (q.settled || q.mission_orbits != 0.0) {
     const std::string param = q.settled ? "settled" : "mission-orbits";
-    if (!on_grid) {
-      // The nearest configuration (largest relative difference of T/D, B_bar and p_bar), as a hint:
-      // a spacecraft given in physical units rounds its way off its configuration.
-      std::size_t near = 0;
-      double near_off = HUGE_VAL;
-      for (std::size_t i = 0; i < spec.n_config(); ++i) {
-        const double off = std::max({std::fabs(td / spec.td[i] - 1.0), std::fabs(bbar / spec.bbar[i] - 1.0),
-                                     std::fabs(pbar / spec.pbar[i] - 1.0)});
-        if (off < near_off) near = i, near_off = off;
-      }
-      char off_text[32];
-      std::snprintf(off_text, sizeof off_text, "%.2g", near_off);
-      throw InvalidInput(param, "answers grid configurations only (--label or a configuration's parameters); the "
-                                "nearest, " + spec.label[near] + " (T/D " + number_text(spec.td[near]) + ", B_bar " +
-                                    number_text(spec.bbar[near]) + ", p_bar " + number_text(spec.pbar[near]) +
-                                    "), differs by up to " + off_text + " relative");
-    }
+    if (!on_grid)
+      throw InvalidInput(param, "answers grid configurations only (--label or a configuration's parameters); " +
+                                    nearest_configuration(spec, td, bbar, pbar));
     if (q.settled && (q.verify || q.refine))
       throw InvalidInput("settled", "cannot be combined with --verify or --refine (they simulate a horizon)");
   }
