@@ -17,15 +17,17 @@ namespace orbmaint::cli {
 
 namespace {
 
-// The mark of a solution that must not be trusted as printed.
+// Why a solution must not be trusted as printed (every reason, or empty).
 std::string doubt_of(const json& s) {
-  if (s.value("propellant_short", false)) return "burns more propellant than the spacecraft carries";
-  if (s.contains("refine_status") && !s.value("refine_converged", false)) return "refinement not converged";
+  std::string why;
+  const auto add = [&](const char* reason) { why += (why.empty() ? "" : "; ") + std::string(reason); };
+  if (s.contains("refine_status") && !s.value("refine_converged", false)) add("refinement not converged");
   if (s.contains("verified_rel_error") && s["verified_rel_error"].is_number() &&
       std::fabs(s["verified_rel_error"].get<double>()) > 1e-3)
-    return s.value("refine_converged", false) ? "verified band off by more than 1e-3: use the refined dr"
-                                              : "verified band off by more than 1e-3";
-  return "";
+    add(s.value("refine_converged", false) ? "verified band off by more than 1e-3: use the refined dr"
+                                           : "verified band off by more than 1e-3");
+  if (s.value("propellant_short", false)) add("burns more propellant than the spacecraft carries");
+  return why;
 }
 
 // One line of a mission catalogue's solution: its band at each horizon, once settled, when its

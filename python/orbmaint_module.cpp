@@ -269,9 +269,9 @@ class Lookup {
     }
     q.band = 1.0;  // checked per band above
     leo::LookupSpacecraft sc = leo::lookup_spacecraft(q);
+    // The configurations the answers use, with solve()'s checks of a spacecraft file and its naming.
+    cat_->read(leo::lookup_configurations(cat_->spec, q, sc));
     const std::size_t config = leo::grid_configuration(cat_->spec, q, sc);
-    cat_->read(config < cat_->spec.n_config() ? std::vector<std::size_t>{config}
-                                              : leo::grid_cell(cat_->spec, sc.td, sc.bbar, sc.pbar).configs);
     table_->update();
     std::vector<std::int64_t> index, count(static_cast<std::size_t>(n), 0);
     std::vector<leo::LookupSolution> sols;

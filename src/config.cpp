@@ -223,6 +223,8 @@ json merge_layers(json base, const json& top) {
   }
   // A lower spacecraft fixes r_b (its altitude) and the unit of mass (its mass_kg): an upper layer
   // giving them instead would be ignored, or would scale every kg wrongly.
+  if (top.contains("spacecraft") && base.contains("m0") && base["m0"].is_number() && base["m0"].get<double>() != 1.0)
+    throw InvalidInput("m0", "conflicts with the spacecraft above it: its mass_kg is the unit of mass, m0 = 1");
   if (base.contains("spacecraft") && !top.contains("spacecraft")) {
     if (top.contains("rb_km"))
       throw InvalidInput("rb_km", "conflicts with the run file's spacecraft: give its altitude_km or rb_km there");

@@ -370,6 +370,22 @@ for share, short_of in ((0.5, True), (2.0, False)):
     check(p.stdout.count("!! burns more propellant than the spacecraft carries") == sum(f > propellant for f in fuels)
           and "the spacecraft carries" in p.stdout, f"text marks them: {p.stdout!r}")
 
+# A catalogue with its own thrust angle and atmosphere: a nondimensional spacecraft file that gives
+# neither is answered with them (only what a file gives is compared).
+own = sc_file("own-cat.json", {**json.load(open(os.path.join(DATA, "catalogue-234.json"))), "alpha_deg": 60.0,
+                               "beta_bar": 120.0, "orbits": 5.0})
+own_h5 = os.path.join(tmp, "own.h5")
+p = run("catalogue", "--config", own, "--out", own_h5, "--quiet")
+check(p.returncode == 0, f"a catalogue with alpha 60 and beta_bar 120: {p.stderr}")
+with h5py.File(own_h5) as f:
+    td0, bbar0, pbar0 = (float(np.ravel(f[k][()])[0]) for k in ("td", "bbar", "pbar"))
+bare = sc_file("bare.json", {"td": td0, "bbar": bbar0, "pbar": pbar0})
+p = run("lookup", "--catalogue", own_h5, "--spacecraft", bare, "--band", "0.003")
+check(p.returncode == 0, f"a file without alpha_deg or beta_bar is not compared with defaults: {p.stderr!r}")
+p = run("lookup", "--catalogue", own_h5, "--spacecraft", sc_file("bare70.json", {"td": td0, "bbar": bbar0, "pbar": pbar0,
+                                                                               "alpha_deg": 70.0}), "--band", "0.003")
+check(p.returncode == 2 and "its alpha_deg 70 is not the catalogue's 60" in p.stderr, f"one that gives 70: {p.stderr!r}")
+
 # simulate --label: a Table 1 configuration by its T/D, B and Isp indices (234 = T/D 75, B 150 kg/m^2, Isp 1000 s).
 p = run("simulate", "--label", "234", "--band-km", "40", "--orbits", "5", "--json")
 r = json.loads(p.stdout)["resolved"] if p.returncode == 0 else {}

@@ -168,6 +168,13 @@ with tempfile.TemporaryDirectory() as d:
     rc, out, err = run("simulate", "--config", with_m0)
     check(rc == 2 and err == "orbmaint: config.m0: conflicts with spacecraft: its mass_kg is the unit of mass, m0 = 1\n",
           f"m0 beside a spacecraft: {rc} {err!r}")
+    # A lower layer's m0 under the spacecraft: the 1994 input file with M0BAR 2.
+    heavy = os.path.join(d, "m0-2.input")
+    open(heavy, "w").write(open(f"{SRC}/configs/appendix-d.input").read().replace(
+        "1.000000000D+00      M0BAR", "2.000000000D+00      M0BAR"))
+    rc, out, err = run("simulate", "--legacy-input", heavy, "--config", platform)
+    check(rc == 2 and err == "orbmaint: legacy-input.m0: conflicts with the spacecraft above it: its mass_kg is the "
+          "unit of mass, m0 = 1\n", f"a lower m0 under a spacecraft: {rc} {err!r}")
 rc, out, err = run("simulate", "--series", "/nonexistent-dir/s.csv")
 check(rc == 2 and err == "orbmaint: --series: directory of '/nonexistent-dir/s.csv' does not exist or is not "
       "writable\n", f"unwritable series: {rc} {err!r}")

@@ -141,6 +141,14 @@ if sim212:
     a_m, s_m = own_setting("--mission-orbits", "200")
     check(s_m == [] and a_m.get("dropped_for_mission", 0) >= 1, f"--mission-orbits 200 drops it: {a_m.get('solutions')}")
 
+# A spacecraft with more propellant than the catalogue's runs (here: no dry mass, the catalogue's 0.5)
+# would thrust after they stopped: refused.
+more = os.path.join(tmp, "more-propellant.json")
+json.dump({"td": float(ds.td[c2]), "bbar": float(ds.bbar[c2]), "pbar": float(ds.pbar[c2])}, open(more, "w"))
+q = run("lookup", "--catalogue", out, "--spacecraft", more, "--band", repr(band_ok))
+check(q.returncode == 2 and q.stderr == "orbmaint: --spacecraft: carries more propellant (dry mass 0 m_b) than the "
+      "catalogue's runs (dry mass 0.5): build a catalogue with its dry mass\n", f"more propellant refused: {q.stderr!r}")
+
 # --- --settled ----------------------------------------------------------------------------------
 settled_band = float(ds.settled_actband[c2, 1])
 check(math.isfinite(settled_band), "the 212 22.5 km point settled")

@@ -101,8 +101,19 @@ with tempfile.TemporaryDirectory() as scratch:
         # Configuration 342 at 0.0086 r_b: two grid intervals refine to one setting, listed once.
         q = subprocess.run([BIN, "lookup", "--catalogue", thesis, "--label", "342", "--band", "0.0086", "--refine",
                             "--json"], capture_output=True, text=True)
-        drs = sorted(s["refined_dr"] for s in json.loads(q.stdout)["solutions"] if s["refine_converged"])
-        check(len(drs) >= 1 and all(b - a > 1e-8 * a for a, b in zip(drs, drs[1:])),
-              f"342 --refine: each refined setting once: {drs}")
+        p = subprocess.run([BIN, "lookup", "--catalogue", thesis, "--label", "342", "--band", "0.0086", "--json"],
+                           capture_output=True, text=True)
+        refined = json.loads(q.stdout)["solutions"]
+        drs = sorted(s["refined_dr"] for s in refined)
+        check(all(s["refine_converged"] for s in refined) and len(refined) < len(json.loads(p.stdout)["solutions"])
+              and all(b - a > 1e-8 * a for a, b in zip(drs, drs[1:])), f"342 --refine: each refined setting once: {drs}")
+        # Configuration 242 at 30 km: a refinement that does not converge (the band jumps over the
+        # request) ranks after those that found the band, whatever its fuel.
+        q = subprocess.run([BIN, "lookup", "--catalogue", thesis, "--label", "242", "--band-km", "30", "--refine",
+                            "--json"], capture_output=True, text=True)
+        ranked = json.loads(q.stdout)["solutions"]
+        solved = [s["refine_converged"] for s in ranked]
+        check(False in solved and solved == sorted(solved, reverse=True) and ranked[0]["most_fuel_efficient"],
+              f"242 --refine: converged settings first: {solved}")
 
 finish()

@@ -276,8 +276,8 @@ class Lookup:
         scan_dr, rel_error and the simulated radii and thrust time off it); off the grid also scan,
         jumps and catalogue_estimates; units for a dimensional spacecraft (then also *_kg keys);
         propellant and per solution propellant_short for a spacecraft with its own dry mass. A
-        spacecraft whose atmosphere, thrust angle, r_b, m0, law or orbits are not the catalogue's
-        raises ValueError.
+        spacecraft that gives an atmosphere, thrust angle, r_b, m0, r0, law or orbits other than the
+        catalogue's, or more propellant than a catalogue with a dry mass had, raises ValueError.
         """
         mission_orbits = 0.0 if mission_orbits is None else _number("mission_orbits", mission_orbits, positive=True)
         try:

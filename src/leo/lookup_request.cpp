@@ -63,11 +63,18 @@ void check_spacecraft_constants(const CatalogueSpec& spec, const json& sc, bool 
                                          ": the catalogue answers for its own; build one with that value");
   };
   const Problem& b = spec.base;
-  if (std::fabs(sc["beta_bar"].get<double>() / b.sc.beta_bar - 1.0) > 1e-6)
+  if (sc.contains("beta_bar") && std::fabs(sc["beta_bar"].get<double>() / b.sc.beta_bar - 1.0) > 1e-6)
     refuse("beta_bar (r_b / scale height)", sc["beta_bar"].get<double>(), b.sc.beta_bar);
-  if (sc["alpha_deg"].get<double>() != b.sc.alpha_deg) refuse("alpha_deg", sc["alpha_deg"].get<double>(), b.sc.alpha_deg);
-  if (const double rb = sc["rb_km"].get<double>(); rb > 0.0 && std::fabs(rb / spec.rb_km - 1.0) > 1e-9)
-    refuse("r_b (km)", rb, spec.rb_km);
+  if (sc.contains("alpha_deg") && sc["alpha_deg"].get<double>() != b.sc.alpha_deg)
+    refuse("alpha_deg", sc["alpha_deg"].get<double>(), b.sc.alpha_deg);
+  if (sc.contains("rb_km") && std::fabs(sc["rb_km"].get<double>() / spec.rb_km - 1.0) > 1e-9)
+    refuse("r_b (km)", sc["rb_km"].get<double>(), spec.rb_km);
+  // The catalogue's runs stop thrusting at its dry mass: for a spacecraft that carries more, its
+  // later horizons (and any exhaustion) would be another spacecraft's.
+  if (b.dry_mass > 0.0 && sc["dry_mass"].get<double>() < b.dry_mass)
+    throw InvalidInput("spacecraft", "carries more propellant (dry mass " + number_text(sc["dry_mass"].get<double>()) +
+                                         " m_b) than the catalogue's runs (dry mass " + number_text(b.dry_mass) +
+                                         "): build a catalogue with its dry mass");
   if (sc.contains("m0") && sc["m0"].get<double>() != b.m0) refuse("m0", sc["m0"].get<double>(), b.m0);
   if (sc.contains("r0") && sc["r0"].get<double>() != b.r0) refuse("r0", sc["r0"].get<double>(), b.r0);
   if (sc.contains("law") && sc["law"].get<std::string>() != to_string(spec.options.law))
@@ -199,15 +206,17 @@ LookupSpacecraft lookup_spacecraft(const LookupRequest& q) {
     sc.td = run.problem.sc.td;
     sc.bbar = run.problem.sc.bbar;
     sc.pbar = run.problem.sc.pbar;
-    sc.file_constants = {{"beta_bar", run.problem.sc.beta_bar},
-                         {"alpha_deg", run.problem.sc.alpha_deg},
-                         {"rb_km", run.resolved.value("rb_km", 0.0)}};
-    // What the file gives itself, not by default: checked against the catalogue's (lookup()).
+    // What the file gives itself, not by default, is checked against the catalogue's
+    // (check_spacecraft_constants): a dimensional block always gives beta_bar (its scale height) and r_b.
+    sc.file_constants = json::object();
+    if (layer.contains("beta_bar") || layer.contains("spacecraft")) sc.file_constants["beta_bar"] = run.problem.sc.beta_bar;
+    if (layer.contains("alpha_deg")) sc.file_constants["alpha_deg"] = run.problem.sc.alpha_deg;
+    if (run.resolved.contains("rb_km")) sc.file_constants["rb_km"] = run.resolved["rb_km"].get<double>();
+    sc.file_constants["dry_mass"] = run.problem.dry_mass;  // 0: none, the whole mass is propellant
     if (layer.contains("m0")) sc.file_constants["m0"] = run.problem.m0;
     if (layer.contains("r0")) sc.file_constants["r0"] = run.problem.r0;
     if (layer.contains("law")) sc.file_constants["law"] = to_string(run.options.law);
     if (layer.contains("orbits")) sc.file_constants["orbits"] = run.problem.orbits;
-    if (run.problem.dry_mass > 0.0) sc.file_constants["dry_mass"] = run.problem.dry_mass;
     if (layer.contains("spacecraft")) {
       const json& block = layer["spacecraft"];
       sc.dimensional = true;
@@ -380,10 +389,12 @@ json lookup(const Catalogue& cat, const LookupTable& table, const std::string& c
     // The most fuel-efficient of the settings kept, by the refined fuel where a refinement solved
     // for dr (the interpolated fuel is an estimate of it).
     if ((dropped > 0 || q.refine) && !sols.empty()) {
-      const auto fuel_of = [](const json& js) {
-        return js.value("refine_converged", false) ? js["refined_fuel"].get<double>() : js["fuel"].get<double>();
+      // A refinement that did not converge found no setting with the band: it ranks after those that did.
+      const auto rank_of = [&](const json& js) {
+        const bool solved = js.value("refine_converged", false);
+        return std::pair{q.refine && !solved, solved ? js["refined_fuel"].get<double>() : js["fuel"].get<double>()};
       };
-      std::stable_sort(sols.begin(), sols.end(), [&](const json& a, const json& b) { return fuel_of(a) < fuel_of(b); });
+      std::stable_sort(sols.begin(), sols.end(), [&](const json& a, const json& b) { return rank_of(a) < rank_of(b); });
       // Two grid intervals can refine to the one setting (to 1e-9 of the band, so their dr agree far
       // closer than any two settings of the map): it is listed once, where it ranks.
       const auto same_refined = [](const json& a, const json& b) {

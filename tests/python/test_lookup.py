@@ -66,6 +66,9 @@ def test_spacecraft_file_and_dict(table, small_catalogue, tmp_path):
     with pytest.raises(ValueError) as e:
         table.solve(spacecraft=other, band=0.005)
     assert str(e.value) == expected and "alpha_deg 30 is not the catalogue's 70" in expected
+    with pytest.raises(ValueError) as e:  # solve_many checks the file as solve does
+        table.solve_many(np.array([0.005]), spacecraft=other)
+    assert str(e.value) == expected
 
 
 def test_verify_and_refine(table, small_catalogue):

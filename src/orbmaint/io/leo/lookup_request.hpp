@@ -65,6 +65,7 @@ Catalogue load_lookup_catalogue(const std::string& path, double horizon_orbits, 
 // The configurations a request's answer reads: the one it names on the grid, the grid_cell of
 // an off-grid spacecraft (InvalidInput outside the grid), none where lookup() refuses the request
 // anyway (an off-grid --settled or --mission-orbits). Read them with Catalogue::read before lookup().
+// InvalidInput, too, for a spacecraft file that differs from the catalogue in what it fixes.
 std::vector<std::size_t> lookup_configurations(const CatalogueSpec& spec, const LookupRequest& q, LookupSpacecraft sc);
 
 // The answer, as `orbmaint lookup --json` prints it. `catalogue_path` is reported as given. On a
