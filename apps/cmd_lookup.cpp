@@ -101,8 +101,11 @@ int run_lookup(const LookupRequest& q) {
                pbar = out["pbar"].get<double>(), orbits = out["orbits"].get<double>();
   const json &sols = out["solutions"], &cells = out["cells"], &weights = out["weights"];
   const json &reach = out["reachable_band"], &reach_km = out["reachable_band_km"];
-  std::printf("orbmaint lookup: band %.9f (%.4f km) for T/D %.6g, B_bar %.10g, p_bar %.10g\n", band,
-              out["band_km"].get<double>(), td, bbar, pbar);
+  // The spacecraft's parameters in full (the shortest decimals that read back): copied into
+  // --td/--bbar/--pbar, they name the same configuration.
+  std::printf("orbmaint lookup: band %.9f (%.4f km) for T/D %s, B_bar %s, p_bar %s\n", band,
+              out["band_km"].get<double>(), leo::number_text(td).c_str(), leo::number_text(bbar).c_str(),
+              leo::number_text(pbar).c_str());
   if (on_grid) {
     std::printf("  from configuration %s\n", cells.front().get_ref<const std::string&>().c_str());
   } else {
