@@ -311,6 +311,8 @@ def sc_file(name, obj):
 platform = json.load(open(os.path.join(SRC, "configs", "platform-20t.json")))
 no_mass = {k: v for k, v in platform["spacecraft"].items() if k != "mass_kg"}
 platform.pop("band_km")
+twice = os.path.join(sc_dir, "twice.json")  # a key given twice (json.dump cannot write one)
+open(twice, "w").write('{"td": 75, "td": 80, "bbar": 30000, "pbar": 0.8}')
 inside = {**platform["spacecraft"], "thrust_to_drag": 80.0, "isp_s": 700.0}  # inside the small grid
 for args, what in [(["--label", "111", "--band", "0"], "band"), (["--label", "111", "--band", "-1"], "band"),
                    (["--label", "111", "--band", "nan"], "band"), (["--label", "111", "--band", "inf"], "band"),
@@ -326,6 +328,7 @@ for args, what in [(["--label", "111", "--band", "0"], "band"), (["--label", "11
                      "--band", "0.0086"], "--spacecraft: spacecraft.mass_kg: must be > 0"),
                    (["--spacecraft", sc_file("neg-td.json", {"td": -75, "bbar": 3e4, "pbar": 0.8}), "--band", "0.0086"],
                     "--spacecraft: td: must be"),
+                   (["--spacecraft", twice, "--band", "0.0086"], "--spacecraft: td: appears twice"),
                    # Settings the catalogue fixes, given otherwise: the answer would be another spacecraft's.
                    (["--spacecraft", sc_file("h60.json", {"spacecraft": {**inside, "scale_height_km": 60.0}}),
                      "--band", "0.005"], "--spacecraft: its beta_bar (r_b / scale height) 110.6"),

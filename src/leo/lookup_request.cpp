@@ -192,7 +192,17 @@ LookupSpacecraft lookup_spacecraft(const LookupRequest& q) {
   if (q.scan_points < 2 || q.scan_points > 1000000)
     throw InvalidInput("scan-points", "must be an integer in [2, 1000000]");
   LookupSpacecraft sc{q.td, q.bbar, q.pbar, false, 0, 0, nullptr};
-  const json file = q.spacecraft_file.empty() ? q.spacecraft : io::read_json_file(q.spacecraft_file, "spacecraft");
+  json file = q.spacecraft;
+  if (!q.spacecraft_file.empty()) {
+    try {
+      file = io::read_json_file(q.spacecraft_file, "spacecraft");
+    } catch (const InvalidInput& e) {
+      // A key of the file (`spacecraft.td` from the reader) is named as the file's other faults are.
+      const std::string at = "spacecraft.";
+      if (e.param().rfind(at, 0) != 0) throw;
+      throw InvalidInput("spacecraft", std::string(e.what()).substr(at.size()));
+    }
+  }
   if (!file.is_null()) {
     sc.file_constants = json::object();  // from a file: its values are named as its (naming_file_values)
     const json layer = naming_file_values(sc, [&] { return io::normalise_layer(file, ""); });
