@@ -15,6 +15,8 @@
 #include <ctime>
 #include <functional>
 #include <memory>
+#include <mutex>
+#include <shared_mutex>
 #include <string>
 #include <vector>
 
@@ -224,6 +226,9 @@ py::object catalogue(py::handle config, const std::string& out, const py::object
 
 // A catalogue opened once; each query reads the configurations it uses (once, with the GIL held:
 // HDF5 is shared with h5py and not thread-safe), adds them to the interpolants and is leo::lookup.
+// One Lookup may serve several Python threads: the answers run with the GIL released, so reading
+// more configurations (which grows the tables they read) waits for them, and they for it (mutex_).
+// A thread never takes the GIL while holding mutex_, so neither lock waits on the other in a cycle.
 class Lookup {
  public:
   // horizon: the catalogue's horizon to answer from (0: its first); settled: its settled band.
@@ -240,13 +245,17 @@ class Lookup {
   orbmaint::leo::LookupRequest prepare(orbmaint::leo::LookupRequest q) {
     orbmaint::leo::check_lanes_setting();  // off the grid the answer runs side by side in the lanes
     q.settled = settled_;
-    cat_->read(orbmaint::leo::lookup_configurations(cat_->spec, q, orbmaint::leo::lookup_spacecraft(q)));
+    const std::vector<std::size_t> configs =
+        orbmaint::leo::lookup_configurations(cat_->spec, q, orbmaint::leo::lookup_spacecraft(q));
+    const std::unique_lock grow(mutex_);
+    cat_->read(configs);
     table_->update();
     return q;
   }
 
   // The object `orbmaint lookup --json` prints, from the same function, for a prepared request.
   json solve(const orbmaint::leo::LookupRequest& q) const {
+    const std::shared_lock answer(mutex_);
     return orbmaint::leo::lookup(*cat_, *table_, path_, q, orbmaint::leo::lookup_spacecraft(q));
   }
 
@@ -270,13 +279,18 @@ class Lookup {
     q.band = 1.0;  // checked per band above
     leo::LookupSpacecraft sc = leo::lookup_spacecraft(q);
     // The configurations the answers use, with solve()'s checks of a spacecraft file and its naming.
-    cat_->read(leo::lookup_configurations(cat_->spec, q, sc));
+    const std::vector<std::size_t> configs = leo::lookup_configurations(cat_->spec, q, sc);
     const std::size_t config = leo::grid_configuration(cat_->spec, q, sc);
-    table_->update();
+    {
+      const std::unique_lock grow(mutex_);
+      cat_->read(configs);
+      table_->update();
+    }
     std::vector<std::int64_t> index, count(static_cast<std::size_t>(n), 0);
     std::vector<leo::LookupSolution> sols;
     {
       py::gil_scoped_release nogil;
+      const std::shared_lock answer(mutex_);
       for (std::size_t i = 0; i < nd.size(); ++i) {
         const leo::LookupAnswer ans = config < cat_->spec.n_config()
                                           ? table_->by_config(config, nd[i])
@@ -318,6 +332,7 @@ class Lookup {
  private:
   std::string path_;
   bool settled_ = false;
+  mutable std::shared_mutex mutex_;
   std::unique_ptr<orbmaint::leo::Catalogue> cat_;  // the table refers to it: its address must not move
   std::unique_ptr<orbmaint::leo::LookupTable> table_;
 };

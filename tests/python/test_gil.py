@@ -1,4 +1,5 @@
-"""simulate releases the GIL while it integrates: two Python threads integrate at the same time.
+"""simulate releases the GIL while it integrates: two Python threads integrate at the same time; one
+Lookup serves two threads at once with the answers of one.
 
 Each result carries the time.monotonic() interval of its integration (the region that runs without
 the GIL). If the GIL were held there, the two intervals could not overlap: one thread's call could
@@ -51,3 +52,48 @@ def test_python_runs_while_simulate_integrates():
     t.join()
     start, end = result[0]._integration_interval
     assert any(start < tick < end for tick in ticks)
+
+
+def test_one_lookup_shared_by_threads(thesis_catalogue):
+    """One Lookup used by two threads at once: one answers many bands of a configuration (with the
+    GIL released) while the other asks about every configuration, each of which is read into the
+    shared tables on first use. The answers equal those of a Lookup used by one thread. (Reading a
+    configuration while another thread's answer read the tables returned wrong numbers or raised.)"""
+    import numpy as np
+
+    path, _ = thesis_catalogue
+    bands = np.linspace(0.0005, 0.014, 5000)
+    serial = orbmaint.Lookup(path)
+    labels = serial.labels
+    many_ref = serial.solve_many(bands, label="234")
+    one_ref = {label: serial.solve(label=label, band=0.0086) for label in labels}
+    errors = []
+    for _ in range(3):
+        shared = orbmaint.Lookup(path)
+        shared.solve(label="234", band=0.0086)
+        done = threading.Event()
+
+        def many():
+            try:
+                while not done.is_set():
+                    got = shared.solve_many(bands, label="234")
+                    errors.extend(k for k in many_ref if not np.array_equal(got[k], many_ref[k]))
+            except Exception as e:  # noqa: BLE001 - any failure is the test's
+                errors.append(repr(e))
+
+        def each():
+            try:
+                for label in labels:
+                    if shared.solve(label=label, band=0.0086) != one_ref[label]:
+                        errors.append(label)
+            except Exception as e:  # noqa: BLE001
+                errors.append(repr(e))
+            finally:
+                done.set()
+
+        threads = [threading.Thread(target=many), threading.Thread(target=each)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+    assert errors == []
