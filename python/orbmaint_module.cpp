@@ -64,7 +64,8 @@ py::object to_python(const json& j) {
   }
 }
 
-// A Python value as the JSON a run file would hold; `where` names it in errors ("config.td").
+// A Python value as the JSON a run file would hold; `where` names it in errors ("" for a call's
+// keywords: "td", "spacecraft.mass_kg").
 json from_python(py::handle h, const std::string& where) {
   if (h.is_none()) return nullptr;
   if (py::isinstance<py::bool_>(h)) return h.cast<bool>();
@@ -88,7 +89,7 @@ json from_python(py::handle h, const std::string& where) {
     for (const auto& [k, v] : py::reinterpret_borrow<py::dict>(h)) {
       if (!py::isinstance<py::str>(k)) throw InvalidInput(where, "keys must be strings");
       const std::string key = k.cast<std::string>();
-      out[key] = from_python(v, where + "." + key);
+      out[key] = from_python(v, where.empty() ? key : where + "." + key);
     }
     return out;
   }
@@ -148,7 +149,7 @@ orbmaint::leo::SimulateRequest simulate_request(const json& settings, const std:
 py::dict simulate(const py::dict& settings, const std::string& config, const std::string& legacy, bool series) {
   using namespace orbmaint;
   leo::check_lanes_setting();  // as the command line checks it for every command
-  const leo::SimulateRequest q = simulate_request(from_python(settings, "config"), config, legacy, series);
+  const leo::SimulateRequest q = simulate_request(from_python(settings, ""), config, legacy, series);
   leo::SimulateRun run;
   json out;
   double t0 = 0, t1 = 0;
@@ -377,6 +378,7 @@ orbmaint::leo::LookupRequest make_request(double band, const py::object& label, 
 
 py::object geo(py::handle config, const std::string& out, const py::object& threads, bool force) {
   using namespace orbmaint;
+  leo::check_lanes_setting();  // as the command line checks it for every command
   const geo::GeoStudySpec spec = geo::read_geo_spec(run_file(config, "config"), "config");
   geo::GeoRunRequest r;
   r.out = out;
@@ -410,7 +412,7 @@ py::object geo(py::handle config, const std::string& out, const py::object& thre
 // times, without Python in between.
 std::vector<double> time_simulate(const py::dict& settings, int repeats) {
   using namespace orbmaint;
-  const leo::SimulateRequest q = simulate_request(from_python(settings, "config"), "", "", false);
+  const leo::SimulateRequest q = simulate_request(from_python(settings, ""), "", "", false);
   std::vector<double> t;
   py::gil_scoped_release nogil;
   for (int i = 0; i < repeats; ++i) {

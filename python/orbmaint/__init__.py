@@ -64,6 +64,15 @@ def _number(name, value, *, positive=False, check_finite=True):
     return x
 
 
+def _parameter(name, value):
+    """An optional spacecraft parameter (td, bbar, pbar): None, or a number (ValueError naming it)."""
+    if value is None:
+        return None
+    if isinstance(value, (bool, np.bool_)) or np.ndim(value) != 0:
+        raise ValueError(f"{name}: must be a number, not {value!r}")
+    return _number(name, value, check_finite=False)
+
+
 def _whole(name, value, lo, hi):
     """value as an int in [lo, hi] (an integral float such as 1e3 too), or ValueError naming it."""
     allowed = f"{name}: must be an integer from {lo} to {hi}"
@@ -77,7 +86,8 @@ def _whole(name, value, lo, hi):
 # The command line's flags in messages the library shares with it, as this module's keywords.
 _KEYWORDS = (("--force", "force=True"), ("--resume", "resume=True"), ("--settled", "settled=True"),
              ("--verify", "verify=True"), ("--refine", "refine=True"), ("--horizon", "horizon"),
-             ("--mission-orbits", "mission_orbits"), ("mission-orbits", "mission_orbits"), ("--label", "label"))
+             ("--mission-orbits", "mission_orbits"), ("mission-orbits", "mission_orbits"), ("--label", "label"),
+             ("legacy-input", "legacy_input"))
 
 
 def _python_spelling(error):
@@ -111,7 +121,7 @@ class SimulationResult:
       status       "ok", "budget_exhausted", "decayed" or "propellant_exhausted"
       horizons     with horizons: a list of dicts, one per horizon: orbits, actband, r_min, r_max, fuel,
                    burns, slides, status over [0, orbits]
-      exhausted_orbit  the orbit at which the propellant ran out (None while it lasts)
+      exhausted_orbit  with a dry mass: the orbit at which the propellant ran out (None while it lasts)
       settled, settle_orbit, settled_actband, fuel_per_orbit  with settle_window or until_settled:
                    whether the band settled, the last orbit at which it grew, the band then (r_b),
                    and the fuel per orbit since (m_b); lifetime_orbits with a dry mass: how long the
@@ -166,10 +176,14 @@ def simulate(*, series=False, config=None, legacy_input=None, **settings):
       nine-line input file (path) under both, as ``--legacy-input``.
 
     Returns a SimulationResult. The GIL is released while the trajectory is integrated, so
-    threads run simulations in parallel.
+    threads run simulations in parallel; Ctrl-C (KeyboardInterrupt) takes effect when the
+    integration returns (bound a long run with max_steps or max_events).
     """
-    out = _orbmaint.simulate(settings, "" if config is None else os.fsdecode(config),
-                             "" if legacy_input is None else os.fsdecode(legacy_input), bool(series))
+    try:
+        out = _orbmaint.simulate(settings, "" if config is None else os.fsdecode(config),
+                                 "" if legacy_input is None else os.fsdecode(legacy_input), bool(series))
+    except ValueError as e:
+        raise _python_spelling(e) from None
     s = a = None
     if series:
         s = out["series"]
@@ -193,6 +207,10 @@ def catalogue(config, out, threads=None, resume=False, force=False, progress=Tru
     (relative ACTBAND; None without error estimates or without an ok point), status (counts of ok,
     ill_conditioned, budget_exhausted, decayed, and propellant_exhausted where it can occur; with
     horizons, over the whole run). Open the file with open_catalogue() or Lookup().
+
+    The call keeps the GIL (the build writes HDF5, which h5py shares and which is not thread-safe),
+    so other Python threads wait for it; the points run on the OpenMP pool. SIGINT or SIGTERM stops
+    it after the batch in flight (RuntimeError; call again with resume=True).
     """
     threads = None if threads is None else _whole("threads", threads, 1, 1024)
     checkpoint_every = _whole("checkpoint_every", checkpoint_every, 1, 1000000)
@@ -281,6 +299,7 @@ class Lookup:
         """
         mission_orbits = 0.0 if mission_orbits is None else _number("mission_orbits", mission_orbits, positive=True)
         try:
+            td, bbar, pbar = (_parameter(k, v) for k, v in (("td", td), ("bbar", bbar), ("pbar", pbar)))
             return self._table.solve(_number("band", band, check_finite=False), label, td, bbar, pbar,
                                      _spacecraft(spacecraft), _band_units(band_units), bool(verify), bool(refine),
                                      mission_orbits)
@@ -296,8 +315,15 @@ class Lookup:
         ``solve(band=bands[index[k]], ...)["solutions"]``; off it, of its ``["catalogue_estimates"]``
         (the interpolated first estimates), with the same numbers, in the same order.
         """
-        return self._table.solve_many(np.ravel(np.asarray(bands, dtype=float)), label, td, bbar, pbar,
-                                      _spacecraft(spacecraft), _band_units(band_units))
+        td, bbar, pbar = (_parameter(k, v) for k, v in (("td", td), ("bbar", bbar), ("pbar", pbar)))
+        try:
+            bands = np.ravel(np.asarray(bands, dtype=float))
+        except (TypeError, ValueError):
+            raise ValueError(f"bands: must be an array of numbers, not {bands!r}") from None
+        try:
+            return self._table.solve_many(bands, label, td, bbar, pbar, _spacecraft(spacecraft), _band_units(band_units))
+        except ValueError as e:
+            raise _python_spelling(e) from None
 
     def __repr__(self):
         return f"Lookup({self.path!r}: {len(self.labels)} configurations)"

@@ -37,12 +37,16 @@ def cli_json(*args, cwd=None):
 
 def cli_bad_input(*args):
     """The CLI's one-line message for bad input (exit 2), without its 'orbmaint: ' prefix and with the
-    flag it names first spelled as the module's parameter (`--out: ...` -> `out: ...`): the command
+    flag it names first spelled as the module's parameter (`--out: ...` -> `out: ...`,
+    `--legacy-input:` -> `legacy_input:`): the command
     line names a fault by the flag typed, the module by its argument."""
     rc, out, err = cli(*args)
     assert rc == 2 and out == "" and err.count("\n") == 1 and err.startswith("orbmaint: "), (rc, out, err)
     message = err[len("orbmaint: "):-1]
-    return message[2:] if message.startswith("--") else message
+    if not message.startswith("--"):
+        return message
+    flag, colon, rest = message[2:].partition(":")
+    return flag.replace("-", "_") + colon + rest
 
 
 def cli_catalogue(tmp_path_factory, name):

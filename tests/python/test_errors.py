@@ -59,9 +59,9 @@ def test_simulate_malformed_and_legacy_files():
 def test_simulate_python_only_checks():
     with pytest.raises(ValueError, match=r"^print_interval: must be > 0 orbits with series=True$"):
         orbmaint.simulate(series=True, print_interval=0.0)
-    with pytest.raises(ValueError, match=r"^config\.td: must be a number, string, bool, list or dict, not a Python object$"):
+    with pytest.raises(ValueError, match=r"^td: must be a number, string, bool, list or dict, not a Python object$"):
         orbmaint.simulate(td=object())
-    with pytest.raises(ValueError, match=r"^config\.spacecraft: keys must be strings$"):
+    with pytest.raises(ValueError, match=r"^spacecraft: keys must be strings$"):
         orbmaint.simulate(spacecraft={1: 2})
 
 
@@ -184,6 +184,13 @@ def test_lookup_bad_input(small_catalogue, tmp_path):
         table.solve_many(np.array([0.005, -1.0]), label="111")
     with pytest.raises(ValueError, match=r"^bands\[1\]: must be below r_b \(6638.137 km\)$"):
         table.solve_many(np.array([0.005, 1.5]), label="111")
+    # Arguments of the wrong shape name themselves (not a pybind11 conversion error).
+    with pytest.raises(ValueError, match=r"^td: must be a number, not array"):
+        table.solve(td=np.array([75.0, 80.0]), bbar=30000.0, pbar=1.0, band=0.005)
+    with pytest.raises(ValueError, match=r"^bands: must be an array of numbers, not 'abc'$"):
+        table.solve_many("abc", label="111")
+    with pytest.raises(ValueError, match=r"^td: integer out of range$"):
+        orbmaint.simulate(td=10**400)
 
 
 def test_geo_bad_input_writes_nothing(tmp_path):
@@ -214,6 +221,8 @@ def test_lanes_setting_is_checked(monkeypatch, tmp_path):
     monkeypatch.setenv("ORBMAINT_LANES", "3")
     with pytest.raises(ValueError, match=r"^ORBMAINT_LANES: must be 1, 2, 4 or 8 .*, not '3'$"):
         orbmaint.catalogue(os.path.join(DATA, "small-catalogue.json"), tmp_path / "c.h5", progress=False)
+    with pytest.raises(ValueError, match=r"^ORBMAINT_LANES: must be 1, 2, 4 or 8 .*, not '3'$"):
+        orbmaint.geo(os.path.join(CONFIGS, "chouw-2013-run-a.json"), tmp_path / "g.h5")
     assert os.listdir(tmp_path) == []
 
 
