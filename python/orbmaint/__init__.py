@@ -240,7 +240,12 @@ def open_catalogue(path):
     """
     import xarray as xr
 
-    with xr.open_dataset(os.fsdecode(path), engine="h5netcdf") as ds:
+    path = os.fsdecode(path)
+    try:  # a file that is not a catalogue is refused as Lookup refuses it, in one line
+        _orbmaint.Lookup(path, 0.0, False)
+    except ValueError as e:
+        raise _python_spelling(e) from None
+    with xr.open_dataset(path, engine="h5netcdf") as ds:
         return ds.load()
 
 

@@ -306,3 +306,14 @@ def test_lookup_messages_use_keywords(mission_catalogue):
         orbmaint.Lookup(mission_catalogue, settled=True).solve(band=0.005, label="111", verify=True)
     with pytest.raises(ValueError, match=r"^mission_orbits: must be a number of orbits in \(0, 200\]"):
         orbmaint.Lookup(mission_catalogue).solve(band=0.005, label="111", mission_orbits=3000)
+
+
+def test_open_catalogue_refuses_what_is_not_a_catalogue(tmp_path):
+    """As Lookup does, in one line: a missing file, a file that is not HDF5, a GEO study."""
+    study = tmp_path / "g.h5"
+    orbmaint.geo(os.path.join(CONFIGS, "chouw-2013-run-a.json"), study)
+    for path, said in ((tmp_path / "missing.h5", "cannot read"), (os.path.join(CONFIGS, "thesis-1994.json"),
+                                                                   "is not an HDF5 file"), (study, "is a GEO study")):
+        with pytest.raises(ValueError) as e:
+            orbmaint.open_catalogue(path)
+        assert said in message(e) and "\n" not in message(e)
