@@ -373,6 +373,15 @@ for share, short_of in ((0.5, True), (2.0, False)):
     check(p.stdout.count("!! burns more propellant than the spacecraft carries") == sum(f > propellant for f in fuels)
           and "the spacecraft carries" in p.stdout, f"text marks them: {p.stdout!r}")
 
+# CVODE with the conditioning test and the dr = 0 band: the perturbed run starts 1e-12 above r_th,
+# crosses it at t ~ 1e-8 with the radius nearly flat, and CVODE refused to go on past that root
+# (CV_ILL_INPUT), which ended the whole catalogue with exit 1.
+cv = sc_file("cvode-cat.json", {**json.load(open(os.path.join(DATA, "catalogue-234.json"))), "integrator": "cvode",
+                                "tol": 1e-10, "bands": {"band_km": [20.0, 0.0]}})
+p = run("catalogue", "--config", cv, "--out", os.path.join(tmp, "cvode.h5"), "--quiet", "--json")
+check(p.returncode == 0 and json.loads(p.stdout)["status"]["ill_conditioned"] >= 1,
+      f"a CVODE catalogue with the dr = 0 band completes: {p.returncode} {p.stderr!r}")
+
 # A catalogue with its own thrust angle and atmosphere: a nondimensional spacecraft file that gives
 # neither is answered with them (only what a file gives is compared).
 own = sc_file("own-cat.json", {**json.load(open(os.path.join(DATA, "catalogue-234.json"))), "alpha_deg": 60.0,

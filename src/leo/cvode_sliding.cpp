@@ -160,6 +160,7 @@ Result propagate_sliding_cvode(const Problem& p, const Options& o) {
 
   arm(-1);
   double t = 0.0;
+  int last_root = -1;  // the switch of the root CVode returned last, until the next call
   while (t < t_final) {
     if (run.events_exhausted()) {
       run.out_of_budget();
@@ -168,7 +169,23 @@ Result propagate_sliding_cvode(const Problem& p, const Options& o) {
     double tout = run.printing() ? std::min(t_final, run.next_print_time()) : t_final;
     if (rearm_at >= 0.0) tout = std::min(tout, rearm_at);
     tout = std::min(tout, run.next_horizon_time());
+    const double t_before = t;
     const int flag = CVode(cv.mem, tout, cv.y, &t, CV_NORMAL);
+    if (flag == CV_ILL_INPUT && last_root >= 0) {
+      // CVODE refuses to go on past a root whose function stays within its tolerance of zero just
+      // after it (cvRcheck2: "root found at and very near t"), as a crossing that grazes its
+      // threshold does: a start 1e-12 above r_th crosses it at t ~ 1e-8. Restart there with that
+      // switch resting, as after a switch. (Runs that never meet this are unchanged.)
+      t = t_before;
+      for (std::size_t i = 0; i < kStateSize; ++i) NV_Ith_S(cv.y, static_cast<sunindextype>(i)) = x[i];
+      collect();
+      check(CVodeReInit(cv.mem, t, cv.y), "CVodeReInit");
+      arm(last_root);
+      rearm_at = std::min(t + kCvodeSettleTime, t_final);
+      last_root = -1;
+      continue;
+    }
+    last_root = -1;
     if (flag == CV_TOO_MUCH_WORK) {
       run.out_of_budget();
       break;
@@ -185,11 +202,13 @@ Result propagate_sliding_cvode(const Problem& p, const Options& o) {
       // The first switch (in the order of the root functions) whose crossing changes the run.
       Transition tr = Transition::ignore;
       int fired = -1;
-      for (int k = 0; k < ud.n_active; ++k)
+      for (int k = 0; k < ud.n_active; ++k) {
+        if (found[k] != 0 && last_root < 0) last_root = ud.active[k];
         if (found[k] != 0 && ud.active[k] != kSwRdot && tr == Transition::ignore) {
           tr = run.judge(ud.active[k], g);
           fired = ud.active[k];
         }
+      }
       if (run.apply(tr, t)) break;
       if (tr != Transition::ignore) {
         collect();
