@@ -288,6 +288,18 @@ check(not os.path.exists(out) and not leftovers(out), "SIGINT: no output, no .tm
 p = run(*args, "--resume")
 check(p.returncode == 0 and same_datasets(slow_ref, out), "SIGINT, then --resume: identical to an uninterrupted run")
 
+# Without --quiet the first signal is acknowledged at once, before the batch in flight is finished.
+out = os.path.join(tmp, "told.h5")
+loud = [a for a in args if a != "--quiet"]
+proc = subprocess.Popen([BIN, *loud[:4], out, *loud[5:]], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+while time.time() < deadline + 120 and proc.poll() is None and (
+        not os.path.exists(out + ".checkpoint") or os.path.getsize(out + ".checkpoint") < HEADER + 2 * RECORD):
+    time.sleep(0.005)
+proc.send_signal(signal.SIGINT)
+_, err = proc.communicate(timeout=120)
+check(proc.returncode == 130 and "orbmaint: SIGINT: finishing the points in flight and saving them (a second signal "
+      "ends the run at once)" in err and "to continue, run: " in err, f"SIGINT acknowledged: {proc.returncode} {err!r}")
+
 # A second signal while the batch in flight finishes ends the run at once; the lock goes with it and
 # the checkpoint still resumes.
 out = os.path.join(tmp, "twice.h5")

@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <csignal>
 #include <cstdio>
 #include <functional>
 #include <limits>
@@ -163,7 +164,15 @@ CatalogueSummary build_here(const CatalogueSpec& spec, const BuildOptions& opt, 
       v += block_of(spec, k).bands * layout.width();
     }
   };
-  run.on_progress = [&](std::size_t k) { progress.update(resumed + k); };
+  bool told = false;  // a signal's notice, once: the batch in flight may take a while
+  run.on_progress = [&](std::size_t k) {
+    progress.update(resumed + k);
+    if (const int sig = sweep::StopOnSignal::received(); sig != 0 && !told && !opt.quiet) {
+      told = true;
+      std::fprintf(stderr, "\norbmaint: %s: finishing the points in flight and saving them (a second signal ends "
+                           "the run at once)\n", sig == SIGINT ? "SIGINT" : "SIGTERM");
+    }
+  };
   const bool complete = sweep::run_blocks(grid_of(spec), tally.done, run);
   progress.update(tally.points_done);
   progress.finish();
