@@ -129,6 +129,14 @@ OutputFiles::OutputFiles(const std::vector<OutputPath>& outputs, const std::vect
   try {
     for (const OutputPath& o : outputs) {
       if (o.path.empty()) throw InvalidInput(o.param, "must name a file, not be empty");
+      // orbmaint's own side files: writing one would replace another run's temporary, lock or
+      // checkpoint under its feet.
+      for (const char* side : {".tmp", ".lock", ".checkpoint"}) {
+        const std::string end = side;
+        if (o.path.size() > end.size() && o.path.compare(o.path.size() - end.size(), end.size(), end) == 0)
+          throw InvalidInput(o.param, "'" + o.path + "' ends in " + end +
+                                          ": that is the name of orbmaint's temporary, lock or checkpoint files");
+      }
       const std::string dir = directory_of(o.path);
       struct stat st {};
       if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode) || ::access(dir.c_str(), W_OK | X_OK) != 0)

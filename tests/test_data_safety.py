@@ -422,6 +422,9 @@ refused(["catalogue", "--config", few, "--out", os.path.join(tmp, "nodir", "x.h5
 refused(["catalogue", "--config", few, "--out", ref, "--resume"], "--resume without a checkpoint over an existing file",
         "no checkpoint")
 refused(["geo", "--config", geo_json, "--out", adir], "geo --out a directory", "is a directory")
+for side in (".tmp", ".lock", ".checkpoint"):  # another run's side files
+    refused(["catalogue", "--config", few, "--out", os.path.join(tmp, "other.h5" + side), "--force"],
+            f"--out ending in {side}", "that is the name of orbmaint's temporary, lock or checkpoint files")
 refused(["geo", "--config", geo_json, "--out", geo_json, "--force"], "geo --out its own config", "is an input")
 refused(["simulate", "--orbits", "1", "--series", ok_csv, "--arcs", adir], "simulate --arcs a directory",
         "is a directory")

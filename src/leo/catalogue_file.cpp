@@ -106,7 +106,7 @@ class LayoutWriter {
       f_.add_dimension("horizon", spec.horizons(), "1",
                        "end of the run's part [0, horizon] the values are over, in orbits");
     f_.write_fixed("label", spec.label, {"td", "bbar", "pbar"},
-                   "configuration label: T/D, B, Isp indices (Gardner Table 1)");
+                   "configuration label: 1-based indices of its T/D, B, Isp in this grid (Gardner Table 1 on its grid)");
     f_.write("dr", spec.dr, {"band"}, "1", "allowed orbital decay before thrusting r0 - r_th, in units of r_b");
     f_.write("eth", spec.eth, {"band"}, "1", "thrust cut-off specific energy E_th, in units of mu/r_b");
     f_.write_scalar_string("run_config", spec.resolved.dump(), "the resolved catalogue run file (JSON)");
