@@ -243,16 +243,23 @@ double wall_seconds() {
 }
 
 Progress::Progress(std::size_t total, std::size_t already_done, bool enabled)
-    : total_(total), start_done_(already_done), enabled_(enabled && ::isatty(2)), t0_(wall_seconds()) {}
+    : total_(total), start_done_(already_done), enabled_(enabled), terminal_(::isatty(2) != 0), t0_(wall_seconds()) {
+  if (!terminal_) last_ = t0_;  // the first line after 30 s
+}
 
 void Progress::update(std::size_t done) {
   if (!enabled_) return;
   const double now = wall_seconds();
-  if (done < total_ && now - last_ < 0.2) return;
+  if (terminal_ ? (done < total_ && now - last_ < 0.2) : (now - last_ < 30.0)) return;
   last_ = now;
   const double dt = now - t0_;
   const double rate = dt > 0 ? static_cast<double>(done - start_done_) / dt : 0.0;
   const double eta = rate > 0 ? static_cast<double>(total_ - done) / rate : 0.0;
+  if (!terminal_) {
+    std::fprintf(stderr, "orbmaint: %zu/%zu points, %.0f points/s, ETA %.0f s\n", done, total_, rate, eta);
+    std::fflush(stderr);
+    return;
+  }
   const int width = 30;
   const int filled = total_ ? static_cast<int>(width * done / total_) : width;
   std::string bar(static_cast<std::size_t>(filled), '=');
@@ -262,7 +269,12 @@ void Progress::update(std::size_t done) {
 }
 
 void Progress::finish() {
-  if (enabled_) std::fprintf(stderr, "\n");
+  if (enabled_ && terminal_) std::fprintf(stderr, "\n");
+}
+
+void Progress::note(const std::string& line) {
+  std::fprintf(stderr, "%s%s\n", enabled_ && terminal_ ? "\n" : "", line.c_str());
+  std::fflush(stderr);
 }
 
 }  // namespace orbmaint::sweep

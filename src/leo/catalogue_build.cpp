@@ -169,8 +169,8 @@ CatalogueSummary build_here(const CatalogueSpec& spec, const BuildOptions& opt, 
     progress.update(resumed + k);
     if (const int sig = sweep::StopOnSignal::received(); sig != 0 && !told && !opt.quiet) {
       told = true;
-      std::fprintf(stderr, "\norbmaint: %s: finishing the points in flight and saving them (a second signal ends "
-                           "the run at once)\n", sig == SIGINT ? "SIGINT" : "SIGTERM");
+      progress.note(std::string("orbmaint: ") + (sig == SIGINT ? "SIGINT" : "SIGTERM") +
+                    ": finishing the points in flight and saving them (a second signal ends the run at once)");
     }
   };
   const bool complete = sweep::run_blocks(grid_of(spec), tally.done, run);

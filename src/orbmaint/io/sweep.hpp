@@ -105,17 +105,19 @@ class Interrupted : public std::runtime_error {
   bool resumable_;
 };
 
-// Progress on stderr (bar, rate, ETA) when it is a terminal and not silenced; redrawn at most
-// five times a second.
+// Progress on stderr (points done, rate, ETA) unless silenced: on a terminal a bar redrawn at most
+// five times a second; otherwise (a log file, mpirun's pipes) a line every 30 s, so a run shorter
+// than that prints none.
 class Progress {
  public:
   Progress(std::size_t total, std::size_t already_done, bool enabled);
   void update(std::size_t done);
   void finish();
+  void note(const std::string& line);  // a line of its own, after the bar if one is drawn
 
  private:
   std::size_t total_, start_done_;
-  bool enabled_;
+  bool enabled_, terminal_;
   double t0_, last_ = -1.0;
 };
 
