@@ -147,6 +147,10 @@ CheckpointLog::CheckpointLog(const std::string& path, std::uint64_t fp, std::uin
       if (head.size() >= 8 && std::memcmp(head.data(), kOldMagic, 7) == 0 && head[7] != kMagic[7])
         throw std::invalid_argument("checkpoint '" + path + "' is in an older format (" + head.substr(0, 8) +
                                     ") this version cannot resume: remove it, or run with --force instead of --resume");
+      if (head.size() < 8 || std::memcmp(head.data(), kMagic, 8) != 0)  // not even our format's mark
+        throw std::invalid_argument("checkpoint '" + path +
+                                    "' is not an orbmaint checkpoint (its header is damaged, or it is another "
+                                    "file); remove it, or run with --force instead of --resume");
       throw std::invalid_argument("checkpoint '" + path +
                                   "' belongs to a different configuration; "
                                   "remove it, or run with --force instead of --resume");

@@ -182,6 +182,16 @@ else:
     p = catalogue(out, "--force")
     check(p.returncode == 0 and same_datasets(ref, out), "--force replaces an old checkpoint")
 
+    # A header that is not even the format's mark (damaged, or another file): said so, not called
+    # "a different configuration".
+    out = os.path.join(tmp, "garbled.h5")
+    garbled = b"XXXXXXXX" + full[8:]
+    open(out + ".checkpoint", "wb").write(garbled)
+    p = catalogue(out, "--resume")
+    check(p.returncode == 2 and p.stderr.count("\n") == 1 and "is not an orbmaint checkpoint (its header is damaged"
+          in p.stderr, f"damaged header: {p.returncode} {p.stderr!r}")
+    check(open(out + ".checkpoint", "rb").read() == garbled and not os.path.exists(out), "damaged header untouched")
+
 # --- a full disk --------------------------------------------------------------------------------------
 mnt = os.path.join(tmp, "mnt")
 os.mkdir(mnt)
