@@ -195,8 +195,6 @@ json normalise_layer(const json& layer, const std::string& where) {
     for (const auto& k : kShapeKeys)
       if (out.contains(k)) throw InvalidInput(key_path(where, k), "conflicts with spacecraft: give one or the other");
     if (out.contains("rb_km")) throw InvalidInput(key_path(where, "rb_km"), "conflicts with spacecraft: give it there");
-    if (out.contains("m0") && json_number(out["m0"], key_path(where, "m0")) != 1.0)  // 1: as a run's inputs say
-      throw InvalidInput(key_path(where, "m0"), "conflicts with spacecraft: its mass_kg is the unit of mass, m0 = 1");
     const json& sc = out["spacecraft"];
     if (out.contains("dry_mass") && sc.is_object() && (sc.contains("dry_mass_kg") || sc.contains("propellant_kg")))
       throw InvalidInput(key_path(where, "dry_mass"),
@@ -220,16 +218,6 @@ json merge_layers(json base, const json& top) {
   if (top.contains("band_km")) {
     base.erase("dr");
     base.erase("eth");
-  }
-  // A lower spacecraft fixes r_b (its altitude) and the unit of mass (its mass_kg): an upper layer
-  // giving them instead would be ignored, or would scale every kg wrongly.
-  if (top.contains("spacecraft") && base.contains("m0") && base["m0"].is_number() && base["m0"].get<double>() != 1.0)
-    throw InvalidInput("m0", "conflicts with the spacecraft above it: its mass_kg is the unit of mass, m0 = 1");
-  if (base.contains("spacecraft") && !top.contains("spacecraft")) {
-    if (top.contains("rb_km"))
-      throw InvalidInput("rb_km", "conflicts with the run file's spacecraft: give its altitude_km or rb_km there");
-    if (top.contains("m0") && top["m0"].is_number() && top["m0"].get<double>() != 1.0)
-      throw InvalidInput("m0", "conflicts with the run file's spacecraft: its mass_kg is the unit of mass, m0 = 1");
   }
   bool top_shape = false;
   for (const auto& k : kShapeKeys) top_shape = top_shape || top.contains(k);
@@ -257,6 +245,13 @@ RunSpec resolve(const json& merged_in) {
   json merged = merged_in;
   json shape = merged;  // where td, bbar, pbar, beta_bar and rb_km come from
   if (merged.contains("spacecraft")) {
+    // A spacecraft fixes r_b (its altitude) and the unit of mass (its mass_kg), whichever layers
+    // gave what: an r_b beside it would be ignored, an m0 other than 1 would scale every kg wrongly
+    // (1 is what every run's inputs hold).
+    if (merged.contains("rb_km"))
+      throw InvalidInput("rb_km", "conflicts with the spacecraft: give its altitude_km or rb_km there");
+    if (merged.contains("m0") && json_number(merged.at("m0"), "m0") != 1.0)
+      throw InvalidInput("m0", "conflicts with the spacecraft: its mass_kg is the unit of mass, m0 = 1");
     const json nd = spacecraft_to_nondimensional(merged.at("spacecraft"), "spacecraft");
     for (const auto& [k, v] : nd.items()) shape[k] = v;
   }

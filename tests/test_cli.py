@@ -159,21 +159,21 @@ bad_input(["simulate", "--band-km", "10", "--dr", "0.001"],
 # them instead was ignored (--rb-km) or scaled every kg wrongly (m0).
 platform = f"{SRC}/configs/platform-20t.json"
 bad_input(["simulate", "--config", platform, "--rb-km", "7000"],
-          "orbmaint: --rb-km: conflicts with the run file's spacecraft: give its altitude_km or rb_km there")
+          "orbmaint: --rb-km: conflicts with the spacecraft: give its altitude_km or rb_km there")
 bad_input(["simulate", "--config", platform, "--m0", "2"],
-          "orbmaint: --m0: conflicts with the run file's spacecraft: its mass_kg is the unit of mass, m0 = 1")
+          "orbmaint: --m0: conflicts with the spacecraft: its mass_kg is the unit of mass, m0 = 1")
 with tempfile.TemporaryDirectory() as d:
     with_m0 = os.path.join(d, "m0.json")
     json.dump({**json.load(open(platform)), "m0": 2.0}, open(with_m0, "w"))
     rc, out, err = run("simulate", "--config", with_m0)
-    check(rc == 2 and err == "orbmaint: config.m0: conflicts with spacecraft: its mass_kg is the unit of mass, m0 = 1\n",
+    check(rc == 2 and err == "orbmaint: config.m0: conflicts with the spacecraft: its mass_kg is the unit of mass, m0 = 1\n",
           f"m0 beside a spacecraft: {rc} {err!r}")
     # A lower layer's m0 under the spacecraft: the 1994 input file with M0BAR 2.
     heavy = os.path.join(d, "m0-2.input")
     open(heavy, "w").write(open(f"{SRC}/configs/appendix-d.input").read().replace(
         "1.000000000D+00      M0BAR", "2.000000000D+00      M0BAR"))
     rc, out, err = run("simulate", "--legacy-input", heavy, "--config", platform)
-    check(rc == 2 and err == "orbmaint: legacy-input.m0: conflicts with the spacecraft above it: its mass_kg is the "
+    check(rc == 2 and err == "orbmaint: legacy-input.m0: conflicts with the spacecraft: its mass_kg is the "
           "unit of mass, m0 = 1\n", f"a lower m0 under a spacecraft: {rc} {err!r}")
 rc, out, err = run("simulate", "--series", "/nonexistent-dir/s.csv")
 check(rc == 2 and err == "orbmaint: --series: directory of '/nonexistent-dir/s.csv' does not exist or is not "
