@@ -246,11 +246,7 @@ class Lookup {
   orbmaint::leo::LookupRequest prepare(orbmaint::leo::LookupRequest q) {
     orbmaint::leo::check_lanes_setting();  // off the grid the answer runs side by side in the lanes
     q.settled = settled_;
-    const std::vector<std::size_t> configs =
-        orbmaint::leo::lookup_configurations(cat_->spec, q, orbmaint::leo::lookup_spacecraft(q));
-    const std::unique_lock grow(mutex_);
-    cat_->read(configs);
-    table_->update();
+    read(orbmaint::leo::lookup_configurations(cat_->spec, q, orbmaint::leo::lookup_spacecraft(q)));
     return q;
   }
 
@@ -280,13 +276,8 @@ class Lookup {
     q.band = 1.0;  // checked per band above
     leo::LookupSpacecraft sc = leo::lookup_spacecraft(q);
     // The configurations the answers use, with solve()'s checks of a spacecraft file and its naming.
-    const std::vector<std::size_t> configs = leo::lookup_configurations(cat_->spec, q, sc);
+    read(leo::lookup_configurations(cat_->spec, q, sc));
     const std::size_t config = leo::grid_configuration(cat_->spec, q, sc);
-    {
-      const std::unique_lock grow(mutex_);
-      cat_->read(configs);
-      table_->update();
-    }
     std::vector<std::int64_t> index, count(static_cast<std::size_t>(n), 0);
     std::vector<leo::LookupSolution> sols;
     {
@@ -331,6 +322,14 @@ class Lookup {
   }
 
  private:
+  // Adds the configurations not read yet to the catalogue and the interpolants (GIL held: HDF5),
+  // once no answer is reading them.
+  void read(const std::vector<std::size_t>& configs) {
+    const std::unique_lock grow(mutex_);
+    cat_->read(configs);
+    table_->update();
+  }
+
   std::string path_;
   bool settled_ = false;
   mutable std::shared_mutex mutex_;
