@@ -2,7 +2,9 @@
 #include "json_values.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <string>
 
 namespace orbmaint::io {
 
@@ -36,6 +38,45 @@ struct ParsePosition {
     else if (!frames.back().object) ++frames.back().index;
   }
 };
+
+// The digits after the decimal point of x's shortest round-trip decimal (2.5e-02 -> 3), or -1
+// when x is not finite or needs more than 15 of them.
+int decimal_places(double x) {
+  char buf[64];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::scientific);
+  if (ec != std::errc{} || !std::isfinite(x)) return -1;
+  const std::string text(buf, end);                     // d.ddde[+-]XX
+  const std::size_t e = text.find('e');
+  const std::size_t dot = text.find('.');
+  const int mantissa_decimals = dot == std::string::npos ? 0 : static_cast<int>(e - dot - 1);
+  const int places = std::max(0, mantissa_decimals - std::stoi(text.substr(e + 1)));
+  return places <= 15 ? places : -1;
+}
+
+// A range whose start, stop and step are short decimals (50, 0, 0.025) as the decimal values a
+// person means: each start + k step is counted in whole units of the finest decimal place, then
+// divided once, so it is the double nearest that decimal (17.95, not the 17.950000000000003 that
+// interpolation gives). False, and nothing added, when the decimals are longer than 15 places, the
+// units exceed 2^53 or the step does not divide the span in whole units; the caller interpolates.
+bool decimal_range(double a, double b, double s, std::vector<double>& out) {
+  const int pa = decimal_places(a), pb = decimal_places(b), ps = decimal_places(s);
+  if (pa < 0 || pb < 0 || ps < 0) return false;
+  const int places = std::max({pa, pb, ps});
+  const double unit = std::pow(10.0, places);  // exact: 10^places < 2^53 for places <= 15
+  const double ua = std::round(a * unit), ub = std::round(b * unit), us = std::round(s * unit);
+  constexpr double kExact = 9007199254740992.0;  // 2^53: whole numbers below it are exact doubles
+  if (!(std::fabs(ua) < kExact && std::fabs(ub) < kExact && us > 0.0 && us < kExact)) return false;
+  // The rounded units must give back the given numbers, and the step must divide the span.
+  if (ua / unit != a || ub / unit != b || us / unit != s) return false;
+  const auto ia = static_cast<long long>(ua), ib = static_cast<long long>(ub), is = static_cast<long long>(us);
+  if ((ib > ia ? ib - ia : ia - ib) % is != 0) return false;
+  const long long dir = ib >= ia ? 1 : -1;
+  for (long long u = ia;; u += dir * is) {
+    out.push_back(static_cast<double>(u) / unit);
+    if (u == ib) break;
+  }
+  return true;
+}
 
 // A bound as people write it: 1e12 rather than 1000000000000.
 std::string bound_text(long v) {
@@ -217,7 +258,8 @@ std::vector<double> json_values(const json& v, const std::string& where) {
     if (count + 1 > kMaxGridValues)
       throw InvalidInput(key_path(where, "step"), "gives more than a million values (at most 1e6)");
     const long n = static_cast<long>(count) + 1;
-    for (long k = 0; k < n; ++k) out.push_back(n == 1 ? a : a + (b - a) * static_cast<double>(k) / (n - 1));
+    if (!decimal_range(a, b, s, out))
+      for (long k = 0; k < n; ++k) out.push_back(n == 1 ? a : a + (b - a) * static_cast<double>(k) / (n - 1));
   } else {
     throw InvalidInput(where, "must be a number, a list of numbers or {start, stop, step}");
   }

@@ -51,7 +51,9 @@ std::string json_choice(const nlohmann::json& v, const std::string& where, std::
 inline constexpr double kMaxGridValues = 1e6;
 
 // A grid: a number, a list of numbers, or {"start", "stop", "step"} (inclusive, step > 0 dividing
-// stop - start, either direction; the values are start + (stop - start) k/(n-1), exact at both ends).
+// stop - start, either direction). A range of short decimals gives the doubles nearest the decimal
+// values start + k step (0.025 steps from 50 reach 17.95 itself); others are start + (stop - start)
+// k/(n-1), exact at both ends.
 std::vector<double> json_values(const nlohmann::json& v, const std::string& where);
 
 // The run settings shared by the simulate and catalogue run files, with their JSON types.

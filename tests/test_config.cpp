@@ -1,9 +1,13 @@
 // tests/test_config.cpp: configuration layers, the 1994 input file and the dimensional front end.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "json_values.hpp"
 #include "orbmaint/io/config.hpp"
@@ -198,4 +202,29 @@ TEST_CASE("the ordered-band line: E_th = -1/(2(1+dr)), the energy of the circle 
   // -1/2.002071362 = -0.49948269526...
   CHECK(std::fabs(leo::eth_for_dr(0.001035681) - (-0.4994826953)) < 1e-10);
   CHECK(leo::control_for_band_km(13.75, 6638.137).eth == leo::eth_for_dr((13.75 / 2.0) / 6638.137));
+}
+
+TEST_CASE("a range of short decimals holds the doubles nearest its decimal values", "[config]") {
+  // The dense catalogue's bands: 50 km down to 0 by 0.025 km. Interpolating gave 17.950000000000003
+  // (and 543 other values an ulp or so off), so a reader selecting band 17.95 found nothing. The
+  // expected values are parsed from decimal text by the C library, independently of the range code.
+  const std::vector<double> bands = io::json_values({{"start", 50}, {"stop", 0}, {"step", 0.025}}, "b");
+  REQUIRE(bands.size() == 2001);
+  for (std::size_t k = 0; k < bands.size(); ++k) {
+    const long thousandths = 50000 - 25 * static_cast<long>(k);
+    char text[32];
+    std::snprintf(text, sizeof text, "%ld.%03ld", thousandths / 1000, thousandths % 1000);
+    INFO(text);
+    CHECK(bands[k] == std::strtod(text, nullptr));
+  }
+  CHECK(std::count(bands.begin(), bands.end(), 17.95) == 1);
+  // Upwards, with negative values and a step finer than the ends.
+  CHECK(io::json_values({{"start", -0.3}, {"stop", 0.3}, {"step", 0.1}}, "x") ==
+        std::vector<double>{-0.3, -0.2, -0.1, 0.0, 0.1, 0.2, 0.3});
+  // A step that is no short decimal falls back to interpolation, exact at both ends.
+  const std::vector<double> thirds = io::json_values({{"start", 0}, {"stop", 1}, {"step", 1.0 / 3.0}}, "x");
+  REQUIRE(thirds.size() == 4);
+  CHECK(thirds.front() == 0.0);
+  CHECK(thirds.back() == 1.0);
+  CHECK(thirds[1] == 1.0 / 3.0);
 }
