@@ -26,7 +26,7 @@ struct LookupRequest {
   std::string catalogue, label, spacecraft, band_units = "nondim";
   double td = 0, bbar = 0, pbar = 0, band = 0, band_km = 0;
   bool has_band = false, has_band_km = false;
-  long scan_points = 800;  // off-grid scan resolution (leo::kScanPoints)
+  long scan_points = 0;  // off-grid scan resolution (0: leo::kScanPoints)
   double horizon = 0;      // the catalogue's horizon to answer from, orbits (0: its first)
   bool verify = false, refine = false, as_json = false;
   bool settled = false;       // answer from the settled band of a mission catalogue

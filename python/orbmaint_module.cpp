@@ -481,10 +481,11 @@ PYBIND11_MODULE(_orbmaint, m) {
           "solve",
           [](Lookup& l, double band, const py::object& label, const py::object& td, const py::object& bbar,
              const py::object& pbar, const py::object& spacecraft, const std::string& band_units, bool verify,
-             bool refine, double mission_orbits) {
+             bool refine, double mission_orbits, long scan_points) {
             orbmaint::leo::LookupRequest q =
                 make_request(band, label, td, bbar, pbar, spacecraft, band_units, verify, refine);
             q.mission_orbits = mission_orbits;
+            q.scan_points = scan_points;
             q = l.prepare(q);
             json out;
             {
@@ -494,7 +495,8 @@ PYBIND11_MODULE(_orbmaint, m) {
             return to_python(out);
           },
           py::arg("band"), py::arg("label"), py::arg("td"), py::arg("bbar"), py::arg("pbar"), py::arg("spacecraft"),
-          py::arg("band_units"), py::arg("verify"), py::arg("refine"), py::arg("mission_orbits"))
+          py::arg("band_units"), py::arg("verify"), py::arg("refine"), py::arg("mission_orbits"),
+          py::arg("scan_points"))
       .def(
           "solve_many",
           [](Lookup& l, const py::array_t<double, py::array::c_style | py::array::forcecast>& bands,

@@ -346,6 +346,11 @@ def bad_flags():
         refused([*sim, f"--law={law}"], f"--law {law!r}")
     for integ in ["", "euler", "RK4"]:
         refused([*sim, f"--integrator={integ}"], f"--integrator {integ!r}")
+    # Settings the legacy law would ignore (it takes the 1994 program's fixed RK4 steps).
+    for extra in [["--integrator", "dopri5"], ["--integrator", "taylor"], ["--tol", "1e-9"], ["--decay-floor", "0.9"]]:
+        refused([*sim, "--law", "legacy", *extra], f"legacy law with {extra[0]}")
+    refused(["simulate", "--config", os.path.join(CFG, "appendix-d.json"), "--integrator", "rk4"],
+            "a legacy-law run file with an integrator")
     refused([*sim, "--frobnicate", "3"], "unknown flag")
     refused([*sim, "--td"], "flag without value")
     refused(["simulate", "--config", os.path.join(inputs, "nonexistent.json")], "missing config")
@@ -393,6 +398,7 @@ def bad_lookups():
         refused([*q, "--label", "111", f"--band={band}"], f"lookup --band {band!r}")
     refused([*q, "--label", "111", "--band", "0.004", "--band-units", "miles"], "lookup --band-units miles")
     refused([*q, "--label", "999", "--band", "0.004"], "lookup unknown label")
+    refused([*q, "--label", "111", "--band", "0.004", "--scan-points", "50"], "lookup --scan-points with a label")
     refused([*q, "--label", "111"], "lookup without --band")
     refused([*q, "--label", "111", "--td", "75", "--bbar", "1", "--pbar", "1", "--band", "0.004"], "two ways")
     refused([*q, "--td", "75", "--band", "0.004"], "td without bbar and pbar")

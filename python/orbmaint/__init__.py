@@ -83,10 +83,17 @@ def _whole(name, value, lo, hi):
     return int(value)
 
 
+def _flag(name, value):
+    """A yes/no argument: True or False (NumPy's too), or ValueError naming it: bool("no") is True."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise ValueError(f"{name}: must be True or False, not {value!r}")
+    return bool(value)
+
+
 # The command line's flags in messages the library shares with it, as this module's keywords.
 _KEYWORDS = (("--force", "force=True"), ("--resume", "resume=True"), ("--settled", "settled=True"),
              ("--verify", "verify=True"), ("--refine", "refine=True"), ("--horizon", "horizon"),
-             ("--mission-orbits", "mission_orbits"), ("mission-orbits", "mission_orbits"), ("--label", "label"),
+             ("--mission-orbits", "mission_orbits"), ("mission-orbits", "mission_orbits"), ("--label", "label"), ("--scan-points", "scan_points"), ("scan-points", "scan_points"),
              ("legacy-input", "legacy_input"))
 
 
@@ -181,7 +188,7 @@ def simulate(*, series=False, config=None, legacy_input=None, **settings):
     """
     try:
         out = _orbmaint.simulate(settings, "" if config is None else os.fsdecode(config),
-                                 "" if legacy_input is None else os.fsdecode(legacy_input), bool(series))
+                                 "" if legacy_input is None else os.fsdecode(legacy_input), _flag("series", series))
     except ValueError as e:
         raise _python_spelling(e) from None
     s = a = None
@@ -215,8 +222,8 @@ def catalogue(config, out, threads=None, resume=False, force=False, progress=Tru
     threads = None if threads is None else _whole("threads", threads, 1, 1024)
     checkpoint_every = _whole("checkpoint_every", checkpoint_every, 1, 1000000)
     try:
-        return _orbmaint.catalogue(_path_or_dict(config), os.fsdecode(out), threads, bool(resume), bool(force),
-                                   bool(progress), checkpoint_every)
+        return _orbmaint.catalogue(_path_or_dict(config), os.fsdecode(out), threads, _flag("resume", resume),
+                                   _flag("force", force), _flag("progress", progress), checkpoint_every)
     except ValueError as e:
         raise _python_spelling(e) from None
     except RuntimeError as e:
@@ -264,7 +271,7 @@ class Lookup:
         self.path = os.fsdecode(path)
         horizon = 0.0 if horizon is None else _number("horizon", horizon, positive=True)
         try:
-            self._table = _orbmaint.Lookup(self.path, horizon, bool(settled))
+            self._table = _orbmaint.Lookup(self.path, horizon, _flag("settled", settled))
         except ValueError as e:
             raise _python_spelling(e) from None
 
@@ -279,7 +286,7 @@ class Lookup:
         return self._table.rb_km
 
     def solve(self, *, band, label=None, td=None, bbar=None, pbar=None, spacecraft=None, band_units="nondim",
-              verify=False, refine=False, mission_orbits=None):
+              verify=False, refine=False, mission_orbits=None, scan_points=None):
         """The control settings (dr, E_th) whose ACTBAND is ``band``, as ``orbmaint lookup --json``.
 
         Give exactly one of label (e.g. "234" or 234), td/bbar/pbar (nondimensional), spacecraft (a
@@ -290,6 +297,8 @@ class Lookup:
         refine: on the grid, solve for dr by simulation to 1e-9 relative (refine_*, refined_* keys).
         mission_orbits: keep only settings whose band and propellant last this many orbits
         (``--mission-orbits``; a mission catalogue's solutions also carry bands_by_horizon).
+        scan_points: off the grid, the settings scanned along the ordered-band line (2 to 1e6)
+        [800] (``--scan-points``); with a label, which the grid answers, it is refused.
 
         Returns the CLI's JSON object as a dict (the same library function builds both): catalogue,
         band (r_b), band_km, td, bbar, pbar, method ("catalogue" or "simulation"), orbits, cells and
@@ -303,11 +312,12 @@ class Lookup:
         catalogue's, or more propellant than a catalogue with a dry mass had, raises ValueError.
         """
         mission_orbits = 0.0 if mission_orbits is None else _number("mission_orbits", mission_orbits, positive=True)
+        scan_points = 0 if scan_points is None else _whole("scan_points", scan_points, 2, 1000000)
         try:
             td, bbar, pbar = (_parameter(k, v) for k, v in (("td", td), ("bbar", bbar), ("pbar", pbar)))
             return self._table.solve(_number("band", band, check_finite=False), label, td, bbar, pbar,
-                                     _spacecraft(spacecraft), _band_units(band_units), bool(verify), bool(refine),
-                                     mission_orbits)
+                                     _spacecraft(spacecraft), _band_units(band_units), _flag("verify", verify),
+                                     _flag("refine", refine), mission_orbits, scan_points)
         except ValueError as e:
             raise _python_spelling(e) from None
 
@@ -362,6 +372,6 @@ def geo(config, out, threads=None, force=False):
     """
     threads = None if threads is None else _whole("threads", threads, 1, 1024)
     try:
-        return _orbmaint.geo(_path_or_dict(config), os.fsdecode(out), threads, bool(force))
+        return _orbmaint.geo(_path_or_dict(config), os.fsdecode(out), threads, _flag("force", force))
     except ValueError as e:
         raise _python_spelling(e) from None

@@ -189,8 +189,10 @@ std::vector<std::size_t> lookup_configurations(const CatalogueSpec& spec, const 
 
 LookupSpacecraft lookup_spacecraft(const LookupRequest& q) {
   if (!std::isfinite(q.band) || !(q.band > 0.0)) throw InvalidInput(q.band_param, "must be a finite actual band > 0");
-  if (q.scan_points < 2 || q.scan_points > 1000000)
+  if (q.scan_points != 0 && (q.scan_points < 2 || q.scan_points > 1000000))
     throw InvalidInput("scan-points", "must be an integer in [2, 1000000]");
+  if (q.scan_points != 0 && !q.label.empty())  // a label is a grid configuration: nothing is scanned
+    throw InvalidInput("scan-points", "applies off the grid only: a label is answered from the catalogue");
   LookupSpacecraft sc{q.td, q.bbar, q.pbar, false, 0, 0, nullptr};
   json file = q.spacecraft;
   if (!q.spacecraft_file.empty()) {
@@ -424,7 +426,8 @@ json lookup(const Catalogue& cat, const LookupTable& table, const std::string& c
       estimates.push_back(e);
     }
     const SimulatedLookup sim =
-        lookup_by_simulation(spec, td, bbar, pbar, band, seeds, static_cast<std::size_t>(q.scan_points));
+        lookup_by_simulation(spec, td, bbar, pbar, band, seeds,
+                             q.scan_points != 0 ? static_cast<std::size_t>(q.scan_points) : kScanPoints);
     reach_lo = sim.band_min;
     reach_hi = sim.band_max;
     scan_info = {{"points", sim.scan_points},      {"dr", {sim.dr_min, sim.dr_max}},

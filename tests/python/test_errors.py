@@ -24,6 +24,7 @@ BAD_SETTINGS = [
     {"alpha_deg": 95.0},
     {"law": "fast"},
     {"integrator": "euler"},
+    {"law": "legacy", "integrator": "dopri5"},
     {"band_km": 10.0, "dr": 0.001},
     {"max_steps": 2.5},
     {"spacecraft": {"mass_kg": 1.0}},
@@ -131,6 +132,23 @@ def test_lookup_bad_arguments(small_catalogue):
         table.solve(band=0.005, label="111", band_units=None)
     with pytest.raises(ValueError, match=r"^mission_orbits: must be a finite number > 0, not 0$"):
         table.solve(band=0.005, label="111", mission_orbits=0)
+    # The command line's refusal, in the keyword's name.
+    expected = cli_bad_input("lookup", "--catalogue", small_catalogue, "--label", "111", "--band", "0.005",
+                             "--scan-points", "50")
+    assert expected == "scan_points: applies off the grid only: a label is answered from the catalogue"
+    with pytest.raises(ValueError) as e:
+        table.solve(band=0.005, label="111", scan_points=50)
+    assert message(e) == expected
+    with pytest.raises(ValueError, match=r"^scan_points: must be an integer from 2 to 1000000, not 1$"):
+        table.solve(band=0.005, td=80.0, bbar=24039.01513, pbar=0.7902309754, scan_points=1)
+    # A yes/no keyword takes True or False: bool("no") would be True.
+    for keyword in ("verify", "refine"):
+        with pytest.raises(ValueError, match=rf"^{keyword}: must be True or False, not 'no'$"):
+            table.solve(band=0.005, label="111", **{keyword: "no"})
+    with pytest.raises(ValueError, match=r"^settled: must be True or False, not 1$"):
+        orbmaint.Lookup(small_catalogue, settled=1)
+    with pytest.raises(ValueError, match=r"^series: must be True or False, not 'yes'$"):
+        orbmaint.simulate(series="yes")
 
 
 def test_catalogue_output_is_a_directory(tmp_path):

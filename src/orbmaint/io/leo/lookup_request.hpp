@@ -28,7 +28,7 @@ struct LookupRequest {
   double band = 0;                                    // the actual band (ACTBAND) asked for,
   bool band_in_km = false;                            // in km (with the catalogue's r_b) instead of r_b
   std::string band_param = "band";                    // the parameter that gave it, for messages
-  long scan_points = static_cast<long>(kScanPoints);  // off the grid: settings scanned
+  long scan_points = 0;                               // off the grid: settings scanned (0: kScanPoints)
   bool verify = false, refine = false;                // on the grid: simulate each answer
   // A mission catalogue, on the grid: answer from the settled band instead of a horizon (the
   // catalogue as load_settled gives it), and keep only settings whose band stays within the
