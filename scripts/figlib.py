@@ -22,6 +22,15 @@ plt.rcParams.update({"font.size": 10, "axes.titlesize": 10.5, "legend.fontsize":
                      "savefig.dpi": DPI})
 
 
+def labels(stored):
+    """The configuration labels of a catalogue's label dataset as read by h5py, as a list of str:
+    netCDF characters (td, bbar, pbar, label_length), or the fixed-length strings (td, bbar, pbar) that
+    earlier versions wrote."""
+    if stored.dtype.itemsize == 1 and stored.ndim == 4:
+        stored = stored.reshape(-1, stored.shape[-1]).view(f"S{stored.shape[-1]}")
+    return [x.decode() for x in stored.reshape(-1)]
+
+
 def read_catalogue(path, names):
     """The datasets `names` of an orbmaint catalogue file, one row per configuration (label order):
     the grid dimensions td, bbar, pbar flattened into one (td, then bbar, then pbar), so td, bbar and
@@ -32,7 +41,7 @@ def read_catalogue(path, names):
     with h5py.File(path, "r") as f:
         nt, nb, npb = (f[k].shape[0] for k in ("td", "bbar", "pbar"))
         grid = np.meshgrid(f["td"][()], f["bbar"][()], f["pbar"][()], indexing="ij")
-        c = {"n": (nt, nb, npb), "label": [x.decode() for x in f["label"][()].reshape(-1)],
+        c = {"n": (nt, nb, npb), "label": labels(f["label"][()]),
              "run_config": json.loads(f["run_config"][()]), "attrs": dict(f.attrs), "band_km": f["band"][()]}
         for k in names:
             if k in ("td", "bbar", "pbar"):

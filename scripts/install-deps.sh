@@ -4,7 +4,8 @@
 set -euo pipefail
 packages=(build-essential cmake gfortran hyperfine libeigen3-dev liberfa-dev libsundials-dev libhdf5-dev libhdf5-openmpi-dev libcli11-dev nlohmann-json3-dev catch2
           strace python3-h5py python3-xarray python3-h5netcdf python3-matplotlib python3-erfa
-          pybind11-dev python3-pybind11 python3-numpy python3-pytest libopenmpi-dev openmpi-bin openssh-client)
+          pybind11-dev python3-pybind11 python3-numpy python3-pytest libopenmpi-dev openmpi-bin openssh-client
+          netcdf-bin)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

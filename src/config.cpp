@@ -262,6 +262,7 @@ RunSpec resolve(const json& merged_in) {
   num(shape, "bbar", p.sc.bbar);
   num(shape, "pbar", p.sc.pbar);
   read_run_settings(shape, "", p, o);
+  refuse_unused_by_legacy_law(merged, "", o);
   num(merged, "print_interval", o.print_interval);
   double rb_km = kDefaultRbKm;
   if (shape.contains("rb_km")) rb_km = json_positive(shape.at("rb_km"), "rb_km");

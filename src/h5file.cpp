@@ -4,6 +4,7 @@
 #include <hdf5_hl.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <stdexcept>
 
 namespace orbmaint::h5 {
@@ -177,11 +178,13 @@ void File::attach(hid_t dataset, const std::vector<std::string>& dims) {
 
 void File::add_dimension(const std::string& name, std::size_t n) {
   dims_.emplace_back(name, n);
-  std::vector<std::int32_t> index(n);
-  for (std::size_t i = 0; i < n; ++i) index[i] = static_cast<std::int32_t>(i);
-  Handle ds = make_dataset(name, H5T_NATIVE_INT32, {name});
-  check(H5Dwrite(ds.get(), H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, index.data()), "writing " + name);
-  check(H5DSset_scale(ds.get(), name.c_str()), "making " + name + " a dimension scale");
+  // A dimension without a coordinate, as netCDF-4 writes one: a dimension scale with no data
+  // written and netCDF's marker for its name, so readers show no index variable that sel() could
+  // mistake for values.
+  Handle ds = make_dataset(name, H5T_IEEE_F32LE, {name});
+  char marker[96];
+  std::snprintf(marker, sizeof marker, "This is a netCDF dimension but not a netCDF variable.%10zu", n);
+  check(H5DSset_scale(ds.get(), marker), "making " + name + " a dimension scale");
 }
 
 void File::add_dimension(const std::string& name, const std::vector<double>& values, const std::string& units,
@@ -212,6 +215,7 @@ void File::write(const std::string& name, const std::vector<std::string>& data, 
                  const std::string& long_name) {
   Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "string type");
   check(H5Tset_size(type.get(), H5T_VARIABLE), "string size");
+  check(H5Tset_cset(type.get(), H5T_CSET_UTF8), "string encoding");
   Handle ds = make_dataset(name, type.get(), {dim});
   std::vector<const char*> ptrs;
   for (const auto& s : data) ptrs.push_back(s.c_str());
@@ -220,18 +224,20 @@ void File::write(const std::string& name, const std::vector<std::string>& data, 
   set_attribute(name, "long_name", long_name);
 }
 
-void File::write_fixed(const std::string& name, const std::vector<std::string>& data,
-                       const std::vector<std::string>& dims, const std::string& long_name) {
+void File::write_chars(const std::string& name, const std::vector<std::string>& data,
+                       const std::vector<std::string>& dims, const std::string& length_dim,
+                       const std::string& long_name) {
   std::size_t width = 1;
   for (const auto& s : data) width = std::max(width, s.size());
-  Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "string type");
-  check(H5Tset_size(type.get(), width), "string size");
-  check(H5Tset_strpad(type.get(), H5T_STR_NULLPAD), "string padding");
-  Handle ds = make_dataset(name, type.get(), dims);
+  add_dimension(length_dim, width);
+  std::vector<std::string> all = dims;
+  all.push_back(length_dim);
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "char type");  // netCDF's NC_CHAR: one-byte strings
+  Handle ds = make_dataset(name, type.get(), all);
   std::string packed(width * data.size(), '\0');
   for (std::size_t i = 0; i < data.size(); ++i) data[i].copy(packed.data() + i * width, width);
   check(H5Dwrite(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, packed.data()), "writing " + name);
-  attach(ds.get(), dims);
+  attach(ds.get(), all);
   set_attribute(name, "long_name", long_name);
 }
 
@@ -285,6 +291,7 @@ void File::set_attribute(const std::string& object, const std::string& name, con
   Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "string type");
   check(H5Tset_size(type.get(), value.empty() ? 1 : value.size()), "string size");
   check(H5Tset_strpad(type.get(), H5T_STR_NULLTERM), "string padding");
+  check(H5Tset_cset(type.get(), H5T_CSET_UTF8), "string encoding");  // a run file's name may be any text
   Handle space(H5Screate(H5S_SCALAR), H5Sclose, "scalar space");
   Handle attr(H5Acreate_by_name(id(), object.c_str(), name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT,
                                 H5P_DEFAULT),

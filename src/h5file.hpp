@@ -55,7 +55,7 @@ class File {
   // The bytes of the complete file (flushed), as it would be on disk.
   std::string image() const;
 
-  // A dimension: a 1-D int32 dataset 0..n-1 that is a dimension scale named `name`.
+  // A dimension of n without coordinate values (netCDF's "dimension but not a variable").
   void add_dimension(const std::string& name, std::size_t n);
   // A dimension whose scale holds its coordinate values (float64, with units and long_name).
   void add_dimension(const std::string& name, const std::vector<double>& values, const std::string& units,
@@ -65,11 +65,13 @@ class File {
              const std::string& units, const std::string& long_name);
   void write(const std::string& name, const std::vector<std::string>& data, const std::string& dim,
              const std::string& long_name);
-  // Fixed-length strings (as long as the longest, NUL-padded) along several dimensions, data in C
-  // order: xarray reads them as bytes, which it can carry through interp (variable-length
-  // strings along an interpolated dimension make Dataset.interp fail).
-  void write_fixed(const std::string& name, const std::vector<std::string>& data, const std::vector<std::string>& dims,
-                   const std::string& long_name);
+  // Strings as netCDF's character arrays (NC_CHAR): one-byte characters along dims plus a last
+  // dimension length_dim as long as the longest string (added here), NUL-padded, data in C order.
+  // netCDF-C reads them (it cannot read fixed-length HDF5 strings), and xarray joins the last
+  // dimension into fixed-width bytes, which it carries through interp (variable-length strings
+  // along an interpolated dimension make Dataset.interp fail).
+  void write_chars(const std::string& name, const std::vector<std::string>& data, const std::vector<std::string>& dims,
+                   const std::string& length_dim, const std::string& long_name);
   // One variable-length string as a scalar dataset: no size limit, unlike an attribute's 64 KiB.
   void write_scalar_string(const std::string& name, const std::string& value, const std::string& long_name);
 

@@ -291,13 +291,14 @@ void read_run_settings(const json& obj, const std::string& where, leo::Problem& 
                                          {"dopri5", "rk4", "taylor", "cvode", "cvode-bdf"});
     leo::parse_integrator(name, o.integrator);
   }
-  // The 1994 program steps with its own fixed-step RK4 and has no tolerance or decay floor: refuse
-  // these rather than run without them.
-  if (o.law == leo::Law::legacy)
-    for (const char* k : {"integrator", "tol", "decay_floor"})
-      if (obj.contains(k))
-        throw InvalidInput(key_path(where, k), std::string("applies to the sliding law only (the legacy law takes the "
-                                                           "1994 program's fixed RK4 steps, steps_per_orbit)"));
+}
+
+void refuse_unused_by_legacy_law(const json& obj, const std::string& where, const leo::Options& o) {
+  if (o.law != leo::Law::legacy) return;
+  for (const char* k : {"integrator", "tol", "decay_floor"})
+    if (obj.contains(k))
+      throw InvalidInput(key_path(where, k), "applies to the sliding law only (the legacy law takes the 1994 program's "
+                                             "fixed RK4 steps, steps_per_orbit)");
 }
 
 }  // namespace orbmaint::io

@@ -65,5 +65,9 @@ inline const std::set<std::string> kRunSettingChoices = {"law", "integrator"};
 // Reads those of the shared settings that `obj` holds into p and o (types and choices checked here,
 // ranges by leo::validate once the run is complete).
 void read_run_settings(const nlohmann::json& obj, const std::string& where, leo::Problem& p, leo::Options& o);
+// The settings the legacy law would ignore (integrator, tol, decay_floor: the 1994 program takes
+// its own fixed RK4 steps) are refused under it rather than dropped. For the merged settings of a
+// run, not one layer: a higher layer may change the law.
+void refuse_unused_by_legacy_law(const nlohmann::json& obj, const std::string& where, const leo::Options& o);
 
 }  // namespace orbmaint::io

@@ -66,6 +66,12 @@ for name in ["Conventions", "title", "history", "source", "alpha_deg", "beta_bar
 check(ds.attrs["Conventions"].startswith("CF-"), "CF conventions")
 check([x.decode() for x in ds.label.values.reshape(-1)[:3]] == ["111", "112", "121"],
       f"labels {ds.label.values.reshape(-1)[:3]}")
+# netCDF-C reads the file too (ncdump, and so NCO, CDO, R and MATLAB): it cannot read fixed-length
+# HDF5 strings, so the labels are netCDF characters; the dimensions carry no index variables.
+p = subprocess.run(["ncdump", "-v", "label", out1], capture_output=True, text=True)
+check(p.returncode == 0 and '"111",' in p.stdout and '"222" ;' in p.stdout and "label_length = 3 ;" in p.stdout,
+      f"ncdump -v label: exit {p.returncode}: {p.stderr.strip()} {p.stdout[-200:]!r}")
+check("char label(td, bbar, pbar, label_length) ;" in p.stdout, "label is a netCDF char array")
 # Table 1 conversions: B 150 kg/m^2 -> 2.403901513e4, Isp 1000 s -> 0.7902309754.
 check(abs(float(ds.bbar.values[0]) - 2.403901513e4) < 1e-9 and abs(float(ds.pbar.values[1]) - 0.7902309754) < 1e-15,
       "Table 1 conversions")

@@ -50,7 +50,19 @@ for v in ["final_ecc", "final_drift", "final_longitude", "dv1", "dv2"]:
     check(ds[v].dims == ("start", "separation", "split") and "units" in ds[v].attrs, f"{v} dims/units")
 for v in ["best_ratio", "best_ecc", "target_ratio", "target_ecc", "target_longitude"]:
     check(ds[v].dims == ("start", "separation"), f"{v} dims")
-check(ds.final_longitude.attrs["units"] == "degrees_east" and ds.final_drift.attrs["units"] == "deg/day", "units")
+check(ds.final_longitude.attrs["units"] == "degrees_east" and ds.final_drift.attrs["units"] == "degree/day", "units (UDUNITS spellings)")
+# The dimensions carry no index variables (an index would let sel(separation=10) pick the 11th
+# separation silently); selecting by value goes through the coordinates, as the README shows. The
+# ranges of short decimals hold the decimals themselves, so 0.57 and 12.25 select exactly.
+check("separation" not in ds.variables and "split" not in ds.variables and "start" not in ds.variables,
+      "no index variables for start, separation, split")
+by_value = ds.swap_dims(start="start_h", separation="separation_h", split="ratio")
+check(by_value.final_ecc.sel(separation_h=12.25, ratio=0.57).dims == ("start_h",)
+      and float(by_value.final_ecc.sel(separation_h=12.25, ratio=0.57, start_h=by_value.start_h[3]))
+      == float(ds.final_ecc[3, 13, 57]), "sel by separation_h and ratio after swap_dims")
+p = subprocess.run(["ncdump", "-h", out1], capture_output=True, text=True)
+check(p.returncode == 0 and "double final_ecc(start, separation, split) ;" in p.stdout
+      and "int separation(separation)" not in p.stdout, f"ncdump -h reads the GEO file: {p.returncode} {p.stderr}")
 check(float(ds.final_longitude.max()) <= 180 and float(ds.final_longitude.min()) > -180, "longitude wrapped")
 check(np.allclose(ds.dv1 + ds.dv2, ds.dv_total.values[:, None, None], rtol=1e-12), "dv1 + dv2 = total")
 check("config_json" in ds.attrs and "decoding" in json.loads(ds.attrs["config_json"]), "resolved config with decoding")

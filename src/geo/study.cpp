@@ -467,7 +467,7 @@ std::string encode_geo_h5(const GeoStudySpec& g, const GeoResults& res, const Ge
     const char* long_name;
   };
   for (const V& v : {V{"final_ecc", &res.ecc, "1", "final eccentricity"},
-                     V{"final_drift", &res.drift, "deg/day", "final drift rate (eastward positive)"},
+                     V{"final_drift", &res.drift, "degree/day", "final drift rate (eastward positive)"},
                      V{"final_longitude", &res.lon, "degrees_east", "final longitude"},
                      V{"dv1", &res.dv1, "m/s", "first burn"}, V{"dv2", &res.dv2, "m/s", "second burn"}}) {
     f.write(v.name, *v.data, d3, v.units, v.long_name);
@@ -478,7 +478,7 @@ std::string encode_geo_h5(const GeoStudySpec& g, const GeoResults& res, const Ge
   for (const V& v :
        {V{"best_ratio", &sel.best_ratio, "1", "split with the minimum final eccentricity"},
         V{"best_ecc", &sel.best_ecc, "1", "minimum final eccentricity over the splits"},
-        V{"best_drift", &sel.best_drift, "deg/day", "final drift of the minimum-eccentricity split"},
+        V{"best_drift", &sel.best_drift, "degree/day", "final drift of the minimum-eccentricity split"},
         V{"target_ratio", &sel.target_ratio, "1", "split whose final longitude is closest to the target"},
         V{"target_ecc", &sel.target_ecc, "1", "final eccentricity of the target-longitude split"},
         V{"target_longitude", &sel.target_lon, "degrees_east", "final longitude of the target-longitude split"}}) {
@@ -493,7 +493,7 @@ std::string encode_geo_h5(const GeoStudySpec& g, const GeoResults& res, const Ge
     const std::string pre = std::string("history_") + tag + "_";
     f.write(pre + "t_h", h->t_h, {dim}, "h", std::string("hours after the first burn (") + tag + " split)");
     f.write(pre + "longitude", h->lon_deg, {dim}, "degrees_east", "longitude");
-    f.write(pre + "drift", h->drift_deg_day, {dim}, "deg/day", "drift rate");
+    f.write(pre + "drift", h->drift_deg_day, {dim}, "degree/day", "drift rate");
     f.write(pre + "ecc", h->ecc, {dim}, "1", "eccentricity");
     for (const char* v : {"longitude", "drift", "ecc"}) f.set_attribute(pre + v, "coordinates", pre + "t_h");
   }

@@ -120,6 +120,7 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
     if (j.contains(k)) r[k] = io::json_string(j[k], key_path(where, k));
   io::read_run_settings(j, where, s.base, s.options);
   read_mission_settings(j, where, s);
+  io::refuse_unused_by_legacy_law(j, where, s.options);
   if (j.contains("rb_km")) s.rb_km = io::json_positive(j["rb_km"], key_path(where, "rb_km"));
   double bbar_per_b = kBbarPerB, pbar_isp = kPbarTimesIsp;
   if (j.contains("bbar_per_b_kg_m2"))

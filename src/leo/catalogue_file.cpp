@@ -105,7 +105,7 @@ class LayoutWriter {
     if (nh > 0)
       f_.add_dimension("horizon", spec.horizons(), "1",
                        "end of the run's part [0, horizon] the values are over, in orbits");
-    f_.write_fixed("label", spec.label, {"td", "bbar", "pbar"},
+    f_.write_chars("label", spec.label, {"td", "bbar", "pbar"}, "label_length",
                    "configuration label: 1-based indices of its T/D, B, Isp in this grid (Gardner Table 1 on its grid)");
     f_.write("dr", spec.dr, {"band"}, "1", "allowed orbital decay before thrusting r0 - r_th, in units of r_b");
     f_.write("eth", spec.eth, {"band"}, "1", "thrust cut-off specific energy E_th, in units of mu/r_b");
