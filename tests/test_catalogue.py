@@ -72,6 +72,17 @@ p = subprocess.run(["ncdump", "-v", "label", out1], capture_output=True, text=Tr
 check(p.returncode == 0 and '"111",' in p.stdout and '"222" ;' in p.stdout and "label_length = 3 ;" in p.stdout,
       f"ncdump -v label: exit {p.returncode}: {p.stderr.strip()} {p.stdout[-200:]!r}")
 check("char label(td, bbar, pbar, label_length) ;" in p.stdout, "label is a netCDF char array")
+# A run file's name in any script reaches the title as UTF-8 text (attributes tagged ASCII held
+# the bytes, which xarray returned as lone surrogates).
+named = os.path.join(tmp, "named.json")
+with open(named, "w", encoding="utf-8") as f:
+    json.dump({"name": "Prüfung — µ", "grid": {"td": [75], "b_kg_m2": [150], "isp_s": [1000]},
+               "bands": {"band_km": [40, 20]}, "orbits": 1, "trust": {"error_estimate": False, "conditioning": False}},
+              f, ensure_ascii=False)
+p = run("catalogue", "--config", named, "--out", os.path.join(tmp, "named.h5"), "--quiet")
+check(p.returncode == 0, f"catalogue of a non-ASCII name: {p.stderr}")
+with xr.open_dataset(os.path.join(tmp, "named.h5"), engine="h5netcdf") as named_ds:
+    check(named_ds.attrs["title"] == "orbmaint LEO band-map catalogue: Prüfung — µ", f"title {named_ds.attrs['title']!r}")
 # Table 1 conversions: B 150 kg/m^2 -> 2.403901513e4, Isp 1000 s -> 0.7902309754.
 check(abs(float(ds.bbar.values[0]) - 2.403901513e4) < 1e-9 and abs(float(ds.pbar.values[1]) - 0.7902309754) < 1e-15,
       "Table 1 conversions")
