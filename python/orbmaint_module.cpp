@@ -48,7 +48,11 @@ py::object to_python(const json& j) {
     case json::value_t::boolean: return py::bool_(j.get<bool>());
     case json::value_t::number_integer: return py::int_(j.get<std::int64_t>());
     case json::value_t::number_unsigned: return py::int_(j.get<std::uint64_t>());
-    case json::value_t::number_float: return py::float_(j.get<double>());
+    case json::value_t::number_float: {
+      // The command line's JSON writes a NaN or infinity as null: so does this, value for value.
+      const double x = j.get<double>();
+      return std::isfinite(x) ? py::object(py::float_(x)) : py::object(py::none());
+    }
     case json::value_t::string: return py::str(j.get_ref<const std::string&>());
     case json::value_t::array: {
       py::list l;

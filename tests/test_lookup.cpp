@@ -198,3 +198,33 @@ TEST_CASE("the bracketed solve reports a jump of the band as no solution", "[loo
   }
   CHECK(checked);
 }
+
+TEST_CASE("PCHIP over data with a gap: each finite stretch on its own, the gap's intervals NaN", "[lookup]") {
+  const double nan = std::nan("");
+  const std::vector<double> x{0, 1, 2, 3, 4, 5, 6};
+  const Pchip gapped(x, {0, 1, nan, 4, 4.5, 3, 3});
+  const Pchip left({0, 1}, {0, 1}), right({3, 4, 5, 6}, {4, 4.5, 3, 3});
+  for (double t = 0.0; t <= 1.0; t += 0.125) CHECK(gapped.eval_in(0, t) == left.eval_in(0, t));
+  for (std::size_t k = 3; k < 6; ++k)
+    for (double t = x[k]; t <= x[k + 1]; t += 0.125) CHECK(gapped.eval_in(k, t) == right.eval_in(k - 3, t));
+  CHECK(std::isnan(gapped.eval_in(1, 1.5)));
+  CHECK(std::isnan(gapped.eval_in(2, 2.5)));
+}
+
+TEST_CASE("a point that is not ok does not bend the interpolant between the ok points beside it", "[lookup]") {
+  // The third point is not ok and holds a wild value (a NaN too, for a band that never settled):
+  // the answer between the first two must not depend on it. Before, its secant entered the slope
+  // at the second point, and a NaN there made the answer's ACTBAND NaN.
+  const std::vector<double> dr{0.0005, 0.001, 0.0015, 0.002};
+  const std::vector<double> fuel{1.0, 2.0, 3.0, 4.0};
+  const LookupAnswer reference = LookupTable(synthetic({0.0005, 0.001}, {2, 6}, {1.0, 2.0})).by_label("111", 5.0);
+  REQUIRE(reference.solutions.size() == 1);
+  for (double wild : {100.0, -50.0, std::nan("")}) {
+    INFO("value at the point that is not ok: " << wild);
+    const LookupAnswer ans = LookupTable(synthetic(dr, {2, 6, wild, 7}, fuel, 2)).by_label("111", 5.0);
+    REQUIRE(ans.solutions.size() == 1);
+    CHECK(ans.solutions[0].dr == reference.solutions[0].dr);
+    CHECK(ans.solutions[0].actband == Approx(5.0).epsilon(1e-12));
+    CHECK(ans.solutions[0].fuel == reference.solutions[0].fuel);
+  }
+}

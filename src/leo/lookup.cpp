@@ -14,35 +14,53 @@
 namespace orbmaint::leo {
 
 Pchip::Pchip(const std::vector<double>& x, const std::vector<double>& y) : x_(x), y_(y), d_(x.size(), 0.0) {
+  // Each stretch of finite values gets its own slopes, so a missing value (NaN: a point whose
+  // value is not to be trusted, or absent) shapes no interval but its own two.
   const std::size_t n = x.size();
-  if (n < 2) return;
-  std::vector<double> h(n - 1), delta(n - 1);
-  for (std::size_t k = 0; k + 1 < n; ++k) {
-    h[k] = x[k + 1] - x[k];
-    delta[k] = (y[k + 1] - y[k]) / h[k];
+  for (std::size_t a = 0; a < n;) {
+    if (!std::isfinite(y[a])) {
+      d_[a] = std::nan("");
+      ++a;
+      continue;
+    }
+    std::size_t b = a;
+    while (b + 1 < n && std::isfinite(y[b + 1])) ++b;
+    set_slopes(a, b);
+    a = b + 1;
   }
-  if (n == 2) {
-    d_[0] = d_[1] = delta[0];
+}
+
+void Pchip::set_slopes(std::size_t first, std::size_t last) {
+  const std::size_t m = last - first + 1;
+  if (m == 1) return;  // a lone value: slope 0
+  std::vector<double> h(m - 1), delta(m - 1);
+  for (std::size_t k = 0; k + 1 < m; ++k) {
+    h[k] = x_[first + k + 1] - x_[first + k];
+    delta[k] = (y_[first + k + 1] - y_[first + k]) / h[k];
+  }
+  double* d = d_.data() + first;
+  if (m == 2) {
+    d[0] = d[1] = delta[0];
     return;
   }
   // Interior slopes: weighted harmonic mean where the secants agree in sign, else zero (Fritsch-Carlson).
-  for (std::size_t k = 1; k + 1 < n; ++k) {
+  for (std::size_t k = 1; k + 1 < m; ++k) {
     if (delta[k - 1] * delta[k] <= 0.0) {
-      d_[k] = 0.0;
+      d[k] = 0.0;
     } else {
       const double w1 = 2.0 * h[k] + h[k - 1], w2 = h[k] + 2.0 * h[k - 1];
-      d_[k] = (w1 + w2) / (w1 / delta[k - 1] + w2 / delta[k]);
+      d[k] = (w1 + w2) / (w1 / delta[k - 1] + w2 / delta[k]);
     }
   }
   // End slopes: one-sided three-point formula, limited to keep monotonicity.
   auto end_slope = [](double h0, double h1, double d0, double d1) {
-    double d = ((2.0 * h0 + h1) * d0 - h0 * d1) / (h0 + h1);
-    if (d * d0 <= 0.0) d = 0.0;
-    else if (d0 * d1 <= 0.0 && std::fabs(d) > 3.0 * std::fabs(d0)) d = 3.0 * d0;
-    return d;
+    double e = ((2.0 * h0 + h1) * d0 - h0 * d1) / (h0 + h1);
+    if (e * d0 <= 0.0) e = 0.0;
+    else if (d0 * d1 <= 0.0 && std::fabs(e) > 3.0 * std::fabs(d0)) e = 3.0 * d0;
+    return e;
   };
-  d_[0] = end_slope(h[0], h[1], delta[0], delta[1]);
-  d_[n - 1] = end_slope(h[n - 2], h[n - 3], delta[n - 2], delta[n - 3]);
+  d[0] = end_slope(h[0], h[1], delta[0], delta[1]);
+  d[m - 1] = end_slope(h[m - 2], h[m - 3], delta[m - 2], delta[m - 3]);
 }
 
 double Pchip::eval_in(std::size_t k, double x) const {
@@ -80,9 +98,21 @@ void LookupTable::update() {
   for (std::size_t config : c_.configs) {
     if (rows_.count(config)) continue;
     const Row& r = rows_.emplace(config, row_of(config)).first->second;
-    interpolants_.emplace(
-        config, Interpolants{Pchip(dr_sorted_, r.actband), Pchip(dr_sorted_, r.fuel), Pchip(dr_sorted_, r.fkt)});
+    interpolants_.emplace(config, interpolants_of(r));
   }
+}
+
+// The interpolants of a row through its ok points only: the value of a point that is not ok (an
+// ill-conditioned dr = 0, a run that ran out of budget, a band that never settled: NaN) must not
+// bend the curve between the ok points beside it, where answers are read.
+LookupTable::Interpolants LookupTable::interpolants_of(const Row& r) const {
+  auto ok_only = [&](const std::vector<double>& v) {
+    std::vector<double> out(v);
+    for (std::size_t k = 0; k < out.size(); ++k)
+      if (!r.ok[k]) out[k] = std::nan("");
+    return Pchip(dr_sorted_, out);
+  };
+  return {ok_only(r.actband), ok_only(r.fuel), ok_only(r.fkt)};
 }
 
 LookupTable::Row LookupTable::row_of(std::size_t config) const {
@@ -218,8 +248,7 @@ LookupAnswer LookupTable::by_parameters(double td, double bbar, double pbar, dou
     cells.cells.push_back(s.label[config]);
     cells.weights.push_back(w);
   }
-  const Interpolants f{Pchip(dr_sorted_, row.actband), Pchip(dr_sorted_, row.fuel), Pchip(dr_sorted_, row.fkt)};
-  LookupAnswer ans = solve(row, f, band);
+  LookupAnswer ans = solve(row, interpolants_of(row), band);
   ans.cells = cells.cells;
   ans.weights = cells.weights;
   return ans;

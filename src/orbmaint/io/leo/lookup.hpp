@@ -36,7 +36,9 @@ struct LookupAnswer {
   std::size_t skipped_intervals = 0;      // intervals left out because a point there is not "ok"
 };
 
-// Piecewise cubic Hermite interpolation with Fritsch-Carlson slopes (monotone where the data are).
+// Piecewise cubic Hermite interpolation with Fritsch-Carlson slopes (monotone where the data are),
+// over each stretch of finite values separately: an interval with a NaN end evaluates to NaN, and
+// a NaN shapes no other interval.
 class Pchip {
  public:
   Pchip(const std::vector<double>& x, const std::vector<double>& y);
@@ -46,6 +48,7 @@ class Pchip {
   const std::vector<double>& y() const { return y_; }
 
  private:
+  void set_slopes(std::size_t first, std::size_t last);  // of the finite stretch y_[first..last]
   std::vector<double> x_, y_, d_;
 };
 
@@ -83,6 +86,7 @@ class LookupTable {
   struct Interpolants;  // the three PCHIPs of a row
   LookupAnswer solve(const Row& row, const Interpolants& f, double band) const;
   Row row_of(std::size_t config) const;
+  Interpolants interpolants_of(const Row& row) const;
   std::unordered_map<std::size_t, Row> rows_;  // the configurations read, by index
   std::unordered_map<std::size_t, Interpolants> interpolants_;
   std::unordered_map<std::string, std::size_t> index_;  // label -> configuration
