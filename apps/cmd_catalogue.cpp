@@ -29,9 +29,12 @@ int run_catalogue(const std::string& config, const orbmaint::leo::BuildOptions& 
   const std::size_t resumed = out["resumed_points"].get<std::size_t>();
   const std::string from_checkpoint =
       resumed > 0 ? " (" + std::to_string(resumed) + " of them from the checkpoint)" : std::string();
-  std::printf("orbmaint catalogue: %zu configurations x %zu bands = %zu points%s in %.2f s -> %s\n", spec.n_config(),
-              spec.n_band(), out["points"].get<std::size_t>(), from_checkpoint.c_str(), out["seconds"].get<double>(),
-              opt.out.c_str());
+  const auto count = [](std::size_t n, const char* what) {
+    return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
+  };
+  std::printf("orbmaint catalogue: %s x %s = %s%s in %.2f s -> %s\n", count(spec.n_config(), "configuration").c_str(),
+              count(spec.n_band(), "band").c_str(), count(out["points"].get<std::size_t>(), "point").c_str(),
+              from_checkpoint.c_str(), out["seconds"].get<double>(), opt.out.c_str());
   // With horizons, the counts and err_est are those of the whole run (to `orbits`); the file holds
   // every horizon's.
   char over[96] = "";

@@ -34,7 +34,11 @@ namespace {
 // The exit statuses of every command but lookup (whose footer adds what "no setting" means).
 constexpr const char* kExitStatus =
     "Exit status: 0 done, 2 bad input (one line on stderr naming the parameter; nothing written), 130 or 143 "
-    "interrupted by SIGINT or SIGTERM (a catalogue says how to resume), 1 any other failure.";
+    "interrupted by SIGINT or SIGTERM (nothing written), 1 any other failure.";
+constexpr const char* kCatalogueExitStatus =
+    "Exit status: 0 done, 2 bad input (one line on stderr naming the parameter; nothing written), 130 or 143 "
+    "interrupted by SIGINT or SIGTERM (the finished points are kept; it prints the command that resumes), "
+    "1 any other failure.";
 
 using orbmaint::cli::json;
 using namespace orbmaint::cli;
@@ -170,9 +174,9 @@ int main(int argc, char** argv) {
        "dr = (ordered band/2)/r_b and E_th = -1/(2(1+dr)) [none: --dr and --eth]"},
       {"--rb-km", "rb_km", "base radius r_b for the ordered band --band-km, km, > 0 [6638.137]"},
       {"--orbits", "orbits", "length of run, orbits (2*pi t_b each), in (0, 1e5] [50]"},
-      {"--tol", "tol", "dopri5/taylor/cvode relative and absolute tolerance, in [1e-15, 1e-2] [1e-12]"},
+      {"--tol", "tol", "dopri5, taylor, cvode and cvode-bdf relative and absolute tolerance, in [1e-15, 1e-2] [1e-12]"},
       {"--steps-per-orbit", "steps_per_orbit", "rk4 and legacy fixed steps per orbit (legacy STEP = 1/this), in [8, 1e7] [5000]"},
-      {"--print-interval", "print_interval", "series record interval, orbits, >= 0 [0.1 with --series]"},
+      {"--print-interval", "print_interval", "series record interval, orbits, > 0, for --series [0.1]"},
       {"--decay-floor", "decay_floor", "sliding: stop with status decayed below this radius, r_b, in (0, r0 - dr) [0.985]"},
       {"--dry-mass", "dry_mass", "sliding: mass with the propellant spent, m_b, 0 <= dry mass < m0 [0: none]"},
       {"--settle-window", "settle_window",
@@ -232,7 +236,7 @@ int main(int argc, char** argv) {
                   "points per checkpoint batch at most (whole blocks: up to 1024 bands of one configuration) [1000]")
       ->transform(whole_number(1, 1000000));
   cat->add_flag("--json", cat_json, "print the summary as JSON");
-  cat->footer(kExitStatus);
+  cat->footer(kCatalogueExitStatus);
 
   CLI::App* look = app.add_subcommand(
       "lookup",

@@ -21,9 +21,9 @@ Example::
     print(table.solve(label="234", band=0.0086)["solutions"][0]["dr"])
 """
 
-import os
+import os as _os
 
-import numpy as np
+import numpy as _np
 
 from . import _orbmaint
 
@@ -53,13 +53,13 @@ SERIES_UNITS = {
 def _number(name, value, *, positive=False, check_finite=True):
     """value as a finite float, or ValueError naming the parameter (as the command line does).
     check_finite=False passes NaN and infinities on, to the library's own message for them."""
-    if isinstance(value, (bool, np.bool_)) or isinstance(value, (str, bytes)) or value is None:
+    if isinstance(value, (bool, _np.bool_)) or isinstance(value, (str, bytes)) or value is None:
         raise ValueError(f"{name}: must be a number" + (" > 0" if positive else "") + f", not {value!r}")
     try:
         x = float(value)
     except (TypeError, ValueError):
         raise ValueError(f"{name}: must be a number, not {value!r}") from None
-    if check_finite and (not np.isfinite(x) or (positive and not x > 0)):
+    if check_finite and (not _np.isfinite(x) or (positive and not x > 0)):
         raise ValueError(f"{name}: must be a finite number" + (" > 0" if positive else "") + f", not {value!r}")
     return x
 
@@ -68,7 +68,7 @@ def _parameter(name, value):
     """An optional spacecraft parameter (td, bbar, pbar): None, or a number (ValueError naming it)."""
     if value is None:
         return None
-    if isinstance(value, (bool, np.bool_)) or np.ndim(value) != 0:
+    if isinstance(value, (bool, _np.bool_)) or _np.ndim(value) != 0:
         raise ValueError(f"{name}: must be a number, not {value!r}")
     return _number(name, value, check_finite=False)
 
@@ -76,7 +76,7 @@ def _parameter(name, value):
 def _whole(name, value, lo, hi):
     """value as an int in [lo, hi] (an integral float such as 1e3 too), or ValueError naming it."""
     allowed = f"{name}: must be an integer from {lo} to {hi}"
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+    if isinstance(value, (bool, _np.bool_)) or not isinstance(value, (int, float, _np.integer, _np.floating)):
         raise ValueError(f"{allowed}, not {value!r}")
     if not (lo <= value <= hi and float(value).is_integer()):  # NaN fails the first test
         raise ValueError(f"{allowed}, not {value!r}")
@@ -85,7 +85,7 @@ def _whole(name, value, lo, hi):
 
 def _flag(name, value):
     """A yes/no argument: True or False (NumPy's too), or ValueError naming it: bool("no") is True."""
-    if not isinstance(value, (bool, np.bool_)):
+    if not isinstance(value, (bool, _np.bool_)):
         raise ValueError(f"{name}: must be True or False, not {value!r}")
     return bool(value)
 
@@ -106,9 +106,9 @@ def _python_spelling(error):
 
 
 def _path_or_dict(config):
-    """A run file as a path (str or os.PathLike) or as a dict, for the C++ side."""
-    if isinstance(config, (str, bytes, os.PathLike)):
-        return os.fsdecode(config)
+    """A run file as a path (str or _os.PathLike) or as a dict, for the C++ side."""
+    if isinstance(config, (str, bytes, _os.PathLike)):
+        return _os.fsdecode(config)
     return config  # a dict, or anything else for the C++ side to refuse
 
 
@@ -187,8 +187,8 @@ def simulate(*, series=False, config=None, legacy_input=None, **settings):
     integration returns (bound a long run with max_steps or max_events).
     """
     try:
-        out = _orbmaint.simulate(settings, "" if config is None else os.fsdecode(config),
-                                 "" if legacy_input is None else os.fsdecode(legacy_input), _flag("series", series))
+        out = _orbmaint.simulate(settings, "" if config is None else _os.fsdecode(config),
+                                 "" if legacy_input is None else _os.fsdecode(legacy_input), _flag("series", series))
     except ValueError as e:
         raise _python_spelling(e) from None
     s = a = None
@@ -196,7 +196,7 @@ def simulate(*, series=False, config=None, legacy_input=None, **settings):
         s = out["series"]
         arcs = out["arcs"]
         a = {"orbit_begin": arcs["orbit_begin"], "orbit_end": arcs["orbit_end"],
-             "mode": np.where(arcs["slide"], "slide", "burn").astype("<U5")}
+             "mode": _np.where(arcs["slide"], "slide", "burn").astype("<U5")}
     return SimulationResult(out["json"], s, a, out["integration_interval"])
 
 
@@ -222,7 +222,7 @@ def catalogue(config, out, threads=None, resume=False, force=False, progress=Tru
     threads = None if threads is None else _whole("threads", threads, 1, 1024)
     checkpoint_every = _whole("checkpoint_every", checkpoint_every, 1, 1000000)
     try:
-        return _orbmaint.catalogue(_path_or_dict(config), os.fsdecode(out), threads, _flag("resume", resume),
+        return _orbmaint.catalogue(_path_or_dict(config), _os.fsdecode(out), threads, _flag("resume", resume),
                                    _flag("force", force), _flag("progress", progress), checkpoint_every)
     except ValueError as e:
         raise _python_spelling(e) from None
@@ -247,7 +247,7 @@ def open_catalogue(path):
     """
     import xarray as xr
 
-    path = os.fsdecode(path)
+    path = _os.fsdecode(path)
     try:  # a file that is not a catalogue is refused as Lookup refuses it, in one line
         _orbmaint.Lookup(path, 0.0, False)
     except ValueError as e:
@@ -268,7 +268,7 @@ class Lookup:
     def __init__(self, path, horizon=None, settled=False):
         """horizon: the mission catalogue's horizon to answer from, orbits (``--horizon``; None: its
         first); settled: answer from its settled band instead (``--settled``)."""
-        self.path = os.fsdecode(path)
+        self.path = _os.fsdecode(path)
         horizon = 0.0 if horizon is None else _number("horizon", horizon, positive=True)
         try:
             self._table = _orbmaint.Lookup(self.path, horizon, _flag("settled", settled))
@@ -332,7 +332,7 @@ class Lookup:
         """
         td, bbar, pbar = (_parameter(k, v) for k, v in (("td", td), ("bbar", bbar), ("pbar", pbar)))
         try:
-            bands = np.ravel(np.asarray(bands, dtype=float))
+            bands = _np.ravel(_np.asarray(bands, dtype=float))
         except (TypeError, ValueError):
             raise ValueError(f"bands: must be an array of numbers, not {bands!r}") from None
         try:
@@ -372,6 +372,6 @@ def geo(config, out, threads=None, force=False):
     """
     threads = None if threads is None else _whole("threads", threads, 1, 1024)
     try:
-        return _orbmaint.geo(_path_or_dict(config), os.fsdecode(out), threads, _flag("force", force))
+        return _orbmaint.geo(_path_or_dict(config), _os.fsdecode(out), threads, _flag("force", force))
     except ValueError as e:
         raise _python_spelling(e) from None
