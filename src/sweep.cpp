@@ -160,6 +160,7 @@ CheckpointLog::CheckpointLog(const std::string& path, std::uint64_t fp, std::uin
     if (pos != file_size && (::ftruncate(fd_, static_cast<off_t>(pos)) != 0 || ::fsync(fd_) != 0))
       throw io_error("repair", path);
     size_ = pos;
+    dropped_ = file_size - pos;
   } catch (...) {
     ::close(fd_);
     throw;

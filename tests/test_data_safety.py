@@ -151,6 +151,12 @@ else:
     flipped = bytearray(full)
     flipped[HEADER + 4 * RECORD + 30] ^= 0x01
     damaged("flipped-byte", bytes(flipped[: HEADER + 12 * RECORD]), 4)
+    # Without --quiet the resume says what it dropped (8 records from the flipped one to the end).
+    out = os.path.join(tmp, "flipped-told.h5")
+    open(out + ".checkpoint", "wb").write(bytes(flipped[: HEADER + 12 * RECORD]))
+    p = run("catalogue", "--config", few, "--out", out, "--threads", "2", "--checkpoint-every", "5", "--resume")
+    check(p.returncode == 0 and f"its last {8 * RECORD} bytes were incomplete or damaged" in p.stderr,
+          f"a resume names the bytes it drops: {p.returncode} {p.stderr!r}")
     damaged("index-out-of-range", full[: HEADER + 6 * RECORD] + record(N + 3, [0.0] * WIDTH), 6)
     damaged("torn-header", full[:21], 0, when=3)  # the header is written again first
 

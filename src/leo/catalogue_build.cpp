@@ -145,6 +145,10 @@ CatalogueSummary build_here(const CatalogueSpec& spec, const BuildOptions& opt, 
   started();
 
   sweep::Progress progress(n, tally.points_done, !opt.quiet);
+  if (log->dropped_bytes() > 0 && !opt.quiet)
+    progress.note("orbmaint: checkpoint '" + checkpoint + "': its last " + std::to_string(log->dropped_bytes()) +
+                  " bytes were incomplete or damaged (a run stopped while writing leaves an incomplete batch) and "
+                  "are dropped; their points are computed again");
   const std::size_t resumed = tally.points_done;
   tally.summary.resumed = resumed;
   sweep::BlockRun run;

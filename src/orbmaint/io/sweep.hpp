@@ -56,10 +56,14 @@ class CheckpointLog {
   // Appends one record per index, `values` holding `width` doubles per index back to back, in one
   // write, and fsyncs. On failure the log is cut back to its last complete batch and runtime_error thrown.
   void append(const std::vector<std::size_t>& indices, const double* values);
+  // Bytes cut off the end when the log was opened: a batch torn by a kill, or damage (records
+  // after a damaged one are dropped too; their points are computed again).
+  std::uint64_t dropped_bytes() const { return dropped_; }
 
  private:
   int fd_ = -1;
   std::uint64_t width_, n_points_, size_ = 0;  // size_: bytes of header and complete records on disk
+  std::uint64_t dropped_ = 0;
   std::string path_;
   std::size_t read_at(char* p, std::size_t n, std::size_t at) const;
   // Reads records from the header up to byte `end`, visiting each if asked; returns where the
