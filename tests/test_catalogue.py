@@ -139,8 +139,13 @@ cfg = json.load(open(small))
 cfg["grid"]["td"] = [50, 75, 100, 250]
 cfg["orbits"] = 30.0
 json.dump(cfg, open(big, "w"))
+# The resume below reads the run file with its name and description edited after the kill: they
+# label the file and are no part of the checkpoint's configuration, so it continues, and its
+# datasets (the new description's run_config too) are those of an uninterrupted run of that file.
+relabelled = os.path.join(tmp, "relabelled.json")
+json.dump({**cfg, "name": "renamed after the kill", "description": "edited after the kill"}, open(relabelled, "w"))
 ref = os.path.join(tmp, "ref.h5")
-p = run("catalogue", "--config", big, "--out", ref, "--quiet")
+p = run("catalogue", "--config", relabelled, "--out", ref, "--quiet")
 check(p.returncode == 0, f"reference run: {p.stderr}")
 killed = os.path.join(tmp, "killed.h5")
 proc = subprocess.Popen([BIN, "catalogue", "--config", big, "--out", killed, "--quiet", "--threads", "1",
@@ -158,8 +163,8 @@ check(p.returncode == 2 and "--resume" in p.stderr, f"existing checkpoint withou
 p = run("catalogue", "--config", small, "--out", killed, "--resume", "--quiet")
 check(p.returncode == 2 and p.stderr.startswith("orbmaint: --resume: checkpoint") and "different configuration" in p.stderr,
       f"foreign checkpoint refused: {p.stderr!r}")
-p = run("catalogue", "--config", big, "--out", killed, "--resume", "--quiet")
-check(p.returncode == 0, f"resume exit {p.returncode}: {p.stderr}")
+p = run("catalogue", "--config", relabelled, "--out", killed, "--resume", "--quiet")
+check(p.returncode == 0, f"resume with the name and description edited: exit {p.returncode}: {p.stderr}")
 check(same_datasets(ref, killed), "kill -9 + --resume gives datasets identical to an uninterrupted run")
 
 # --- bad input -------------------------------------------------------------------------------------

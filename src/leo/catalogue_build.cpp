@@ -124,7 +124,12 @@ CatalogueSummary build_here(const CatalogueSpec& spec, const BuildOptions& opt, 
   }
 
   const std::size_t n = spec.n_config() * spec.n_band();
-  const std::uint64_t fp = sweep::fingerprint(spec.resolved.dump() + "|" + kVersion);
+  // The checkpoint belongs to what the points depend on: the run file without its name and
+  // description, which only label the file (editing them does not stop a resume).
+  nlohmann::json computed = spec.resolved;
+  computed.erase("name");
+  computed.erase("description");
+  const std::uint64_t fp = sweep::fingerprint(computed.dump() + "|" + kVersion);
   const RecordLayout layout = spec.layout();
   // The checkpoint first (it holds the work; on a full disk it must get the space), then the file.
   std::unique_ptr<sweep::CheckpointLog> log;
