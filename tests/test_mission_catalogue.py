@@ -64,6 +64,8 @@ check(ds["actband"].sel(td=75, horizon=horizons[0]).dims == ("bbar", "pbar", "ba
 # The rest indexes configurations in label order: the grid flattened, as the labels run.
 ds = ds.stack(config=("td", "bbar", "pbar")).transpose("config", ...)
 check(ds.attrs["orbits"] == horizons[-1], "orbits defaults to the last horizon")
+check(ds.attrs["dry_mass"] == cfg["dry_mass"] and ds.attrs["settle_window"] == cfg["settle_window"],
+      "root attributes dry_mass and settle_window")
 check("propellant_exhausted" in ds["status"].attrs["flag_meanings"], "status names propellant_exhausted")
 status = ds["status"].values
 exhausted = ds["exhausted_orbit"].values

@@ -135,6 +135,12 @@ class LayoutWriter {
     f_.set_attribute("/", "tolerance",
                      uses_tolerance(spec.options.integrator) ? spec.options.tol : 1.0 / spec.options.steps_per_orbit);
     f_.set_attribute("/", "orbmaint_version", kVersion);
+    // What a mission catalogue's values depend on beyond the above (exhausted_orbit, fuel_per_orbit,
+    // status 4): so a reader need not parse run_config for them.
+    if (spec.base.dry_mass > 0.0) f_.set_attribute("/", "dry_mass", spec.base.dry_mass);
+    const Options& o = spec.options;
+    const double window = o.until_settled && o.settle_window == 0.0 ? kDefaultSettleWindow : o.settle_window;
+    if (window > 0.0) f_.set_attribute("/", "settle_window", window);
   }
 
   void write_block(std::size_t k, const double* values) {
