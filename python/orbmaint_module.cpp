@@ -137,6 +137,20 @@ double thread_cpu_seconds() {
 
 // `orbmaint simulate`'s layers (legacy file < run file < the call's settings), as the command line
 // resolves them, in the Python names of the series switch. A series is collected only when asked for.
+// A run or study stopped by a signal (or one that came as it ended). Python's handling of the
+// signal runs now, as if it had come after the call: Ctrl-C raises KeyboardInterrupt, a handler set
+// with signal.signal runs; where that raises nothing (or Python leaves the signal at its default,
+// or this is not the main thread, where Python handles no signal), RuntimeError with e's message.
+[[noreturn]] void hand_signal_to_python(const orbmaint::sweep::Interrupted& e) {
+#if PY_VERSION_HEX >= 0x030A0000
+  PyErr_SetInterruptEx(e.signal());
+#else
+  if (e.signal() == SIGINT) PyErr_SetInterrupt();
+#endif
+  if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+  throw e;
+}
+
 orbmaint::leo::SimulateRequest simulate_request(const json& settings, const std::string& config,
                                                 const std::string& legacy, bool series) {
   orbmaint::leo::SimulateRequest q;
@@ -153,17 +167,26 @@ orbmaint::leo::SimulateRequest simulate_request(const json& settings, const std:
 py::dict simulate(const py::dict& settings, const std::string& config, const std::string& legacy, bool series) {
   using namespace orbmaint;
   leo::check_lanes_setting();  // as the command line checks it for every command
-  const leo::SimulateRequest q = simulate_request(from_python(settings, ""), config, legacy, series);
+  leo::SimulateRequest q = simulate_request(from_python(settings, ""), config, legacy, series);
   leo::SimulateRun run;
   json out;
   double t0 = 0, t1 = 0;
-  {
+  // SIGINT and SIGTERM stop the integration within a few hundred steps (the run polls the flag),
+  // and Python then handles the signal as if it had come after the call.
+  sweep::StopOnSignal stop;
+  q.stop = sweep::StopOnSignal::flag();
+  try {
     py::gil_scoped_release nogil;
     t0 = monotonic_seconds();
     run = leo::run_simulation(q);
     t1 = monotonic_seconds();
     out = leo::simulate_json(run);
+  } catch (const leo::RunStopped& e) {
+    stop.finish();
+    hand_signal_to_python(sweep::Interrupted(e.signal(), "the run stopped and nothing was written"));
   }
+  if (const int late = stop.finish(); late != 0)  // after the run's last poll: handed on, not lost
+    hand_signal_to_python(sweep::Interrupted(late, "the run had finished"));
   const leo::Result& r = run.result;
   py::dict d;
   d["json"] = to_python(out);
@@ -396,16 +419,7 @@ py::object geo(py::handle config, const std::string& out, const py::object& thre
     });
     return to_python(summary);
   } catch (const sweep::Interrupted& e) {
-    // The study stopped on the signal and wrote nothing. Python's handling of it runs now, as if it
-    // had come after the call: Ctrl-C raises KeyboardInterrupt, a handler set with signal.signal
-    // runs; where that raises nothing (or Python leaves the signal at its default), RuntimeError.
-#if PY_VERSION_HEX >= 0x030A0000
-    PyErr_SetInterruptEx(e.signal());
-#else
-    if (e.signal() == SIGINT) PyErr_SetInterrupt();
-#endif
-    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-    throw;
+    hand_signal_to_python(e);  // the study stopped on the signal and wrote nothing
   }
 }
 

@@ -183,8 +183,10 @@ def simulate(*, series=False, config=None, legacy_input=None, **settings):
       nine-line input file (path) under both, as ``--legacy-input``.
 
     Returns a SimulationResult. The GIL is released while the trajectory is integrated, so
-    threads run simulations in parallel; Ctrl-C (KeyboardInterrupt) takes effect when the
-    integration returns (bound a long run with max_steps or max_events).
+    threads run simulations in parallel. Ctrl-C (SIGINT) stops the integration within a few
+    hundred steps and raises KeyboardInterrupt (a handler set with ``signal.signal`` runs
+    instead); SIGTERM, and a signal while a thread other than the main one simulates, raise
+    RuntimeError there. A signal stops every simulation in flight.
     """
     try:
         out = _orbmaint.simulate(settings, "" if config is None else _os.fsdecode(config),

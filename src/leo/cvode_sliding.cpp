@@ -161,7 +161,8 @@ Result propagate_sliding_cvode(const Problem& p, const Options& o) {
   arm(-1);
   double t = 0.0;
   int last_root = -1;  // the switch of the root CVode returned last, until the next call
-  while (t < t_final) {
+  for (long calls = 0; t < t_final; ++calls) {
+    poll_stop(o, calls);
     if (run.events_exhausted()) {
       run.out_of_budget();
       break;

@@ -122,7 +122,9 @@ SimulateRun run_simulation(const SimulateRequest& q) {
   // No file, no lock and no signal handler (a Python caller keeps its own).
   std::optional<io::OutputFiles> outputs;
   if (!wanted.empty()) outputs.emplace(wanted, std::vector<std::string>{q.config, q.legacy});
-  run.result = run_trajectory(run.spec.problem, run.spec.options);
+  Options options = run.spec.options;
+  options.stop = q.stop;
+  run.result = run_trajectory(run.spec.problem, options);
   run.physical = physical_units(run);
   std::size_t n_out = 0;
   if (!q.series_csv.empty()) outputs->write(n_out++, io::series_csv(run.result));

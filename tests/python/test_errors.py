@@ -316,6 +316,39 @@ def test_a_signal_stops_a_geo_study_at_once(sig, tmp_path):
     assert os.listdir(tmp_path) == []
 
 
+@pytest.mark.parametrize("sig", ["SIGINT", "SIGTERM"])
+@pytest.mark.parametrize("settings", [dict(law="legacy", steps_per_orbit=1e6), dict(integrator="rk4", steps_per_orbit=1e6)],
+                         ids=["legacy", "rk4"])
+def test_a_signal_stops_a_simulation_within_it(sig, settings):
+    """simulate() polls a signal flag while it integrates: a run of hours stops within a few hundred
+    steps, and Python handles the signal (KeyboardInterrupt; SIGTERM: RuntimeError). Before, the
+    signal took effect only when the integration returned (here: after hours; the timeout fails)."""
+    import signal
+    import subprocess
+    import sys
+
+    run = dict(settings, orbits=1e5, pbar=1e-6, max_steps=1e12, max_events=1e12)
+    child = ("import json, sys, orbmaint\nprint('integrating', flush=True)\n"
+             "orbmaint.simulate(**json.loads(sys.argv[1]))\nprint('returned', flush=True)\n")
+    proc = subprocess.Popen([sys.executable, "-c", child, json.dumps(run)], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    assert proc.stdout.readline() == "integrating\n"
+    import time
+    time.sleep(0.5)  # into the integration (the module is imported; the run takes hours)
+    proc.send_signal(getattr(signal, sig))
+    try:
+        stdout, stderr = proc.communicate(timeout=60)
+    finally:
+        proc.kill()  # not left running for hours where the signal did not stop it
+    last = stderr.strip().splitlines()[-1]
+    assert "returned" not in stdout
+    if sig == "SIGINT":
+        assert last == "KeyboardInterrupt" and proc.returncode == -signal.SIGINT, (proc.returncode, stderr)
+    else:
+        assert last == "RuntimeError: interrupted by SIGTERM: the run stopped and nothing was written" \
+            and proc.returncode == 1, (proc.returncode, stderr)
+
+
 def test_lookup_messages_use_keywords(mission_catalogue):
     """The library's messages name the command line's flags; from Python they name the keywords."""
     with pytest.raises(ValueError, match=r"^settled: answers from the settled band: give either settled=True or horizon$"):

@@ -45,6 +45,7 @@ inline Result propagate_legacy(const Problem& p, const Options& o) {
   double energy = 0.0;
   State saved_x{}, saved_d{};
   do {
+    poll_stop(o, res.steps);
     if (res.steps >= o.max_steps) {
       res.status = Status::budget_exhausted;
       break;

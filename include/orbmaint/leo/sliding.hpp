@@ -82,6 +82,7 @@ class SlidingLoop {
   }
   bool wants_step() {
     if (over_) return false;
+    poll_stop(run_.options(), integ_.steps());
     if (!stop_ && integ_.t1() < run_.t_final()) {
       if (integ_.steps() < run_.options().max_steps && !run_.events_exhausted()) return true;
       run_.out_of_budget();

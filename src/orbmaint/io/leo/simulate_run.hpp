@@ -22,6 +22,7 @@ struct SimulateRequest {
   std::string series_csv, arcs_csv;  // files to write the series and the arcs to (empty: none)
   // The names of print_interval and of the series switch in messages, as the front end spells them.
   std::string print_interval_param = "print-interval", series_option = "--series";
+  const std::atomic<int>* stop = nullptr;  // Options::stop for the run (a signal flag), or none
 };
 
 struct SimulateRun {
