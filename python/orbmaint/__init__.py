@@ -303,8 +303,9 @@ class Lookup:
         [800] (``--scan-points``); with a label, which the grid answers, it is refused.
 
         Returns the CLI's JSON object as a dict (the same library function builds both): catalogue,
-        band (r_b), band_km, td, bbar, pbar, method ("catalogue" or "simulation"), orbits, cells and
-        weights (the configurations used), skipped_intervals, reachable_band (r_b) and
+        band and band_km (the requested actual band, ACTBAND, in r_b and km), td, bbar, pbar,
+        method ("catalogue" or "simulation"), orbits, cells and weights (the configurations used),
+        skipped_intervals, reachable_band (r_b) and
         reachable_band_km, solutions (each with dr (r_b), eth (mu/r_b), band_km (ordered band, km),
         actband (r_b), fuel and fkt_fuel (m_b), most_fuel_efficient, and grid_dr on the grid or
         scan_dr, rel_error and the simulated radii and thrust time off it); off the grid also scan,
