@@ -60,6 +60,13 @@ by_value = ds.swap_dims(start="start_h", separation="separation_h", split="ratio
 check(by_value.final_ecc.sel(separation_h=12.25, ratio=0.57).dims == ("start_h",)
       and float(by_value.final_ecc.sel(separation_h=12.25, ratio=0.57, start_h=by_value.start_h[3]))
       == float(ds.final_ecc[3, 13, 57]), "sel by separation_h and ratio after swap_dims")
+# The histories say which case they are of: the first start at the nominal separation, the split
+# the selections chose there.
+nominal = list(ds.separation_h.values).index(12.0)
+for tag in ("best", "target"):
+    t = ds[f"history_{tag}_t_h"]
+    check(t.attrs["case_start_utc"] == str(ds.start_utc.values[0]) and t.attrs["case_separation_h"] == 12.0
+          and t.attrs["case_ratio"] == float(ds[f"{tag}_ratio"].values[0, nominal]), f"history_{tag}: its case")
 p = subprocess.run(["ncdump", "-h", out1], capture_output=True, text=True)
 check(p.returncode == 0 and "double final_ecc(start, separation, split) ;" in p.stdout
       and "int separation(separation)" not in p.stdout, f"ncdump -h reads the GEO file: {p.returncode} {p.stderr}")
