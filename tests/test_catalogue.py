@@ -167,6 +167,29 @@ p = run("catalogue", "--config", relabelled, "--out", killed, "--resume", "--qui
 check(p.returncode == 0, f"resume with the name and description edited: exit {p.returncode}: {p.stderr}")
 check(same_datasets(ref, killed), "kill -9 + --resume gives datasets identical to an uninterrupted run")
 
+# --- the legacy law -------------------------------------------------------------------------------
+# Its stored run file leaves out what the law ignores (integrator, tol, decay_floor), so it runs again
+# as it stands; a file listing them, as earlier versions wrote, still opens for lookup.
+leg_cfg = {"grid": {"td": [75], "b_kg_m2": [150], "isp_s": [500]}, "bands": {"band_km": [10, 5]}, "law": "legacy",
+           "orbits": 2, "steps_per_orbit": 1000}
+leg_in, leg_out, leg_again = (os.path.join(tmp, n) for n in ("legacy.json", "legacy.h5", "legacy-again.h5"))
+json.dump(leg_cfg, open(leg_in, "w"))
+p = run("catalogue", "--config", leg_in, "--out", leg_out, "--quiet")
+check(p.returncode == 0, f"legacy catalogue: {p.stderr}")
+with h5py.File(leg_out, "r") as f:
+    stored = json.loads(f["run_config"][()])
+check(not {"integrator", "tol", "decay_floor"} & set(stored), f"legacy run_config lists {sorted(stored)}")
+json.dump(stored, open(leg_in, "w"))
+p = run("catalogue", "--config", leg_in, "--out", leg_again, "--quiet")
+check(p.returncode == 0 and same_datasets(leg_out, leg_again), f"the stored legacy run file runs again: {p.stderr}")
+p = run("lookup", "--catalogue", leg_out, "--label", "111", "--band", "0.001")
+check(p.returncode == 0 and "from configuration 111" in p.stdout, f"lookup on a legacy catalogue: {p.stderr}")
+with h5py.File(leg_again, "r+") as f:  # as earlier versions stored it
+    del f["run_config"]
+    f["run_config"] = json.dumps({**stored, "integrator": "taylor", "tol": 1e-12, "decay_floor": 0.985})
+p = run("lookup", "--catalogue", leg_again, "--label", "111", "--band", "0.001")
+check(p.returncode == 0, f"lookup on a legacy catalogue of an earlier version: {p.stderr}")
+
 # --- bad input -------------------------------------------------------------------------------------
 def bad(cfg_obj, expected, extra=()):
     path = os.path.join(tmp, "bad.json")
@@ -183,6 +206,8 @@ bad({**base, "orbitz": 5}, "orbmaint: config.orbitz: unknown key (allowed: alpha
                           "decay_floor, description, dry_mass, grid, horizons, integrator, law, m0, max_events, max_steps, name, "
                           "orbits, pbar_times_isp_s, r0, rb_km, settle_window, steps_per_orbit, tol, trust, until_settled)")
 bad({**base, "orbits": "many"}, "orbmaint: config.orbits: must be a number")
+bad({**base, "law": "legacy", "integrator": "taylor"}, "orbmaint: config.integrator: applies to the sliding law only "
+    "(the legacy law takes the 1994 program's fixed RK4 steps, steps_per_orbit)")
 bad({**base, "grid": {**base["grid"], "td": []}}, "orbmaint: config.grid.td: must not be empty")
 bad({**base, "grid": {**base["grid"], "b_kg_m2": [150, -3]}}, "orbmaint: config.grid.b_kg_m2[1]: must be > 0")
 bad({**base, "alpha_deg": 95}, "orbmaint: config.alpha_deg: must be a finite angle with |alpha| < 90 degrees")

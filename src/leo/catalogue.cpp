@@ -106,7 +106,7 @@ Problem CatalogueSpec::problem(std::size_t config, std::size_t band) const {
   return p;
 }
 
-CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
+CatalogueSpec read_catalogue_spec(const json& j, const std::string& where, RunFileSource source) {
   std::set<std::string> allowed = {
       "name",     "description",   "grid",          "bands",   "rb_km", "trust", "bbar_per_b_kg_m2", "pbar_times_isp_s",
       "horizons", "settle_window", "until_settled", "dry_mass"};
@@ -120,7 +120,7 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
     if (j.contains(k)) r[k] = io::json_string(j[k], key_path(where, k));
   io::read_run_settings(j, where, s.base, s.options);
   read_mission_settings(j, where, s);
-  io::refuse_unused_by_legacy_law(j, where, s.options);
+  if (source == RunFileSource::user) io::refuse_unused_by_legacy_law(j, where, s.options);
   if (j.contains("rb_km")) s.rb_km = io::json_positive(j["rb_km"], key_path(where, "rb_km"));
   double bbar_per_b = kBbarPerB, pbar_isp = kPbarTimesIsp;
   if (j.contains("bbar_per_b_kg_m2"))
@@ -133,15 +133,18 @@ CatalogueSpec read_catalogue_spec(const json& j, const std::string& where) {
   r["r0"] = s.base.r0;
   r["m0"] = s.base.m0;
   r["orbits"] = s.base.orbits;
-  r["tol"] = s.options.tol;
+  // (The legacy law has no tolerance, decay floor or integrator choice: its file leaves them out,
+  // so that it can be run again as it stands.)
+  const bool legacy = s.options.law == Law::legacy;
+  if (!legacy) r["tol"] = s.options.tol;
   r["steps_per_orbit"] = s.options.steps_per_orbit;
-  r["decay_floor"] = s.options.decay_floor;
+  if (!legacy) r["decay_floor"] = s.options.decay_floor;
   r["bbar_per_b_kg_m2"] = bbar_per_b;
   r["pbar_times_isp_s"] = pbar_isp;
   r["max_steps"] = s.options.max_steps;
   r["max_events"] = s.options.max_events;
   r["law"] = to_string(s.options.law);
-  r["integrator"] = to_string(s.options.integrator);
+  if (!legacy) r["integrator"] = to_string(s.options.integrator);
   // Mission keys only when given, so a catalogue without them keeps its run_config (and file) as before.
   if (!s.options.horizons.empty()) r["horizons"] = s.options.horizons;
   if (j.contains("settle_window")) r["settle_window"] = s.options.settle_window;

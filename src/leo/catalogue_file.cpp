@@ -332,7 +332,8 @@ Catalogue Catalogue::open(const std::string& path, double horizon_orbits) {
       fail(std::string("run_config must be one string (") + e.what() + ")");
     }
     try {
-      c.spec = read_catalogue_spec(io::parse_json_object(text, "run_config", "the dataset"), "run_config");
+      c.spec = read_catalogue_spec(io::parse_json_object(text, "run_config", "the dataset"), "run_config",
+                                   RunFileSource::stored);
     } catch (const InvalidInput& e) {
       fail(std::string("is not an orbmaint catalogue: its run_config is not a catalogue run file (") + e.what() + ")");
     }

@@ -118,8 +118,12 @@ struct CatalogueSpec {
   Problem problem(std::size_t config, std::size_t band) const;
 };
 
-// Parses and checks a catalogue run file; errors are InvalidInput naming "<where>.<key>".
-CatalogueSpec read_catalogue_spec(const nlohmann::json& j, const std::string& where);
+// Parses and checks a catalogue run file; errors are InvalidInput naming "<where>.<key>". A
+// catalogue's own stored run file (RunFileSource::stored) lists every setting, so the settings a law
+// ignores are not refused there: files of earlier versions list them for the legacy law too.
+enum class RunFileSource { user, stored };
+CatalogueSpec read_catalogue_spec(const nlohmann::json& j, const std::string& where,
+                                  RunFileSource source = RunFileSource::user);
 
 // One point, with its trust figure and status. Pure: depends only on (spec, config, band).
 // compute_values gives the whole record (RecordLayout); compute_point its first PointRecord.
