@@ -16,6 +16,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <shared_mutex>
 #include <string>
 #include <vector>
@@ -137,6 +138,32 @@ double thread_cpu_seconds() {
 
 // `orbmaint simulate`'s layers (legacy file < run file < the call's settings), as the command line
 // resolves them, in the Python names of the series switch. A series is collected only when asked for.
+// Python's signal handlers, run from inside a long simulation (leo::Options::stop_requested): every
+// kInterval seconds poll() takes the GIL and lets Python handle what its C-level handler recorded
+// (the handlers themselves stay Python's). When one raises (KeyboardInterrupt for Ctrl-C), the
+// exception is kept, the run stops, and simulate() raises it.
+struct PythonSignals {
+  static constexpr double kInterval = 0.02;
+  double next_check = 0;
+  std::optional<py::error_already_set> raised;
+  static bool poll(void* context) {
+    auto& s = *static_cast<PythonSignals*>(context);
+    const double now = monotonic_seconds();
+    if (now < s.next_check) return false;
+    s.next_check = now + kInterval;
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() == 0) return false;
+    s.raised.emplace();  // fetches the exception and clears Python's error indicator
+    return true;
+  }
+};
+
+// The id of Python's main thread, where its signal handlers run.
+unsigned long main_thread_ident() {
+  static const unsigned long ident = py::module_::import("threading").attr("main_thread")().attr("ident").cast<unsigned long>();
+  return ident;
+}
+
 // A run or study stopped by a signal (or one that came as it ended). Python's handling of the
 // signal runs now, as if it had come after the call: Ctrl-C raises KeyboardInterrupt, a handler set
 // with signal.signal runs; where that raises nothing (or Python leaves the signal at its default,
@@ -171,22 +198,23 @@ py::dict simulate(const py::dict& settings, const std::string& config, const std
   leo::SimulateRun run;
   json out;
   double t0 = 0, t1 = 0;
-  // SIGINT and SIGTERM stop the integration within a few hundred steps (the run polls the flag),
-  // and Python then handles the signal as if it had come after the call.
-  sweep::StopOnSignal stop;
-  q.stop = sweep::StopOnSignal::flag();
+  // In the main thread, where Python handles signals, a long run lets Python's handlers run every
+  // 20 ms: Ctrl-C stops it within a few hundred steps, with Python's own KeyboardInterrupt.
+  PythonSignals signals;
+  if (PyThread_get_thread_ident() == main_thread_ident()) {
+    q.stop_requested = PythonSignals::poll;
+    q.stop_context = &signals;
+  }
   try {
     py::gil_scoped_release nogil;
     t0 = monotonic_seconds();
+    signals.next_check = t0 + PythonSignals::kInterval;
     run = leo::run_simulation(q);
     t1 = monotonic_seconds();
     out = leo::simulate_json(run);
-  } catch (const leo::RunStopped& e) {
-    stop.finish();
-    hand_signal_to_python(sweep::Interrupted(e.signal(), "the run stopped and nothing was written"));
+  } catch (const leo::RunStopped&) {
+    throw std::move(*signals.raised);  // what Python's handler raised (the GIL is held again)
   }
-  if (const int late = stop.finish(); late != 0)  // after the run's last poll: handed on, not lost
-    hand_signal_to_python(sweep::Interrupted(late, "the run had finished"));
   const leo::Result& r = run.result;
   py::dict d;
   d["json"] = to_python(out);

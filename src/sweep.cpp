@@ -11,7 +11,6 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
-#include <mutex>
 
 namespace orbmaint::sweep {
 
@@ -210,16 +209,7 @@ void catch_int_and_term(void (*handler)(int), struct sigaction& before_int, stru
   if (before_term.sa_handler != SIG_IGN) ::sigaction(SIGTERM, &sa, nullptr);
 }
 
-// Guards may overlap (simulations in several threads of one Python process): the first installs
-// the handlers, the last puts the handling from before back, and a signal stops every guarded run.
-namespace {
-std::mutex g_guards_mutex;
-int g_guards = 0;
-}  // namespace
-
 StopOnSignal::StopOnSignal() {
-  const std::lock_guard<std::mutex> lock(g_guards_mutex);
-  if (g_guards++ > 0) return;
   g_signal.store(0);
   catch_int_and_term(record_signal, g_before_int, g_before_term);
 }
@@ -229,17 +219,13 @@ StopOnSignal::~StopOnSignal() {
 }
 
 int StopOnSignal::finish() {
-  const std::lock_guard<std::mutex> lock(g_guards_mutex);
-  if (finished_) return 0;
   finished_ = true;
-  if (--g_guards > 0) return g_signal.load();
   ::sigaction(SIGINT, &g_before_int, nullptr);
   ::sigaction(SIGTERM, &g_before_term, nullptr);
   return g_signal.exchange(0);  // no later sweep may see this one's signal
 }
 
 int StopOnSignal::received() { return g_signal.load(); }
-const std::atomic<int>* StopOnSignal::flag() { return &g_signal; }
 
 namespace {
 std::string interrupted_by(int signal) {

@@ -228,3 +228,13 @@ TEST_CASE("a point that is not ok does not bend the interpolant between the ok p
     CHECK(ans.solutions[0].fuel == reference.solutions[0].fuel);
   }
 }
+
+TEST_CASE("an exact grid hit beside a point that is not ok is still an answer", "[lookup]") {
+  // The hit belongs to the interval on its left only where that interval is answered: here the
+  // left end is not ok, so the interval on the right gives it.
+  const std::vector<double> dr{0.001, 0.002, 0.003};
+  const LookupAnswer ans = LookupTable(synthetic(dr, {9, 5, 3}, {1.0, 2.0, 3.0}, 0)).by_label("111", 5.0);
+  REQUIRE(ans.solutions.size() == 1);
+  CHECK(ans.solutions[0].dr == dr[1]);
+  CHECK(ans.skipped_intervals == 1);
+}

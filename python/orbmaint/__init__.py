@@ -183,10 +183,10 @@ def simulate(*, series=False, config=None, legacy_input=None, **settings):
       nine-line input file (path) under both, as ``--legacy-input``.
 
     Returns a SimulationResult. The GIL is released while the trajectory is integrated, so
-    threads run simulations in parallel. Ctrl-C (SIGINT) stops the integration within a few
-    hundred steps and raises KeyboardInterrupt (a handler set with ``signal.signal`` runs
-    instead); SIGTERM, and a signal while a thread other than the main one simulates, raise
-    RuntimeError there. A signal stops every simulation in flight.
+    threads run simulations in parallel. In the main thread a long integration lets Python's signal
+    handlers run every 20 ms: Ctrl-C stops it within a few hundred steps with KeyboardInterrupt,
+    and a handler set with ``signal.signal`` runs (what it raises ends the call). Simulations in
+    other threads run to their end, as Python code there would.
     """
     try:
         out = _orbmaint.simulate(settings, "" if config is None else _os.fsdecode(config),
@@ -302,7 +302,8 @@ class Lookup:
         scan_points: off the grid, the settings scanned along the ordered-band line (2 to 1e6)
         [800] (``--scan-points``); with a label, which the grid answers, it is refused.
 
-        Returns the CLI's JSON object as a dict (the same library function builds both): catalogue,
+        Returns the CLI's JSON object as a dict (the same library function builds both; its nulls
+        are None): catalogue,
         band and band_km (the requested actual band, ACTBAND, in r_b and km), td, bbar, pbar,
         method ("catalogue" or "simulation"), orbits, cells and weights (the configurations used),
         skipped_intervals, reachable_band (r_b) and

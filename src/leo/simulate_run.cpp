@@ -123,7 +123,8 @@ SimulateRun run_simulation(const SimulateRequest& q) {
   std::optional<io::OutputFiles> outputs;
   if (!wanted.empty()) outputs.emplace(wanted, std::vector<std::string>{q.config, q.legacy});
   Options options = run.spec.options;
-  options.stop = q.stop;
+  options.stop_requested = q.stop_requested;
+  options.stop_context = q.stop_context;
   run.result = run_trajectory(run.spec.problem, options);
   run.physical = physical_units(run);
   std::size_t n_out = 0;

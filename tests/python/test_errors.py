@@ -320,15 +320,17 @@ def test_a_signal_stops_a_geo_study_at_once(sig, tmp_path):
 @pytest.mark.parametrize("settings", [dict(law="legacy", steps_per_orbit=1e6), dict(integrator="rk4", steps_per_orbit=1e6)],
                          ids=["legacy", "rk4"])
 def test_a_signal_stops_a_simulation_within_it(sig, settings):
-    """simulate() polls a signal flag while it integrates: a run of hours stops within a few hundred
-    steps, and Python handles the signal (KeyboardInterrupt; SIGTERM: RuntimeError). Before, the
-    signal took effect only when the integration returned (here: after hours; the timeout fails)."""
+    """simulate() lets Python's signal handlers run while it integrates: a run of hours stops within
+    a few hundred steps with what the handler raises (Ctrl-C: KeyboardInterrupt; here a SIGTERM
+    handler that exits with status 7). Before, a handler ran only when the integration returned
+    (here: after hours; the timeout fails)."""
     import signal
     import subprocess
     import sys
 
     run = dict(settings, orbits=1e5, pbar=1e-6, max_steps=1e12, max_events=1e12)
-    child = ("import json, sys, orbmaint\nprint('integrating', flush=True)\n"
+    child = ("import json, signal, sys, orbmaint\n"
+             "signal.signal(signal.SIGTERM, lambda *_: sys.exit(7))\nprint('integrating', flush=True)\n"
              "orbmaint.simulate(**json.loads(sys.argv[1]))\nprint('returned', flush=True)\n")
     proc = subprocess.Popen([sys.executable, "-c", child, json.dumps(run)], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
@@ -340,13 +342,12 @@ def test_a_signal_stops_a_simulation_within_it(sig, settings):
         stdout, stderr = proc.communicate(timeout=60)
     finally:
         proc.kill()  # not left running for hours where the signal did not stop it
-    last = stderr.strip().splitlines()[-1]
     assert "returned" not in stdout
     if sig == "SIGINT":
+        last = stderr.strip().splitlines()[-1]
         assert last == "KeyboardInterrupt" and proc.returncode == -signal.SIGINT, (proc.returncode, stderr)
     else:
-        assert last == "RuntimeError: interrupted by SIGTERM: the run stopped and nothing was written" \
-            and proc.returncode == 1, (proc.returncode, stderr)
+        assert proc.returncode == 7 and stderr == "", (proc.returncode, stderr)
 
 
 def test_lookup_messages_use_keywords(mission_catalogue):

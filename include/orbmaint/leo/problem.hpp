@@ -5,7 +5,6 @@
 // All values are nondimensional (Appendix B units); time is counted in orbits of 2*pi.
 #pragma once
 
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -93,27 +92,24 @@ struct Options {
   double settle_window = 0.0;       // sliding: the band is settled after this many orbits without
                                     // growth (0: no settle detection); see kSettleTolerance
   bool until_settled = false;       // sliding: stop once settled (and past the last horizon)
-  // When set, polled every kStopPollSteps steps: nonzero (a signal number) ends the run by
-  // RunStopped. For a caller that must stop a long run on a signal (Python's Ctrl-C); the
+  // When set, asked every kStopPollSteps steps whether to stop (with stop_context); true ends the
+  // run by RunStopped. For a caller that must stop a long run on request (Python's Ctrl-C); the
   // command line and the catalogue leave it null and stop between runs instead.
-  const std::atomic<int>* stop = nullptr;
+  bool (*stop_requested)(void* context) = nullptr;
+  void* stop_context = nullptr;
 };
 
-// A run ended early by Options::stop; signal() is the flag's value. The run has no result.
+// A run ended early by Options::stop_requested. The run has no result.
 class RunStopped : public std::runtime_error {
  public:
-  explicit RunStopped(int signal) : std::runtime_error("run stopped by a signal"), signal_(signal) {}
-  int signal() const { return signal_; }
-
- private:
-  int signal_;
+  RunStopped() : std::runtime_error("run stopped on request") {}
 };
 
-// How often a run looks at Options::stop: a few microseconds of work apart, a test of one load.
+// How often a run asks Options::stop_requested: a few microseconds of work apart.
 inline constexpr long kStopPollSteps = 256;
 inline void poll_stop(const Options& o, long steps) {
-  if (o.stop != nullptr && steps % kStopPollSteps == 0)
-    if (const int s = o.stop->load(std::memory_order_relaxed); s != 0) throw RunStopped(s);
+  if (o.stop_requested != nullptr && steps % kStopPollSteps == 0 && o.stop_requested(o.stop_context))
+    throw RunStopped();
 }
 
 // The largest step or event budget a run accepts: 1e5 orbits of 1e7 fixed steps each.

@@ -86,8 +86,7 @@ class StopOnSignal {
   ~StopOnSignal();  // finish(), if not called
   StopOnSignal(const StopOnSignal&) = delete;
   StopOnSignal& operator=(const StopOnSignal&) = delete;
-  static int received();  // the signal number, 0 if none
-  static const std::atomic<int>* flag();  // where received() reads it, for leo::Options::stop
+  static int received();  // the signal number, 0 if none (one guard at a time)
   // Puts the handling from before back, then returns the signal recorded until then (0 if none):
   // none is lost, since a later one goes to the handling put back.
   int finish();

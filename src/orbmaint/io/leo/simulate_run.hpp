@@ -22,7 +22,9 @@ struct SimulateRequest {
   std::string series_csv, arcs_csv;  // files to write the series and the arcs to (empty: none)
   // The names of print_interval and of the series switch in messages, as the front end spells them.
   std::string print_interval_param = "print-interval", series_option = "--series";
-  const std::atomic<int>* stop = nullptr;  // Options::stop for the run (a signal flag), or none
+  // Options::stop_requested and stop_context for the run (none: it runs to its end).
+  bool (*stop_requested)(void* context) = nullptr;
+  void* stop_context = nullptr;
 };
 
 struct SimulateRun {
