@@ -13,10 +13,31 @@ import h5py
 import numpy as np
 
 
+BARE_DIMENSION = b"This is a netCDF dimension but not a netCDF variable"
+
+
 def datasets(path):
+    """Every dataset's values by name. Two layouts of the same contents compare equal: a netCDF
+    dimension without a variable holds no values and is left out, and the catalogue's labels
+    (netCDF characters along label_length, or the fixed-length strings of earlier versions) are
+    compared as their strings."""
     out = {}
+
+    def visit(k, v):
+        if not isinstance(v, h5py.Dataset):
+            return
+        name = v.attrs.get("NAME", b"")
+        if (name.encode() if isinstance(name, str) else bytes(name)).startswith(BARE_DIMENSION):
+            return
+        x = v[()]
+        if k == "label" and x.dtype.kind == "S" and x.dtype.itemsize == 1 and x.ndim >= 1:
+            x = np.ascontiguousarray(x).view(f"S{x.shape[-1]}").reshape(x.shape[:-1])
+        if k == "label" and x.dtype.kind == "S":
+            x = np.array([s.rstrip(b"\0") for s in x.reshape(-1)], dtype=object).reshape(x.shape)
+        out[k] = x
+
     with h5py.File(path, "r") as f:
-        f.visititems(lambda k, v: out.__setitem__(k, v[()]) if isinstance(v, h5py.Dataset) else None)
+        f.visititems(visit)
     return out
 
 
