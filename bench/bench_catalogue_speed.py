@@ -95,7 +95,7 @@ for f in files:
         fastest[b] = min(w)
         print(f"{f:16} {b:6} {len(w):4} {med[b][0]:14.3f} {med[b][2]:12.3f} {med[b][1]:7.3f} {fastest[b]:14.3f}  "
               f"           {', '.join(f'{x:.3f}' for x in w)}")
-    same = same_datasets(os.path.join(tmp, f"{f}-new.h5"), os.path.join(tmp, f"{f}-start.h5"))
+    same = same_datasets(os.path.join(tmp, f"{f}-new.h5"), os.path.join(tmp, f"{f}-start.h5"), across_versions=True)
     # On a shared machine the fastest run is the one least disturbed by others: its ratio is a
     # second opinion beside the medians'.
     print(f"{'':16} start/new: process wall {med['start'][0] / med['new'][0]:.2f}x, JSON seconds "

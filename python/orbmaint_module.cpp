@@ -8,6 +8,7 @@
 //
 // Errors: leo::InvalidInput (bad input, exit status 2 on the command line) becomes ValueError
 // with the same one-line message; any other C++ exception becomes RuntimeError.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -143,6 +144,8 @@ double thread_cpu_seconds() {
 // (the handlers themselves stay Python's). When one raises (KeyboardInterrupt for Ctrl-C), the
 // exception is kept, the run stops, and simulate() raises it.
 struct PythonSignals {
+  // Taking the GIL waits while another Python thread runs (up to its switch interval, 5 ms): the
+  // interval grows to 20 times that wait, so the polls cost the run at most about 5 %.
   static constexpr double kInterval = 0.02;
   double next_check = 0;
   std::optional<py::error_already_set> raised;
@@ -150,18 +153,20 @@ struct PythonSignals {
     auto& s = *static_cast<PythonSignals*>(context);
     const double now = monotonic_seconds();
     if (now < s.next_check) return false;
-    s.next_check = now + kInterval;
     py::gil_scoped_acquire gil;
+    const double got = monotonic_seconds();
+    s.next_check = got + std::max(kInterval, 20.0 * (got - now));
     if (PyErr_CheckSignals() == 0) return false;
     s.raised.emplace();  // fetches the exception and clears Python's error indicator
     return true;
   }
 };
 
-// The id of Python's main thread, where its signal handlers run.
-unsigned long main_thread_ident() {
-  static const unsigned long ident = py::module_::import("threading").attr("main_thread")().attr("ident").cast<unsigned long>();
-  return ident;
+// Whether the calling thread (holding the GIL) is Python's main thread, where its signal handlers
+// run. Asked at every call, not cached: after os.fork() the main thread is the one that forked.
+bool in_main_thread() {
+  const py::object main = py::module_::import("threading").attr("main_thread")();
+  return PyThread_get_thread_ident() == main.attr("ident").cast<unsigned long>();
 }
 
 // A run or study stopped by a signal (or one that came as it ended). Python's handling of the
@@ -201,7 +206,7 @@ py::dict simulate(const py::dict& settings, const std::string& config, const std
   // In the main thread, where Python handles signals, a long run lets Python's handlers run every
   // 20 ms: Ctrl-C stops it within a few hundred steps, with Python's own KeyboardInterrupt.
   PythonSignals signals;
-  if (PyThread_get_thread_ident() == main_thread_ident()) {
+  if (in_main_thread()) {
     q.stop_requested = PythonSignals::poll;
     q.stop_context = &signals;
   }
@@ -494,11 +499,17 @@ PYBIND11_MODULE(_orbmaint, m) {
   m.doc() = "The compiled half of orbmaint: see the orbmaint package for the documented API.";
   m.attr("__version__") = std::string(orbmaint::kVersion);
 
+  // Bad input is a ValueError of its own class, so that the package re-spells exactly these
+  // messages (flags as keywords) and lets any other ValueError, such as one a signal handler
+  // raised during a run, pass as it is.
+  static PyObject* const invalid_input =
+      PyErr_NewException("orbmaint._orbmaint.InvalidInputError", PyExc_ValueError, nullptr);
+  m.attr("InvalidInputError") = py::handle(invalid_input);
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const InvalidInput& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
+      PyErr_SetString(invalid_input, e.what());
     } catch (const py::builtin_exception&) {
       throw;
     } catch (const py::error_already_set&) {

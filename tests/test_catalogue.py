@@ -179,6 +179,9 @@ check(p.returncode == 0, f"legacy catalogue: {p.stderr}")
 with h5py.File(leg_out, "r") as f:
     stored = json.loads(f["run_config"][()])
 check(not {"integrator", "tol", "decay_floor"} & set(stored), f"legacy run_config lists {sorted(stored)}")
+with h5py.File(leg_out, "r") as f:
+    check(bytes(f.attrs["integrator"]) == b"rk4 (the 1994 program's)" and f.attrs["tolerance"] == 1e-3,
+          f"a legacy catalogue's attributes name its integrator: {dict(f.attrs)}")
 json.dump(stored, open(leg_in, "w"))
 p = run("catalogue", "--config", leg_in, "--out", leg_again, "--quiet")
 check(p.returncode == 0 and same_datasets(leg_out, leg_again), f"the stored legacy run file runs again: {p.stderr}")

@@ -89,6 +89,13 @@ TEST_CASE("points that are not ok are left out of the lookup", "[lookup]") {
   const LookupAnswer ans = LookupTable(c).by_label("111", 0.003);
   CHECK(ans.solutions.size() == 1);
   CHECK(ans.skipped_intervals == 1);
+  // A hit at a turn of the curve (a local maximum or minimum exactly on the band) is one answer,
+  // not one from each side.
+  for (const std::vector<double>& a : {std::vector<double>{9, 5, 9}, std::vector<double>{3, 5, 3}}) {
+    const LookupAnswer turn = LookupTable(synthetic(dr, a, {1.0, 2.0, 3.0})).by_label("111", 5.0);
+    REQUIRE(turn.solutions.size() == 1);
+    CHECK(turn.solutions[0].dr == dr[1]);
+  }
 }
 
 TEST_CASE("an unknown label is refused with its name", "[lookup]") {

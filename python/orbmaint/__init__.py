@@ -191,7 +191,7 @@ def simulate(*, series=False, config=None, legacy_input=None, **settings):
     try:
         out = _orbmaint.simulate(settings, "" if config is None else _os.fsdecode(config),
                                  "" if legacy_input is None else _os.fsdecode(legacy_input), _flag("series", series))
-    except ValueError as e:
+    except _orbmaint.InvalidInputError as e:
         raise _python_spelling(e) from None
     s = a = None
     if series:
@@ -226,7 +226,7 @@ def catalogue(config, out, threads=None, resume=False, force=False, progress=Tru
     try:
         return _orbmaint.catalogue(_path_or_dict(config), _os.fsdecode(out), threads, _flag("resume", resume),
                                    _flag("force", force), _flag("progress", progress), checkpoint_every)
-    except ValueError as e:
+    except _orbmaint.InvalidInputError as e:
         raise _python_spelling(e) from None
     except RuntimeError as e:
         if str(e).startswith("interrupted by "):  # the command line prints the command that continues
@@ -252,7 +252,7 @@ def open_catalogue(path):
     path = _os.fsdecode(path)
     try:  # a file that is not a catalogue is refused as Lookup refuses it, in one line
         _orbmaint.Lookup(path, 0.0, False)
-    except ValueError as e:
+    except _orbmaint.InvalidInputError as e:
         raise _python_spelling(e) from None
     with xr.open_dataset(path, engine="h5netcdf") as ds:
         return ds.load()
@@ -274,7 +274,7 @@ class Lookup:
         horizon = 0.0 if horizon is None else _number("horizon", horizon, positive=True)
         try:
             self._table = _orbmaint.Lookup(self.path, horizon, _flag("settled", settled))
-        except ValueError as e:
+        except _orbmaint.InvalidInputError as e:
             raise _python_spelling(e) from None
 
     @property
@@ -322,7 +322,7 @@ class Lookup:
             return self._table.solve(_number("band", band, check_finite=False), label, td, bbar, pbar,
                                      _spacecraft(spacecraft), _band_units(band_units), _flag("verify", verify),
                                      _flag("refine", refine), mission_orbits, scan_points)
-        except ValueError as e:
+        except _orbmaint.InvalidInputError as e:
             raise _python_spelling(e) from None
 
     def solve_many(self, bands, *, label=None, td=None, bbar=None, pbar=None, spacecraft=None, band_units="nondim"):
@@ -341,7 +341,7 @@ class Lookup:
             raise ValueError(f"bands: must be an array of numbers, not {bands!r}") from None
         try:
             return self._table.solve_many(bands, label, td, bbar, pbar, _spacecraft(spacecraft), _band_units(band_units))
-        except ValueError as e:
+        except _orbmaint.InvalidInputError as e:
             raise _python_spelling(e) from None
 
     def __repr__(self):
@@ -377,5 +377,5 @@ def geo(config, out, threads=None, force=False):
     threads = None if threads is None else _whole("threads", threads, 1, 1024)
     try:
         return _orbmaint.geo(_path_or_dict(config), _os.fsdecode(out), threads, _flag("force", force))
-    except ValueError as e:
+    except _orbmaint.InvalidInputError as e:
         raise _python_spelling(e) from None

@@ -123,17 +123,21 @@ class LayoutWriter {
                          (spec.resolved.contains("name") ? ": " + spec.resolved["name"].get<std::string>() : ""));
     // No date: the same run gives the same bytes (the file's own mtime says when).
     f_.set_attribute("/", "history", std::string("written by orbmaint ") + kVersion + " catalogue");
+    // The legacy law steps with the 1994 program's fixed RK4, whatever integrator the options hold.
+    const bool legacy = spec.options.law == Law::legacy;
+    const std::string integrator = legacy ? "rk4 (the 1994 program's)" : to_string(spec.options.integrator);
     f_.set_attribute("/", "source",
-                     std::string("orbmaint ") + kVersion + ", " + to_string(spec.options.law) + " law, " +
-                         to_string(spec.options.integrator) + " integrator (Gardner 1994 single-burn maintenance)");
+                     std::string("orbmaint ") + kVersion + ", " + to_string(spec.options.law) + " law, " + integrator +
+                         " integrator (Gardner 1994 single-burn maintenance)");
     f_.set_attribute("/", "alpha_deg", spec.base.sc.alpha_deg);
     f_.set_attribute("/", "beta_bar", spec.base.sc.beta_bar);
     f_.set_attribute("/", "orbits", spec.base.orbits);
     f_.set_attribute("/", "r_b_km", spec.rb_km);
     f_.set_attribute("/", "law", to_string(spec.options.law));
-    f_.set_attribute("/", "integrator", to_string(spec.options.integrator));
-    f_.set_attribute("/", "tolerance",
-                     uses_tolerance(spec.options.integrator) ? spec.options.tol : 1.0 / spec.options.steps_per_orbit);
+    f_.set_attribute("/", "integrator", integrator);
+    f_.set_attribute("/", "tolerance", !legacy && uses_tolerance(spec.options.integrator)
+                                           ? spec.options.tol
+                                           : 1.0 / spec.options.steps_per_orbit);
     f_.set_attribute("/", "orbmaint_version", kVersion);
     // What a mission catalogue's values depend on beyond the above (exhausted_orbit, fuel_per_orbit,
     // status 4): so a reader need not parse run_config for them.

@@ -135,9 +135,9 @@ LookupAnswer LookupTable::solve(const Row& row, const Interpolants& f, double ba
   for (std::size_t k = 0; k + 1 < n; ++k) {
     const double g0 = row.actband[k] - band, g1 = row.actband[k + 1] - band;
     if (g0 * g1 > 0.0) continue;
-    if (g0 == 0.0 && k > 0 && row.ok[k - 1] && row.ok[k] && row.actband[k - 1] - band != 0.0 &&
-        (row.actband[k - 1] - band) * g1 <= 0.0)
-      continue;  // an exact grid hit belongs to the interval on its left, already counted (if it was ok)
+    // An exact grid hit belongs to the interval on its left, which gave it where that interval was
+    // answered (its ends ok and not both on the band), whether the curve crosses there or turns.
+    if (g0 == 0.0 && k > 0 && row.ok[k - 1] && row.ok[k] && row.actband[k - 1] - band != 0.0) continue;
     if (!row.ok[k] || !row.ok[k + 1]) {
       ++ans.skipped_intervals;
       continue;

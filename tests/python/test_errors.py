@@ -350,6 +350,27 @@ def test_a_signal_stops_a_simulation_within_it(sig, settings):
         assert proc.returncode == 7 and stderr == "", (proc.returncode, stderr)
 
 
+def test_what_a_signal_handler_raises_during_a_simulation_reaches_the_caller_as_it_is():
+    """A handler's exception ends the call unchanged: a ValueError subclass is not mistaken for the
+    library's bad-input error (which the package re-spells as a plain ValueError)."""
+    import signal
+
+    class Deadline(ValueError):
+        pass
+
+    def on_alarm(*_):
+        raise Deadline("time is up")
+
+    before = signal.signal(signal.SIGALRM, on_alarm)
+    try:
+        signal.setitimer(signal.ITIMER_REAL, 0.2)
+        with pytest.raises(Deadline, match="^time is up$"):
+            orbmaint.simulate(integrator="rk4", steps_per_orbit=1e6, orbits=1e5, max_steps=1e8, pbar=1e-6)
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, before)
+
+
 def test_lookup_messages_use_keywords(mission_catalogue):
     """The library's messages name the command line's flags; from Python they name the keywords."""
     with pytest.raises(ValueError, match=r"^settled: answers from the settled band: give either settled=True or horizon$"):
