@@ -263,6 +263,26 @@ py::dict simulate(const py::dict& settings, const std::string& config, const std
 
 // ---- catalogue ---------------------------------------------------------------------------------
 
+// catalogue() and geo() each install SIGINT and SIGTERM handlers for their run (StopOnSignal, and
+// the outputs' clean-up) and put the ones before back: nested, as on the command line. Two such
+// calls in different threads would interleave them, and leave a handler of the first installed
+// after both (Python's Ctrl-C then lost for good). So they take turns: a second call waits, with
+// the GIL released, until the first returns. Each uses every core anyway.
+class OneSignalGuardedCall {
+ public:
+  OneSignalGuardedCall() : lock_(mutex(), std::defer_lock) {
+    py::gil_scoped_release nogil;  // the call in progress may need the GIL to finish
+    lock_.lock();
+  }
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  std::unique_lock<std::mutex> lock_;
+};
+
 py::object catalogue(py::handle config, const std::string& out, const py::object& threads, bool resume, bool force,
                      bool progress, std::size_t checkpoint_every) {
   using namespace orbmaint;
@@ -275,6 +295,7 @@ py::object catalogue(py::handle config, const std::string& out, const py::object
   opt.resume = resume;
   opt.force = force;
   opt.quiet = !progress;
+  const OneSignalGuardedCall one_at_a_time;
   if (checkpoint_every < 1 || checkpoint_every > 1000000)
     throw InvalidInput("checkpoint_every", "must be an integer from 1 to 1000000");
   opt.batch = checkpoint_every;
@@ -444,6 +465,7 @@ py::object geo(py::handle config, const std::string& out, const py::object& thre
   if (py::isinstance<py::str>(config)) r.inputs.push_back(config.cast<std::string>());
   r.threads = thread_count(threads);
   r.force = force;
+  const OneSignalGuardedCall one_at_a_time;
   // The GIL is free during the sweep only; the HDF5 file is encoded with it held.
   try {
     const json summary = geo::run_geo(spec, r, [](const std::function<void()>& sweep) {

@@ -219,7 +219,8 @@ def catalogue(config, out, threads=None, resume=False, force=False, progress=Tru
 
     The call keeps the GIL (the build writes HDF5, which h5py shares and which is not thread-safe),
     so other Python threads wait for it; the points run on the OpenMP pool. SIGINT or SIGTERM stops
-    it after the batch in flight (RuntimeError; call again with resume=True).
+    it after the batch in flight (RuntimeError; call again with resume=True). Calls of
+    catalogue() and geo() from several threads take turns.
     """
     threads = None if threads is None else _whole("threads", threads, 1, 1024)
     checkpoint_every = _whole("checkpoint_every", checkpoint_every, 1, 1000000)
@@ -373,6 +374,8 @@ def geo(config, out, threads=None, force=False):
     committed), writes nothing and raises KeyboardInterrupt. A handler set with ``signal.signal``
     runs instead; unless it raises, the call then raises RuntimeError ``interrupted by SIGINT: ...``,
     as it does for SIGTERM. A signal after the file is committed comes to Python after the call.
+    Calls of geo() and catalogue() from several threads take turns (their signal handling nests);
+    the sweep uses every core anyway.
     """
     threads = None if threads is None else _whole("threads", threads, 1, 1024)
     try:

@@ -350,6 +350,28 @@ def test_a_signal_stops_a_simulation_within_it(sig, settings):
         assert proc.returncode == 7 and stderr == "", (proc.returncode, stderr)
 
 
+def test_studies_in_two_threads_leave_python_its_ctrl_c(tmp_path):
+    """Two geo() calls from two threads take turns (each installs its signal handlers and puts the
+    previous ones back); interleaved, the second put the first's handler back, and a later SIGINT
+    raised nothing (2 of 3 tries before)."""
+    import signal
+    import threading
+    import time
+
+    config = os.path.join(CONFIGS, "chouw-2013-run-a.json")
+    threads = [threading.Thread(target=orbmaint.geo, args=(config, tmp_path / f"g{i}.h5"), kwargs={"threads": 1})
+               for i in range(2)]
+    threads[0].start()
+    time.sleep(0.05)  # into the first study's sweep
+    threads[1].start()
+    for t in threads:
+        t.join()
+    assert sorted(os.listdir(tmp_path)) == ["g0.h5", "g1.h5"]
+    with pytest.raises(KeyboardInterrupt):
+        os.kill(os.getpid(), signal.SIGINT)
+        time.sleep(2)  # the handler runs at once; the sleep is only reached when it is gone
+
+
 def test_what_a_signal_handler_raises_during_a_simulation_reaches_the_caller_as_it_is():
     """A handler's exception ends the call unchanged: a ValueError subclass is not mistaken for the
     library's bad-input error (which the package re-spells as a plain ValueError)."""
