@@ -152,7 +152,7 @@ CheckpointLog::CheckpointLog(const std::string& path, std::uint64_t fp, std::uin
                                     "' is not an orbmaint checkpoint (its header is damaged, or it is another "
                                     "file); remove it, or run with --force instead of --resume");
       throw std::invalid_argument("checkpoint '" + path +
-                                  "' belongs to a different configuration; "
+                                  "' belongs to a different configuration (or an earlier build of orbmaint wrote it); "
                                   "remove it, or run with --force instead of --resume");
     }
     // The longest prefix of whole records with correct checksums; the rest is cut off.
