@@ -6,7 +6,8 @@
 // converted back from the same JSON the CLI prints. The documented Python API (keyword arguments,
 // docstrings, result objects) is in orbmaint/__init__.py.
 //
-// Errors: leo::InvalidInput (bad input, exit status 2 on the command line) becomes ValueError
+// Errors: leo::InvalidInput (bad input, exit status 2 on the command line) becomes ValueError (its
+// subclass InvalidInputError, which the package re-raises as a plain ValueError in its own words)
 // with the same one-line message; any other C++ exception becomes RuntimeError.
 #include <algorithm>
 #include <chrono>
@@ -137,8 +138,6 @@ double thread_cpu_seconds() {
 
 // ---- simulate ----------------------------------------------------------------------------------
 
-// `orbmaint simulate`'s layers (legacy file < run file < the call's settings), as the command line
-// resolves them, in the Python names of the series switch. A series is collected only when asked for.
 // Python's signal handlers, run from inside a long simulation (leo::Options::stop_requested): every
 // kInterval seconds poll() takes the GIL and lets Python handle what its C-level handler recorded
 // (the handlers themselves stay Python's). When one raises (KeyboardInterrupt for Ctrl-C), the
@@ -183,6 +182,8 @@ bool in_main_thread() {
   throw e;
 }
 
+// `orbmaint simulate`'s layers (legacy file < run file < the call's settings), as the command line
+// resolves them, in the Python names of the series switch. A series is collected only when asked for.
 orbmaint::leo::SimulateRequest simulate_request(const json& settings, const std::string& config,
                                                 const std::string& legacy, bool series) {
   orbmaint::leo::SimulateRequest q;

@@ -496,11 +496,10 @@ std::string encode_geo_h5(const GeoStudySpec& g, const GeoResults& res, const Ge
     f.write(pre + "drift", h->drift_deg_day, {dim}, "degree/day", "drift rate");
     f.write(pre + "ecc", h->ecc, {dim}, "1", "eccentricity");
     for (const char* v : {"longitude", "drift", "ecc"}) f.set_attribute(pre + v, "coordinates", pre + "t_h");
-    // The case the history is of, so the file says it (not only this comment).
-    const std::size_t p = nominal_separation(g);  // start 0: the flat (start, separation) index is p
-    f.set_attribute(pre + "t_h", "case_start_utc", g.start_iso[0]);
-    f.set_attribute(pre + "t_h", "case_separation_h", g.separation_h[p]);
-    f.set_attribute(pre + "t_h", "case_ratio", std::string(tag) == "best" ? sel.best_ratio[p] : sel.target_ratio[p]);
+    // The case the history is of, so the file says it.
+    f.set_attribute(pre + "t_h", "case_start_utc", g.start_iso[h->start]);
+    f.set_attribute(pre + "t_h", "case_separation_h", h->separation_h);
+    f.set_attribute(pre + "t_h", "case_ratio", h->ratio);
   }
   f.set_attribute("/", "epoch_utc", g.epoch_iso);
   f.set_attribute("/", "time_model", name_of(g.earth.time_model));
@@ -559,6 +558,9 @@ json geo_summary(const GeoStudySpec& g, const GeoResults& res, const GeoSelectio
 
 GeoHistory history(const GeoStudySpec& g, std::size_t start, double separation_h, double ratio) {
   GeoHistory h;
+  h.start = start;
+  h.separation_h = separation_h;
+  h.ratio = ratio;
   const TwoBurnSettings& cfg = g.settings;
   const double t1 = g.start_s.at(start);
   StateRV s = propagate(cfg.s0, 0.0, t1, cfg);

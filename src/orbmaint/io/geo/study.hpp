@@ -52,9 +52,12 @@ struct GeoSelection {
 };
 GeoSelection select(const GeoStudySpec& spec, const GeoResults& res);
 
-// Time history (hours after the first burn, longitude, drift, eccentricity) of one case.
+// Time history (hours after the first burn, longitude, drift, eccentricity) of one case, and the
+// case: its first-burn start (index), separation and split.
 struct GeoHistory {
   std::vector<double> t_h, lon_deg, drift_deg_day, ecc;
+  std::size_t start = 0;
+  double separation_h = 0, ratio = 0;
 };
 GeoHistory history(const GeoStudySpec& spec, std::size_t start, double separation_h, double ratio);
 
