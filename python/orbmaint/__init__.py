@@ -93,7 +93,8 @@ def _flag(name, value):
 # The command line's flags in messages the library shares with it, as this module's keywords.
 _KEYWORDS = (("--force", "force=True"), ("--resume", "resume=True"), ("--settled", "settled=True"),
              ("--verify", "verify=True"), ("--refine", "refine=True"), ("--horizon", "horizon"),
-             ("--mission-orbits", "mission_orbits"), ("mission-orbits", "mission_orbits"), ("--label", "label"), ("--scan-points", "scan_points"), ("scan-points", "scan_points"),
+             ("--mission-orbits", "mission_orbits"), ("mission-orbits", "mission_orbits"), ("--label", "label"),
+             ("--scan-points", "scan_points"), ("scan-points", "scan_points"),
              ("legacy-input", "legacy_input"))
 
 
@@ -106,7 +107,7 @@ def _python_spelling(error):
 
 
 def _path_or_dict(config):
-    """A run file as a path (str or _os.PathLike) or as a dict, for the C++ side."""
+    """A run file as a path (str or os.PathLike) or as a dict, for the C++ side."""
     if isinstance(config, (str, bytes, _os.PathLike)):
         return _os.fsdecode(config)
     return config  # a dict, or anything else for the C++ side to refuse
@@ -304,10 +305,9 @@ class Lookup:
         [800] (``--scan-points``); with a label, which the grid answers, it is refused.
 
         Returns the CLI's JSON object as a dict (the same library function builds both; its nulls
-        are None): catalogue,
-        band and band_km (the requested actual band, ACTBAND, in r_b and km), td, bbar, pbar,
-        method ("catalogue" or "simulation"), orbits, cells and weights (the configurations used),
-        skipped_intervals, reachable_band (r_b) and
+        are None): catalogue, band and band_km (the requested actual band, ACTBAND, in r_b and km),
+        td, bbar, pbar, method ("catalogue" or "simulation"), orbits, cells and weights (the
+        configurations used), skipped_intervals, reachable_band (r_b) and
         reachable_band_km, solutions (each with dr (r_b), eth (mu/r_b), band_km (ordered band, km),
         actband (r_b), fuel and fkt_fuel (m_b), most_fuel_efficient, and grid_dr on the grid or
         scan_dr, rel_error and the simulated radii and thrust time off it); off the grid also scan,
